@@ -1,0 +1,45 @@
+"""rtref: an educational reference ray tracer in pure NumPy.
+
+The public contract::
+
+    scene = rtref.load_scene("scenes/whitted.toml")   # or a dict of the same shape
+    result = rtref.render(scene, width=160, height=120)
+    result.image        # (H, W, 3) linear RGB
+    result.stats        # {"rays": {kind: count}, "seconds": ..., "effects": [...]}
+    result.save("out.png")
+    rtref.plan_effects(scene)
+    rtref.trace_pixel(scene, x, y)
+
+Submodules are imported on first use, so ``import rtref`` stays fast and pulls in
+nothing heavier than NumPy.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__version__ = "0.1.0"
+
+_LAZY = {
+    "load_scene": "rtref.scenefile",
+    "render": "rtref.renderer",
+    "RenderResult": "rtref.renderer",
+    "plan_effects": "rtref.plan",
+    "trace_pixel": "rtref.raytree",
+    "SceneError": "rtref.errors",
+}
+_SUBMODULES = {"optics", "vecmath", "scene", "sampling", "camera", "shapes", "tracer", "film", "plan"}
+
+__all__ = sorted(_LAZY) + sorted(_SUBMODULES)
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    if name in _SUBMODULES:
+        return importlib.import_module(f"rtref.{name}")
+    raise AttributeError(f"module 'rtref' has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

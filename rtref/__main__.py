@@ -1,0 +1,5 @@
+import sys
+
+from rtref.cli import main
+
+sys.exit(main())
