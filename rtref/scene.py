@@ -33,6 +33,10 @@ class RenderSettings:
     seed: int = 0
     weight_cutoff: float = 1.0 / 256.0  # rays whose weight falls below this are not traced; 0: off
     dtype: str = "float64"           # float64 | float32
+    adaptive_threshold: float = 0.1  # adaptive: subdivide where samples differ by more than this
+    adaptive_min_level: int = 0      # adaptive: subdivide every pixel at least this often
+    adaptive_max_level: int = 2      # adaptive: never subdivide more often than this
+    adaptive_jitter: bool = False    # adaptive: jitter the sample positions within their cells
 
 
 @dataclass(frozen=True)

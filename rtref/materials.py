@@ -1,0 +1,61 @@
+"""Materials as arrays indexed by object id, and the checkerboard texture."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtref.scene import Scene
+
+__all__ = ["MaterialTable"]
+
+
+class MaterialTable:
+    """Each object's material coefficients, as arrays indexed by object id.
+
+    Attributes
+    ----------
+    color, checker_color : ndarray, shape (n_objects, 3)
+        ``C`` and the checkerboard's second colour (equal to ``C`` without a checker).
+    checker_size : ndarray, shape (n_objects,)
+    ka, kd, ks, shininess, kr, kt, ior : ndarray, shape (n_objects,)
+    fresnel : ndarray of bool, shape (n_objects,)
+    """
+
+    def __init__(self, scene: Scene, dtype=np.float64):
+        mats = [scene.materials[o.material] for o in scene.objects]
+
+        def arr(get, shape=()):
+            return np.asarray([get(m) for m in mats], dtype=dtype).reshape((len(mats),) + shape)
+
+        self.color = arr(lambda m: m.color, (3,))
+        self.checker_color = arr(lambda m: m.checker.color if m.checker else m.color, (3,))
+        self.checker_size = arr(lambda m: m.checker.size if m.checker else 1.0)
+        self.ka = arr(lambda m: m.ambient)
+        self.kd = arr(lambda m: m.diffuse)
+        self.ks = arr(lambda m: m.specular)
+        self.shininess = arr(lambda m: m.shininess)
+        self.kr = arr(lambda m: m.reflection)
+        self.kt = arr(lambda m: m.transmission)
+        self.ior = arr(lambda m: m.ior)
+        self.fresnel = np.asarray([m.fresnel for m in mats], dtype=bool)
+        self.has_checker = np.asarray([m.checker is not None for m in mats], dtype=bool)
+
+    def surface_color(self, point: np.ndarray, obj: np.ndarray, geometric_normal: np.ndarray):
+        """The diffuse colour ``C`` at hit points, with the 3D checkerboard applied.
+
+        Notes
+        -----
+        The checkerboard splits space into cubes of edge ``size``; a point takes the second
+        colour where ``floor(x/size) + floor(y/size) + floor(z/size)`` is odd. It is evaluated
+        a millionth of a cube behind the surface, along the geometric normal, so that a
+        plane lying on a cube boundary (the floor ``y = 0``) picks one side consistently
+        instead of flickering with the rounding of its hit points.
+        """
+        color = self.color[obj]
+        rows = np.flatnonzero(self.has_checker[obj])
+        if len(rows):
+            size = self.checker_size[obj[rows]][:, None]
+            p = point[rows] / size - 1e-6 * geometric_normal[rows]
+            odd = np.floor(p).sum(axis=1) % 2 == 1
+            color[rows] = np.where(odd[:, None], self.checker_color[obj[rows]], color[rows])
+        return color

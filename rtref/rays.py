@@ -1,0 +1,84 @@
+"""The ray batch: a structure of arrays, and spawning secondary rays robustly."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+__all__ = ["RayBatch", "offset_origin"]
+
+
+@dataclass
+class RayBatch:
+    """``N`` rays ``P(t) = origin + t direction`` and what each carries.
+
+    Attributes
+    ----------
+    origin, direction : ndarray, shape (N, 3)
+        ``direction`` is of unit length.
+    weight : ndarray, shape (N,)
+        The product of the kr/kt (or Fresnel) factors along the ray's path: how much of
+        what it finds reaches its pixel sample.
+    sample : ndarray, shape (N,), int
+        Index of the pixel sample (in the chunk) that the ray's radiance adds to.
+    media : ndarray, shape (N, K) or None
+        The stack of refractive indices the ray is inside, ``media[i, top[i]]`` the one it
+        travels in; None when the scene has no transmission (every ray is in air, n = 1).
+    top : ndarray, shape (N,), int, or None
+    node : ndarray, shape (N,), int, or None
+        Ray-tree node ids, only when a ray tree is being recorded.
+    """
+
+    origin: np.ndarray
+    direction: np.ndarray
+    weight: np.ndarray
+    sample: np.ndarray
+    media: np.ndarray | None = None
+    top: np.ndarray | None = None
+    node: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.weight)
+
+    def take(self, idx: np.ndarray) -> "RayBatch":
+        """The rays at positions ``idx`` (compaction: index once, then work on the small batch)."""
+        return RayBatch(**{f.name: _take(getattr(self, f.name), idx) for f in fields(self)})
+
+    @staticmethod
+    def concatenate(batches: list["RayBatch"]) -> "RayBatch":
+        """One batch holding all rays of ``batches`` (all built with the same optional fields)."""
+        def cat(name):
+            parts = [getattr(b, name) for b in batches]
+            return None if parts[0] is None else np.concatenate(parts)
+        return RayBatch(**{f.name: cat(f.name) for f in fields(RayBatch)})
+
+
+def _take(a, idx):
+    return None if a is None else a[idx]
+
+
+def offset_origin(point: np.ndarray, geometric_normal: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """Move a secondary ray's origin off the surface it starts on.
+
+    The point is pushed along the geometric normal ``Ng`` to the side the new ray leaves by,
+    by an amount proportional to the size of its coordinates::
+
+        P' = P + sign(D . Ng) * eps_rel * (1 + max_i |P_i|) * Ng
+
+    so that the rounding error of the hit point (which grows with ``|P|``) cannot put the
+    origin back behind the surface, in float32 as in float64. A fixed offset along the ray
+    (``P + 1e-3 D``) fails both for large coordinates and for grazing rays.
+
+    Parameters
+    ----------
+    point, geometric_normal, direction : ndarray, shape (N, 3)
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+    """
+    eps_rel = 64 * np.finfo(point.dtype).eps
+    side = np.where(np.einsum("ij,ij->i", direction, geometric_normal) >= 0, 1, -1).astype(point.dtype)
+    scale = eps_rel * (1 + np.abs(point).max(axis=1))
+    return point + (side * scale)[:, None] * geometric_normal

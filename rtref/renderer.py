@@ -1,0 +1,176 @@
+"""``rtref.render``: a scene to a linear image, chunk by chunk.
+
+The image is rendered in bands of rows ("chunks") of about ``CHUNK_SAMPLES`` pixel samples
+each, so that memory stays bounded whatever the resolution and the samples per pixel, and
+the arrays of a chunk stay small enough to work in cache. Each chunk draws its random
+numbers from its own generator, derived from the seed and the chunk's first row, so the
+same seed gives the same image.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from rtref import sampling
+from rtref.camera import eye_rays
+from rtref.film import box_filter, save_image
+from rtref.plan import plan_effects
+from rtref.scene import Scene
+from rtref.tracer import Tracer
+
+__all__ = ["render", "RenderResult", "resolve_settings", "CHUNK_SAMPLES"]
+
+CHUNK_SAMPLES = 1 << 15
+SAMPLERS = ("center", "regular", "random", "jittered", "adaptive")
+
+
+@dataclass
+class RenderResult:
+    """What :func:`render` returns.
+
+    Attributes
+    ----------
+    image : ndarray, shape (H, W, 3)
+        Linear RGB in the render's dtype.
+    stats : dict
+        ``rays`` (kind -> count), ``seconds``, ``effects`` (sorted names of what ran), and the
+        settings used.
+    samples_per_pixel : ndarray, shape (H, W)
+        Eye-ray samples spent on each pixel (constant except with the adaptive sampler).
+    """
+
+    image: np.ndarray
+    stats: dict
+    samples_per_pixel: np.ndarray | None = field(default=None, repr=False)
+
+    def save(self, path) -> Path:
+        """Write the image (PNG: 8-bit sRGB; ``.npy``/``.tiff``: linear floats), atomically."""
+        return save_image(path, self.image)
+
+
+def resolve_settings(scene: Scene, **overrides):
+    """The scene's ``[render]`` settings with the non-None ``overrides`` applied and checked.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument, what was expected and what was given.
+    """
+    given = {k: v for k, v in overrides.items() if v is not None}
+    for name in ("width", "height", "spp"):
+        if name in given and (not isinstance(given[name], (int, np.integer)) or given[name] < 1):
+            raise ValueError(f"{name}: expected an integer >= 1, got {given[name]!r}")
+    if "max_depth" in given and (not isinstance(given["max_depth"], (int, np.integer))
+                                 or given["max_depth"] < 0):
+        raise ValueError(f"max_depth: expected an integer >= 0, got {given['max_depth']!r}")
+    if "sampler" in given and given["sampler"] not in SAMPLERS:
+        raise ValueError(f"sampler: expected one of {', '.join(SAMPLERS)}, got {given['sampler']!r}")
+    if "dtype" in given:
+        given["dtype"] = np.dtype(given["dtype"]).name
+        if given["dtype"] not in ("float32", "float64"):
+            raise ValueError(f"dtype: expected float32 or float64, got {overrides['dtype']!r}")
+    if "weight_cutoff" in given and not 0 <= given["weight_cutoff"] <= 1:
+        raise ValueError(f"weight_cutoff: expected a number in [0, 1], got {given['weight_cutoff']!r}")
+    settings = replace(scene.render, **given)
+    if settings.sampler == "regular" and round(settings.spp ** 0.5) ** 2 != settings.spp:
+        raise ValueError(f"spp: the regular sampler needs a square number (n x n grid), got {settings.spp}")
+    return settings
+
+
+def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
+           dtype=None, weight_cutoff=None, progress=False) -> RenderResult:
+    """Render ``scene`` to a linear image.
+
+    Parameters
+    ----------
+    scene : Scene, str, Path or dict
+        A loaded scene, or what :func:`rtref.load_scene` takes.
+    width, height, spp, sampler, max_depth, seed, dtype, weight_cutoff : optional
+        Override the scene's ``[render]`` settings; None keeps the scene's own.
+    progress : bool
+        Show a progress bar on stderr (only if it is a terminal and the render takes > 1 s).
+
+    Returns
+    -------
+    RenderResult
+    """
+    if not isinstance(scene, Scene):
+        from rtref.scenefile import load_scene
+
+        scene = load_scene(scene)
+    settings = resolve_settings(scene, width=width, height=height, spp=spp, sampler=sampler,
+                                max_depth=max_depth, seed=seed, dtype=dtype,
+                                weight_cutoff=weight_cutoff)
+    effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
+                           sampler=settings.sampler)
+    tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype)
+    start = time.perf_counter()
+    if settings.sampler == "adaptive":
+        image, spp_image = _render_adaptive(scene, settings, tracer, progress)
+    else:
+        image, spp_image = _render_fixed(scene, settings, tracer, progress)
+    seconds = time.perf_counter() - start
+    stats = {
+        "rays": dict(tracer.rays),
+        "rays_total": int(sum(tracer.rays.values())),
+        "seconds": seconds,
+        "effects": sorted(effects | tracer.events),
+        "width": settings.width, "height": settings.height, "spp": settings.spp,
+        "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
+        "weight_cutoff": settings.weight_cutoff, "seed": settings.seed,
+    }
+    return RenderResult(image.astype(settings.dtype), stats, spp_image)
+
+
+def row_chunks(width: int, height: int, spp: int):
+    """Bands of rows ``(r0, r1)`` holding about ``CHUNK_SAMPLES`` samples each."""
+    rows = max(1, CHUNK_SAMPLES // max(1, width * spp))
+    return [(r0, min(r0 + rows, height)) for r0 in range(0, height, rows)]
+
+
+def _progress(chunks, enabled: bool):
+    if not enabled or not sys.stderr.isatty():
+        return chunks
+    from tqdm import tqdm
+
+    return tqdm(chunks, desc="render", unit="chunk", delay=1.0, file=sys.stderr, leave=False)
+
+
+def _trace_positions(scene, settings, tracer, xy):
+    """Radiance (N, 3) of eye rays through the pixel-unit positions ``xy`` (N, 2)."""
+    origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height)
+    return tracer.trace(tracer.start(origin, direction), len(xy))
+
+
+def _render_fixed(scene, settings, tracer, progress):
+    w, h, dtype = settings.width, settings.height, np.dtype(settings.dtype)
+    image = np.zeros((h * w, 3))
+    for r0, r1 in _progress(row_chunks(w, h, settings.spp), progress):
+        rng = sampling.chunk_rng(settings.seed, r0)
+        xy, pixel = sampling.pixel_samples(settings.sampler, w, h, settings.spp, rng,
+                                           rows=(r0, r1), dtype=dtype)
+        radiance = _trace_positions(scene, settings, tracer, xy)
+        band = slice(r0 * w, r1 * w)
+        image[band] = box_filter(pixel - r0 * w, radiance, (r1 - r0) * w)
+    return image.reshape(h, w, 3), np.full((h, w), settings.spp)
+
+
+def _render_adaptive(scene, settings, tracer, progress):
+    w, h, dtype = settings.width, settings.height, np.dtype(settings.dtype)
+    image = np.zeros((h, w, 3))
+    spp_image = np.zeros((h, w))
+
+    def trace(xy):
+        return _trace_positions(scene, settings, tracer, np.asarray(xy, dtype=dtype))
+
+    for r0, r1 in _progress(row_chunks(w, h, 5 * 4 ** settings.adaptive_max_level), progress):
+        image[r0:r1], spp_image[r0:r1] = sampling.adaptive_sample(
+            trace, w, h, settings.adaptive_threshold, settings.adaptive_max_level,
+            rng=sampling.chunk_rng(settings.seed, r0), min_level=settings.adaptive_min_level,
+            jitter=settings.adaptive_jitter, rows=(r0, r1))
+    return image, spp_image
