@@ -106,3 +106,114 @@ class RayTree:
 
     def by_kind(self, kind: str) -> list[RayNode]:
         return [n for n in self.nodes if n.kind == kind]
+
+
+class TreeLog:
+    """Records every ray the tracer spawns, as :class:`RayNode` objects.
+
+    The tracer calls these hooks only when it is given a log, so rendering pays nothing
+    for them. All arguments are arrays over a (small) batch; ``nodes`` are node ids.
+    ``scale`` divides weights and contributions (1 / samples per pixel), so that the sum
+    of the contributions is the pixel's value.
+    """
+
+    def __init__(self, scale: float = 1.0):
+        self.nodes: list[RayNode] = []
+        self.scale = scale
+
+    def new_rays(self, kind, depth, batch, parents, factors):
+        ids = np.arange(len(self.nodes), len(self.nodes) + len(batch))
+        for i, parent, sample, o, d, w, f in zip(ids, parents, batch.sample, batch.origin,
+                                                  batch.direction, batch.weight, factors):
+            self.nodes.append(RayNode(int(i), int(parent), kind, depth, int(sample), _v(o), _v(d),
+                                      np.inf, False, weight=np.full(3, w * self.scale),
+                                      factor=float(f)))
+            if parent >= 0:
+                self.nodes[parent].children.append(int(i))
+        return ids
+
+    def misses(self, nodes, contribution):
+        for i, c in zip(nodes, contribution):
+            self.nodes[i].contribution = _v(c) * self.scale
+
+    def hits(self, nodes, hits):
+        for k, i in enumerate(nodes):
+            node = self.nodes[i]
+            node.hit, node.t = True, float(hits.t[k])
+            node.point, node.normal = _v(hits.point[k]), _v(hits.normal[k])
+            node.object_index, node.inside = int(hits.obj[k]), bool(hits.inside[k])
+
+    def contributions(self, nodes, contribution):
+        for i, c in zip(nodes, contribution):
+            self.nodes[i].contribution = _v(c) * self.scale
+
+    def interfaces(self, nodes, n1, n2, tir):
+        for i, a, b, t in zip(nodes, n1, n2, tir):
+            node = self.nodes[i]
+            node.n1, node.n2, node.tir = float(a), float(b), bool(t)
+
+    def shadows(self, parents, light_index, origin, L, r, S, light_in):
+        for parent, o, d, dist, s, amount in zip(parents, origin, L, r, S, light_in):
+            p = self.nodes[parent]
+            i = len(self.nodes)
+            self.nodes.append(RayNode(
+                i, int(parent), "shadow", p.depth, p.sample, _v(o), _v(d), float(dist), bool(s < 1),
+                light_index=int(light_index), transmittance=np.full(3, float(s)),
+                weight=p.weight.copy(), contribution=np.zeros(3), light=_v(amount) * self.scale))
+            p.children.append(i)
+
+
+def _v(a) -> np.ndarray:
+    return np.asarray(a, dtype=np.float64).copy()
+
+
+def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
+    """The ray tree of pixel column ``x``, row ``y`` (row 0 at the top).
+
+    It traces the same samples as :func:`rtref.render` with the same settings draws for that
+    pixel, through the same tracer, so ``tree.color`` equals the rendered pixel (for the
+    adaptive sampler the tree holds the centre sample only).
+
+    Parameters
+    ----------
+    scene : Scene, str, Path or dict
+    x, y : int
+    **settings
+        The overrides :func:`rtref.render` takes (``spp``, ``max_depth``, ...).
+
+    Returns
+    -------
+    RayTree
+    """
+    from rtref import sampling
+    from rtref.camera import eye_rays
+    from rtref.plan import plan_effects
+    from rtref.renderer import resolve_settings, row_chunks
+    from rtref.scene import Scene
+    from rtref.tracer import Tracer
+
+    if not isinstance(scene, Scene):
+        from rtref.scenefile import load_scene
+
+        scene = load_scene(scene)
+    s = resolve_settings(scene, **settings)
+    for name, value, limit in (("x", x, s.width), ("y", y, s.height)):
+        if not isinstance(value, (int, np.integer)) or not 0 <= value < limit:
+            raise ValueError(f"{name}: expected an integer pixel index in [0, {limit}), got {value!r}")
+    dtype = np.dtype(s.dtype)
+    if s.sampler == "adaptive":
+        xy = np.array([[x + 0.5, y + 0.5]], dtype=dtype)
+    else:
+        r0, r1 = next((a, b) for a, b in row_chunks(s.width, s.height, s.spp) if a <= y < b)
+        all_xy, pixel = sampling.pixel_samples(s.sampler, s.width, s.height, s.spp,
+                                               sampling.chunk_rng(s.seed, r0), rows=(r0, r1), dtype=dtype)
+        xy = all_xy[pixel == y * s.width + x]
+    effects = plan_effects(scene, max_depth=s.max_depth, spp=s.spp, sampler=s.sampler)
+    tracer = Tracer(scene, effects, s.max_depth, s.weight_cutoff, dtype)
+    log = TreeLog(scale=1.0 / len(xy))
+    origin, direction = eye_rays(scene.camera, xy, s.width, s.height)
+    radiance = tracer.trace(tracer.start(origin, direction, log), len(xy), log)
+    for node in log.nodes:
+        if node.object_index >= 0:
+            node.material = scene.objects[node.object_index].material
+    return RayTree(x, y, log.nodes, radiance.mean(axis=0))

@@ -112,7 +112,10 @@ class Tracer:
             if log is not None:
                 log.hits(rays.node, hits)
             local = self.shade(rays, hits, log)
-            np.add.at(radiance, rays.sample, rays.weight[:, None] * local)
+            contribution = rays.weight[:, None] * local
+            np.add.at(radiance, rays.sample, contribution)
+            if log is not None:
+                log.contributions(rays.node, contribution)
             if depth == self.max_depth:
                 break
             rays = self.spawn(rays, hits, depth + 1, log)
