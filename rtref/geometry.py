@@ -1,8 +1,8 @@
 """The scene's shapes as one object: nearest hits, normals and shadow transmittance.
 
 :class:`World` groups the scene's objects by kind (all spheres in one
-:class:`rtref.shapes.Spheres`, and so on) and loops over the kinds, never over rays.
-Objects keep their index in ``scene.objects`` ("object ids") throughout.
+:class:`rtref.shapes.Spheres`, and so on) and loops over kinds and instances, never over
+rays. Objects keep their index in ``scene.objects`` ("object ids") throughout.
 """
 
 from __future__ import annotations
@@ -12,7 +12,12 @@ import numpy as np
 from rtref.scene import Scene
 from rtref.shapes import SHAPE_KINDS
 
-__all__ = ["World"]
+__all__ = ["World", "coordinates"]
+
+
+def coordinates(v: np.ndarray) -> np.ndarray:
+    """``(N, 3)`` vectors as a ``(3, N)`` array: three contiguous coordinate arrays."""
+    return np.ascontiguousarray(v.T)
 
 
 class World:
@@ -27,37 +32,37 @@ class World:
     def __init__(self, scene: Scene, dtype=np.float64):
         self.dtype = np.dtype(dtype)
         self.kinds = []  # (shapes of one kind, their object ids)
+        n = len(scene.objects)
+        self.kind_of = np.zeros(n, dtype=np.intp)
+        self.local_index = np.zeros(n, dtype=np.intp)
         for kind, cls in SHAPE_KINDS.items():
             ids = [i for i, o in enumerate(scene.objects) if o.type == kind]
             if ids:
-                shapes = cls([scene.objects[i] for i in ids], self.dtype)
-                self.kinds.append((shapes, np.asarray(ids)))
-        self.count = len(scene.objects)
-        self.local_index = np.zeros(self.count, dtype=np.intp)
-        for _, ids in self.kinds:
-            self.local_index[ids] = np.arange(len(ids))
+                self.kind_of[ids] = len(self.kinds)
+                self.local_index[ids] = np.arange(len(ids))
+                self.kinds.append((cls([scene.objects[i] for i in ids], self.dtype), np.asarray(ids)))
 
     def nearest(self, origin: np.ndarray, direction: np.ndarray):
-        """The nearest hit of each ray: ``t`` (N,), ``inf`` on a miss, and the object id (N,)."""
-        n = len(origin)
-        t_best = np.full(n, np.inf, dtype=self.dtype)
-        obj = np.full(n, -1, dtype=np.intp)
+        """The nearest hit of each ray: ``t`` (N,), ``inf`` on a miss, and the object id (N,), -1 on a miss."""
+        o, d = coordinates(origin), coordinates(direction)
+        t_best = np.full(len(origin), np.inf, dtype=self.dtype)
+        obj = np.full(len(origin), -1, dtype=np.intp)
         for shapes, ids in self.kinds:
-            t = shapes.hits(origin, direction)
-            k = np.argmin(t, axis=1)
-            t_k = t[np.arange(n), k]
-            closer = t_k < t_best
-            t_best = np.where(closer, t_k, t_best)
-            obj = np.where(closer, ids[k], obj)
+            for object_id, t in zip(ids, shapes.distances(o, d)):
+                closer = t < t_best
+                t_best = np.where(closer, t, t_best)
+                obj = np.where(closer, object_id, obj)
         return t_best, obj
 
     def geometric_normal(self, point: np.ndarray, obj: np.ndarray) -> np.ndarray:
         """The outward unit normal ``Ng`` of object ``obj[i]`` at ``point[i]``."""
+        if len(self.kinds) == 1:
+            return np.broadcast_to(self.kinds[0][0].normal(point, self.local_index[obj]), point.shape)
         normal = np.empty_like(point)
-        for shapes, ids in self.kinds:
-            rows = np.flatnonzero(np.isin(obj, ids))
-            if len(rows):
-                normal[rows] = shapes.normal(point[rows], self.local_index[obj[rows]])
+        kind = self.kind_of[obj]
+        for k, (shapes, _) in enumerate(self.kinds):
+            rows = np.flatnonzero(kind == k)
+            normal[rows] = shapes.normal(point[rows], self.local_index[obj[rows]])
         return normal
 
     def transmittance(self, origin, direction, tmax, kt: np.ndarray) -> np.ndarray:
@@ -74,8 +79,9 @@ class World:
         kt : ndarray, shape (n_objects,)
             Each object's transmission coefficient.
         """
+        o, d = coordinates(origin), coordinates(direction)
         s = np.ones(len(origin), dtype=self.dtype)
         for shapes, ids in self.kinds:
-            crossed = shapes.crosses(origin, direction, tmax)
-            s *= np.where(crossed, kt[ids], 1).prod(axis=1)
+            for object_id, crossed in zip(ids, shapes.crossings(o, d, tmax)):
+                s = np.where(crossed, s * kt[object_id], s)
         return s

@@ -5,19 +5,20 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene import Light
-from rtref.vecmath import normalize
+from rtref.vecmath import norm, normalize
 
-__all__ = ["light_directions", "POINT_LIKE"]
+__all__ = ["light_directions", "light_color", "POINT_LIKE"]
 
 POINT_LIKE = ("point", "directional")
 
 
 def light_directions(light: Light, point: np.ndarray):
-    """Unit vectors ``L`` from ``point`` towards the light, distances ``r`` and ``I f(r)``.
+    """Unit vectors ``L`` from ``point`` towards the light, the distances ``r``, and ``f(r)``.
 
     Point light at ``Q``: ``L = (Q - P) / r``, ``r = |Q - P|``. Directional light travelling
     along ``D``: ``L = -D``, ``r = inf``. The falloff ``f(r)`` is 1, or ``1 / r^2`` with
-    ``falloff = "inverse_square"`` (point lights only).
+    ``falloff = "inverse_square"`` (point lights only). The light brings
+    ``I f(r)`` with ``I = intensity * color`` (:func:`light_color`).
 
     Parameters
     ----------
@@ -28,18 +29,19 @@ def light_directions(light: Light, point: np.ndarray):
     -------
     L : ndarray, shape (N, 3)
     r : ndarray, shape (N,)
-    radiance : ndarray, shape (N, 3)
-        ``intensity * color * f(r)``.
+    falloff : ndarray, shape (N,), or None when ``f(r) = 1``
     """
     dtype = point.dtype
-    color = np.asarray(light.color, dtype=dtype) * light.intensity
     if light.type == "directional":
         direction = normalize(-np.asarray(light.direction, dtype=dtype))
-        L = np.broadcast_to(direction, point.shape)
-        r = np.full(len(point), np.inf, dtype=dtype)
-        return L, r, np.broadcast_to(color, point.shape)
+        return np.broadcast_to(direction, point.shape), np.full(len(point), np.inf, dtype=dtype), None
     to_light = np.asarray(light.position, dtype=dtype) - point
-    r = np.sqrt(np.einsum("ij,ij->i", to_light, to_light))
+    r = norm(to_light)
     L = to_light / np.where(r > 0, r, 1)[:, None]
-    falloff = 1 / (r * r) if light.falloff == "inverse_square" else np.ones_like(r)
-    return L, r, color * falloff[:, None]
+    falloff = 1 / (r * r) if light.falloff == "inverse_square" else None
+    return L, r, falloff
+
+
+def light_color(light: Light, dtype) -> np.ndarray:
+    """``I = intensity * color``, (3,)."""
+    return np.asarray(light.color, dtype=dtype) * light.intensity

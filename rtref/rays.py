@@ -45,6 +45,11 @@ class RayBatch:
         """The rays at positions ``idx`` (compaction: index once, then work on the small batch)."""
         return RayBatch(**{f.name: _take(getattr(self, f.name), idx) for f in fields(self)})
 
+    def children(self, rows: np.ndarray, origin, direction, weight) -> "RayBatch":
+        """New rays spawned at ``rows``: they inherit the sample, the media and the tree node."""
+        return RayBatch(origin, direction, weight, self.sample[rows], _take(self.media, rows),
+                        _take(self.top, rows), _take(self.node, rows))
+
     @staticmethod
     def concatenate(batches: list["RayBatch"]) -> "RayBatch":
         """One batch holding all rays of ``batches`` (all built with the same optional fields)."""
@@ -58,17 +63,27 @@ def _take(a, idx):
     return None if a is None else a[idx]
 
 
+def offset_scale(point: np.ndarray) -> np.ndarray:
+    """How far to move a ray origin off a surface at ``point``: ``eps_rel (1 + max_i |P_i|)``, (N,).
+
+    The rounding error of a computed hit point grows with the size of its coordinates, so
+    the offset does too: ``eps_rel = 64`` machine epsilons of the dtype.
+    """
+    x, y, z = np.abs(point[:, 0]), np.abs(point[:, 1]), np.abs(point[:, 2])
+    return (64 * np.finfo(point.dtype).eps) * (1 + np.maximum(np.maximum(x, y), z))
+
+
 def offset_origin(point: np.ndarray, geometric_normal: np.ndarray, direction: np.ndarray) -> np.ndarray:
     """Move a secondary ray's origin off the surface it starts on.
 
     The point is pushed along the geometric normal ``Ng`` to the side the new ray leaves by,
-    by an amount proportional to the size of its coordinates::
+    by an amount proportional to the size of its coordinates (:func:`offset_scale`)::
 
         P' = P + sign(D . Ng) * eps_rel * (1 + max_i |P_i|) * Ng
 
-    so that the rounding error of the hit point (which grows with ``|P|``) cannot put the
-    origin back behind the surface, in float32 as in float64. A fixed offset along the ray
-    (``P + 1e-3 D``) fails both for large coordinates and for grazing rays.
+    so that the rounding error of the hit point cannot put the origin back behind the
+    surface, in float32 as in float64. A fixed offset along the ray (``P + 1e-3 D``)
+    fails both for large coordinates and for grazing rays.
 
     Parameters
     ----------
@@ -78,7 +93,6 @@ def offset_origin(point: np.ndarray, geometric_normal: np.ndarray, direction: np
     -------
     ndarray, shape (N, 3)
     """
-    eps_rel = 64 * np.finfo(point.dtype).eps
-    side = np.where(np.einsum("ij,ij->i", direction, geometric_normal) >= 0, 1, -1).astype(point.dtype)
-    scale = eps_rel * (1 + np.abs(point).max(axis=1))
-    return point + (side * scale)[:, None] * geometric_normal
+    cos = (direction * geometric_normal).sum(axis=1)
+    side = np.where(cos >= 0, 1, -1).astype(point.dtype)
+    return point + (side * offset_scale(point))[:, None] * geometric_normal

@@ -104,6 +104,12 @@ def _quoted(words) -> str:
     return ", ".join(repr(str(word)) for word in words)
 
 
+def _and(words) -> str:
+    """``a, b and c``."""
+    words = [str(word) for word in words]
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
+
+
 def _did_you_mean(word: Any, choices) -> str:
     """``" (did you mean 'x'?)"`` for the closest of ``choices``, or ``""``."""
     close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1)
@@ -253,7 +259,7 @@ class _Choice:
         raise _Invalid(path, f"{expected}, got {value!r}{_did_you_mean(value, self.options)}")
 
     def describe(self) -> str:
-        return " \\| ".join(f'`"{option}"`' for option in self.options)
+        return " | ".join(f'"{option}"' for option in self.options)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -285,7 +291,6 @@ class _Table:
 
 # --------------------------------------------------------------------------- the schema
 
-FLOAT = _Number()
 NON_NEGATIVE = _Number(lo=0)
 POSITIVE = _Number(lo=0, lo_open=True)
 FRACTION = _Number(lo=0, hi=1)
@@ -429,7 +434,7 @@ def _unknown_key(key: Any, allowed, typed: tuple | None) -> str:
         takers = [t for t, keys in keys_by_type.items() if key in keys]
         if takers:
             return (f"key {key!r} does not apply to a {this_type} {noun} "
-                    f"(only {' and '.join(takers)} {noun}s take it)")
+                    f"(only {_and(takers)} {noun}s take it)")
     suggestion = _did_you_mean(key, allowed)
     return f"unknown key {key!r}" + (suggestion or f" (expected one of {_quoted(allowed)})")
 
@@ -509,19 +514,26 @@ def _parallel(a, b) -> bool:
     return math.hypot(*cross) <= _PARALLEL
 
 
-def _default_note(key: str, given: Mapping) -> str:
-    return "" if key in given else " (the default)"
+def _as_given(key: str, value: Any, table: Mapping) -> str:
+    """``value`` as the table gave it, or noted as the default if it did not."""
+    return _show(table[key]) if key in table else f"{_show(value)} (the default)"
 
 
-def _orthogonal_up(normal, up, path: str, given: Mapping) -> tuple[float, ...]:
-    """``up`` made orthogonal to the unit ``normal`` (Gram-Schmidt) and normalized."""
+def _orthogonal_up(normal, up, path: str, table: Mapping) -> tuple[float, ...]:
+    """``up`` made orthogonal to the unit ``normal`` and normalized.
+
+    Gram-Schmidt, done twice: for an ``up`` nearly along ``normal`` one pass leaves
+    a residual cosine of about ``eps / sin(angle)``, the second brings it to ``eps``.
+    """
     if _parallel(up, normal):
         raise _Invalid(_join(path, "up"), f"must not be parallel to normal {_show(normal)}, "
-                                          f"got {_show(up)}{_default_note('up', given)}")
-    along = _dot(up, normal)
-    if abs(along) <= _EXACT:
-        return up
-    return _unit(tuple(u - along * n for u, n in zip(up, normal)))
+                                          f"got {_as_given('up', up, table)}")
+    for _ in range(2):
+        along = _dot(up, normal)
+        if abs(along) <= _EXACT:
+            break
+        up = _unit(tuple(u - along * n for u, n in zip(up, normal)))
+    return up
 
 
 # --------------------------------------------------------------------------- sections
@@ -530,6 +542,10 @@ def _orthogonal_up(normal, up, path: str, given: Mapping) -> tuple[float, ...]:
 def _build_render(raw: Any, path: str) -> RenderSettings:
     """The ``[render]`` table; the sampler's settings must agree."""
     settings = RenderSettings(**_read_table(raw, RENDER_KEYS, path, RenderSettings))
+    if settings.sampler == "center" and settings.spp != 1:
+        raise _Invalid(_join(path, "spp"),
+                       f"must be 1 with sampler 'center' (one ray through each pixel centre), "
+                       f"got {settings.spp} (set sampler to 'regular', 'random' or 'jittered')")
     n = math.isqrt(settings.spp)
     if settings.sampler == "regular" and n * n != settings.spp:
         raise _Invalid(_join(path, "spp"),
@@ -544,8 +560,8 @@ def _build_render(raw: Any, path: str) -> RenderSettings:
 
 def _build_camera(raw: Any, path: str) -> Camera:
     """The ``[camera]`` table; the view direction must be defined and not along ``up``."""
-    given = _read_table(raw, CAMERA_KEYS, path, Camera)
-    camera = Camera(**given)
+    table = _expect_table(raw, path)
+    camera = Camera(**_read_table(table, CAMERA_KEYS, path, Camera))
     view = tuple(a - p for a, p in zip(camera.look_at, camera.position))
     if not any(view):
         raise _Invalid(_join(path, "look_at"),
@@ -553,7 +569,7 @@ def _build_camera(raw: Any, path: str) -> Camera:
     if _parallel(camera.up, view):
         raise _Invalid(_join(path, "up"),
                        f"must not be parallel to the view direction look_at - position = "
-                       f"{_show(view)}, got {_show(camera.up)}{_default_note('up', given)}")
+                       f"{_show(view)}, got {_as_given('up', camera.up, table)}")
     return camera
 
 
@@ -567,7 +583,8 @@ def _build_materials(raw: Any, path: str) -> dict[str, Material]:
             raise _Invalid(entry_path, f"a material name must be a non-empty string, {_got(name)}")
         if not isinstance(entry, Mapping):
             raise _Invalid(entry_path, f"expected a table [materials.{_key(name)}], {_got(entry)}")
-        materials[name] = Material(name=name, **_read_table(entry, MATERIAL_KEYS, entry_path, Material))
+        values = _read_table(entry, MATERIAL_KEYS, entry_path, Material)
+        materials[name] = Material(name=name, **values)
     return materials
 
 
@@ -579,7 +596,7 @@ def _build_light(raw: Any, path: str) -> Light:
                         typed=(light_type, "light", LIGHT_TYPE_KEYS))
     light = Light(**given)
     if light_type == "rect":
-        light = dataclasses.replace(light, up=_orthogonal_up(light.normal, light.up, path, given))
+        light = dataclasses.replace(light, up=_orthogonal_up(light.normal, light.up, path, table))
     return light
 
 
@@ -590,8 +607,8 @@ def _check_material(name: str, path: str, materials: Mapping[str, Material]) -> 
     if not materials:
         raise _Invalid(path, f"undefined material {name!r} (no materials are defined; "
                              f"add a [materials.{_key(name)}] table)")
-    suggestion = _did_you_mean(name, materials).strip(" ()")
-    hint = f"{suggestion} " if suggestion else ""
+    close = difflib.get_close_matches(name, list(materials), n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
     raise _Invalid(path, f"undefined material {name!r} ({hint}defined: {_quoted(materials)})")
 
 
@@ -606,7 +623,7 @@ def _build_object(raw: Any, path: str, materials: Mapping[str, Material]):
     _check_material(given["material"], _join(path, "material"), materials)
     shape = cls(**given)
     if object_type == "rect":
-        shape = dataclasses.replace(shape, up=_orthogonal_up(shape.normal, shape.up, path, given))
+        shape = dataclasses.replace(shape, up=_orthogonal_up(shape.normal, shape.up, path, table))
     return shape
 
 
@@ -773,8 +790,8 @@ def with_overrides(scene: Scene, *, origin: str = "arguments", **settings: Any) 
     Raises
     ------
     SceneError
-        For an unknown setting or an invalid value, e.g.
-        ``arguments: spp: must be a square number (an n x n grid) with sampler 'regular', got 3 ...``.
+        For an unknown setting or an invalid value, e.g. ``arguments: spp: must
+        be a square number (an n x n grid) with sampler 'regular', got 3 (try 1 or 4)``.
     """
     given = {key: value for key, value in settings.items() if value is not None}
     if not given:

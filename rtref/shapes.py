@@ -1,17 +1,22 @@
-"""Ray-surface intersection, vectorized over a batch of rays and all shapes of one kind.
+"""Ray-surface intersection, vectorized over a batch of rays.
 
-Each kind (spheres, planes, rectangles, disks) holds the arrays of all its instances in
-the scene and answers three questions for a batch of rays ``P(t) = O + t D``:
+Each kind of shape (spheres, planes, rectangles, disks) holds the arrays of all its
+instances in the scene and answers, for a batch of rays ``P(t) = O + t D``:
 
-- ``hits(O, D)``: the ray parameters ``t`` of the nearest hit of every ray with every
-  instance, shape ``(N, S)``, ``inf`` where there is none in ``(0, inf)``;
-- ``crosses(O, D, tmax)``: whether each instance meets each ray in ``(0, tmax)``
-  (shadow rays, which need every occluder, not only the nearest);
-- ``normal(P, i)``: the outward geometric normal at hit points on instances ``i``.
+- ``distances(O, D)``: for each instance in turn, the ray parameter ``t`` of each ray's
+  first hit with it, ``inf`` where there is none in ``(0, inf)``;
+- ``crossings(O, D, tmax)``: for each instance, whether it meets each ray in ``(0, tmax)``
+  (shadow rays need every occluder, not only the nearest);
+- ``normal(P, i)``: the outward unit geometric normal at points ``P`` on instances ``i``.
 
-A hit counts when ``0 < t < tmax``. Secondary rays start off the surface (see
-:func:`rtref.rays.offset_origin`), so no ``t > epsilon`` is needed here. ``inf`` (never NaN)
-marks a miss, so the nearest-hit choice (``argmin``) cannot be won by a NaN.
+``O`` and ``D`` come as three contiguous coordinate arrays each, ``(ox, oy, oz)``: every
+formula then runs on arrays of one number per ray, which stay in cache (several times
+faster than ``(N, S, 3)`` arrays over all instances at once). The loop over instances is a
+loop over primitives, never over rays.
+
+A hit counts when ``0 < t < tmax``; secondary rays start off their surface (see
+:func:`rtref.rays.offset_origin`), so no ``t > epsilon`` is needed. A miss is ``inf``, never
+NaN, so the nearest-hit choice cannot be won by a NaN.
 """
 
 from __future__ import annotations
@@ -24,51 +29,52 @@ from rtref.vecmath import cross, normalize
 __all__ = ["Spheres", "Planes", "Rects", "Disks", "SHAPE_KINDS"]
 
 
-def _as(values, dtype):
-    return np.asarray(values, dtype=dtype)
+def _rows(values, dtype, width=3):
+    return np.asarray(values, dtype=dtype).reshape(-1, width)
 
 
 class Spheres:
     """All spheres of a scene: centres ``C`` (S, 3), radii ``r`` (S,)."""
 
     def __init__(self, objects: list[Sphere], dtype):
-        self.center = _as([o.center for o in objects], dtype).reshape(-1, 3)
-        self.radius = _as([o.radius for o in objects], dtype)
+        self.center = _rows([o.center for o in objects], dtype)
+        self.radius = np.asarray([o.radius for o in objects], dtype=dtype)
 
-    def roots(self, origin, direction):
-        """Both ray parameters ``t_near <= t_far`` of every ray with every sphere, (N, S).
+    def roots(self, o, d, i):
+        """Both roots ``t_near <= t_far`` of each ray with sphere ``i``; ``delta < 0`` marks a miss.
 
         Notes
         -----
-        With ``f = O - C`` and unit ``D``, the roots of ``|f + t D|^2 = r^2`` are
-        ``t = -(f.D) +- sqrt(Delta)``. The discriminant is computed geometrically as
-        ``Delta = r^2 - |f - (f.D) D|^2`` (the squared half chord), which keeps its accuracy
-        when the sphere is far or small, where ``(f.D)^2 - (|f|^2 - r^2)`` cancels
-        catastrophically. The roots are the stable pair ``q = -(f.D) - sign(f.D) sqrt(Delta)``,
-        ``t = q`` and ``t = (|f|^2 - r^2) / q`` (no subtraction of nearly equal numbers).
-        Rays that miss get ``inf`` for both.
+        With ``f = O - C`` and unit ``D``, ``|f + t D|^2 = r^2`` has the roots
+        ``t = -(f.D) +- sqrt(Delta)``. The discriminant is computed geometrically,
+        ``Delta = r^2 - |f - (f.D) D|^2`` (the squared half chord), which stays accurate for
+        far and small spheres, where the textbook ``(f.D)^2 - (|f|^2 - r^2)`` cancels
+        catastrophically. The roots are the stable pair ``q = -(f.D) - sign(f.D) sqrt(Delta)``
+        and ``c / q`` with ``c = |f|^2 - r^2`` (Vieta: their product is ``c``), so no two
+        nearly equal numbers are subtracted.
         """
-        f = origin[:, None, :] - self.center[None, :, :]
-        b = np.einsum("nsk,nk->ns", f, direction)
-        chord = f - b[..., None] * direction[:, None, :]
-        delta = self.radius**2 - np.einsum("nsk,nsk->ns", chord, chord)
-        miss = delta < 0
-        sign = np.where(b >= 0, 1, -1).astype(b.dtype)
-        q = -b - sign * np.sqrt(np.where(miss, 0, delta))
-        c = np.einsum("nsk,nsk->ns", f, f) - self.radius**2
-        t_other = np.divide(c, q, out=np.zeros_like(q), where=q != 0)
-        t_near = np.where(miss, np.inf, np.minimum(q, t_other))
-        t_far = np.where(miss, np.inf, np.maximum(q, t_other))
-        return t_near, t_far
+        (cx, cy, cz), r2 = self.center[i], self.radius[i] ** 2
+        fx, fy, fz = o[0] - cx, o[1] - cy, o[2] - cz
+        b = fx * d[0] + fy * d[1] + fz * d[2]
+        hx, hy, hz = fx - b * d[0], fy - b * d[1], fz - b * d[2]
+        delta = r2 - (hx * hx + hy * hy + hz * hz)
+        q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
+        c = (fx * fx + fy * fy + fz * fz) - r2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            other = c / q
+        return np.fmin(q, other), np.fmax(q, other), delta  # fmin/fmax: a NaN never wins
 
-    def hits(self, origin, direction):
-        t_near, t_far = self.roots(origin, direction)
-        return np.where(t_near > 0, t_near, np.where(t_far > 0, t_far, np.inf))
+    def distances(self, o, d):
+        for i in range(len(self.radius)):
+            t_near, t_far, delta = self.roots(o, d, i)
+            t = np.where(t_near > 0, t_near, t_far)
+            yield np.where((delta >= 0) & (t > 0), t, np.inf)
 
-    def crosses(self, origin, direction, tmax):
-        t_near, t_far = self.roots(origin, direction)
-        tmax = tmax[:, None]
-        return ((t_near > 0) & (t_near < tmax)) | ((t_far > 0) & (t_far < tmax))
+    def crossings(self, o, d, tmax):
+        for i in range(len(self.radius)):
+            t_near, t_far, delta = self.roots(o, d, i)
+            near = (t_near > 0) & (t_near < tmax)
+            yield (delta >= 0) & (near | ((t_far > 0) & (t_far < tmax)))
 
     def normal(self, point, i):
         """``N = (P - C) / r``."""
@@ -76,65 +82,76 @@ class Spheres:
 
 
 class Planes:
-    """All infinite planes: a point ``Q`` and unit normal ``n`` each."""
+    """All infinite planes: a point ``Q`` and a unit normal ``n`` each."""
 
     def __init__(self, objects: list[Plane], dtype):
-        self.point = _as([o.point for o in objects], dtype).reshape(-1, 3)
-        self.unit_normal = normalize(_as([o.normal for o in objects], dtype).reshape(-1, 3))
+        self.point = _rows([o.point for o in objects], dtype)
+        self.unit_normal = normalize(_rows([o.normal for o in objects], dtype))
 
-    def plane_t(self, origin, direction):
-        """``t = ((Q - O).n) / (D.n)``, ``inf`` for rays parallel to the plane (``D.n = 0``)."""
-        denom = direction @ self.unit_normal.T
-        numer = (self.point * self.unit_normal).sum(axis=1) - origin @ self.unit_normal.T
-        t = np.divide(numer, denom, out=np.full_like(denom, np.inf), where=denom != 0)
-        return np.where(t > 0, t, np.inf)
+    def plane_t(self, o, d, i):
+        """``t = ((Q - O).n) / (D.n)``; ``inf`` where it is not positive or ``D.n = 0``."""
+        nx, ny, nz = self.unit_normal[i]
+        denom = d[0] * nx + d[1] * ny + d[2] * nz
+        numer = (self.point[i] @ self.unit_normal[i]) - (o[0] * nx + o[1] * ny + o[2] * nz)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = numer / denom
+        return np.where(t > 0, t, np.inf)  # NaN (0/0) and -inf fail the test
 
-    def hits(self, origin, direction):
-        return self.plane_t(origin, direction)
+    def inside(self, o, d, t, i):
+        """Whether the hit point at ``t`` lies on the bounded shape (always, for a plane)."""
+        return None
 
-    def crosses(self, origin, direction, tmax):
-        return self.hits(origin, direction) < tmax[:, None]
+    def distances(self, o, d):
+        for i in range(len(self.point)):
+            t = self.plane_t(o, d, i)
+            inside = self.inside(o, d, t, i)
+            yield t if inside is None else np.where(inside, t, np.inf)
+
+    def crossings(self, o, d, tmax):
+        for t in self.distances(o, d):
+            yield t < tmax
 
     def normal(self, point, i):
         return self.unit_normal[i]
 
+    def local_point(self, o, d, t, i):
+        """The hit point relative to the shape's centre, ``O + t D - Q``, as three arrays."""
+        t = np.where(np.isfinite(t), t, 0)
+        q = self.point[i]
+        return o[0] + t * d[0] - q[0], o[1] + t * d[1] - q[1], o[2] + t * d[2] - q[2]
+
 
 class Rects(Planes):
-    """Rectangles: centre, unit normal, unit ``up`` (height axis) and ``right`` (width axis), size."""
+    """Rectangles: centre, unit normal, unit ``up`` (height) and ``right`` (width) axes, size."""
 
     def __init__(self, objects: list[Rect], dtype):
-        self.point = _as([o.center for o in objects], dtype).reshape(-1, 3)
-        self.unit_normal = normalize(_as([o.normal for o in objects], dtype).reshape(-1, 3))
-        self.up = normalize(_as([o.up for o in objects], dtype).reshape(-1, 3))
+        self.point = _rows([o.center for o in objects], dtype)
+        self.unit_normal = normalize(_rows([o.normal for o in objects], dtype))
+        self.up = normalize(_rows([o.up for o in objects], dtype))
         self.right = cross(self.up, self.unit_normal)
-        self.half = _as([o.size for o in objects], dtype).reshape(-1, 2) / 2
+        self.half = _rows([o.size for o in objects], dtype, width=2) / 2
 
-    def hits(self, origin, direction):
-        """The plane's ``t`` where the hit point lies within ``|x| <= w/2``, ``|y| <= h/2``."""
-        t = self.plane_t(origin, direction)
-        finite = np.where(np.isfinite(t), t, 0)
-        local = origin[:, None, :] + finite[..., None] * direction[:, None, :] - self.point
-        x = np.einsum("nsk,sk->ns", local, self.right)
-        y = np.einsum("nsk,sk->ns", local, self.up)
-        inside = (np.abs(x) <= self.half[:, 0]) & (np.abs(y) <= self.half[:, 1])
-        return np.where(inside, t, np.inf)
+    def inside(self, o, d, t, i):
+        """``|x| <= w/2`` and ``|y| <= h/2`` in the rectangle's own axes."""
+        px, py, pz = self.local_point(o, d, t, i)
+        (rx, ry, rz), (ux, uy, uz) = self.right[i], self.up[i]
+        x = px * rx + py * ry + pz * rz
+        y = px * ux + py * uy + pz * uz
+        return (np.abs(x) <= self.half[i, 0]) & (np.abs(y) <= self.half[i, 1])
 
 
 class Disks(Planes):
     """Disks: centre, unit normal, radius."""
 
     def __init__(self, objects: list[Disk], dtype):
-        self.point = _as([o.center for o in objects], dtype).reshape(-1, 3)
-        self.unit_normal = normalize(_as([o.normal for o in objects], dtype).reshape(-1, 3))
-        self.radius = _as([o.radius for o in objects], dtype)
+        self.point = _rows([o.center for o in objects], dtype)
+        self.unit_normal = normalize(_rows([o.normal for o in objects], dtype))
+        self.radius = np.asarray([o.radius for o in objects], dtype=dtype)
 
-    def hits(self, origin, direction):
-        """The plane's ``t`` where the hit point lies within ``|P - C| <= r``."""
-        t = self.plane_t(origin, direction)
-        finite = np.where(np.isfinite(t), t, 0)
-        local = origin[:, None, :] + finite[..., None] * direction[:, None, :] - self.point
-        inside = np.einsum("nsk,nsk->ns", local, local) <= self.radius**2
-        return np.where(inside, t, np.inf)
+    def inside(self, o, d, t, i):
+        """``|P - C| <= r``."""
+        px, py, pz = self.local_point(o, d, t, i)
+        return px * px + py * py + pz * pz <= self.radius[i] ** 2
 
 
 SHAPE_KINDS = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks}

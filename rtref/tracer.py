@@ -27,12 +27,20 @@ import numpy as np
 
 from rtref import optics
 from rtref.geometry import World
-from rtref.lights import light_directions
+from rtref.lights import light_color, light_directions
 from rtref.materials import MaterialTable
-from rtref.rays import RayBatch, offset_origin
+from rtref.rays import RayBatch, offset_scale
+from rtref.vecmath import dot
 from rtref.scene import Scene
 
-__all__ = ["Tracer", "Hits"]
+__all__ = ["Tracer", "Hits", "accumulate"]
+
+
+def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
+    """``radiance[sample[i]] += values[i]`` for every ``i``, repeated samples summed (bincount)."""
+    n = len(radiance)
+    for c in range(3):
+        radiance[:, c] += np.bincount(sample, weights=values[:, c], minlength=n)
 
 
 @dataclass
@@ -41,7 +49,10 @@ class Hits:
 
     ``normal`` is the shading normal ``N``, turned to face the incoming ray;
     ``geometric_normal`` is the outward ``Ng``; ``inside`` is True where the ray met the
-    surface from the back (it was travelling inside the object).
+    surface from the back (it was travelling inside the object). ``mirror`` is the mirror
+    direction ``R = D - 2 (D.N) N``. ``above`` and ``below`` are the hit points moved off the
+    surface to the side of ``N`` (where reflection and shadow rays leave) and to the other
+    side (where transmission rays leave), see :func:`rtref.rays.offset_scale`.
     """
 
     point: np.ndarray
@@ -51,6 +62,9 @@ class Hits:
     inside: np.ndarray
     obj: np.ndarray
     t: np.ndarray
+    mirror: np.ndarray
+    above: np.ndarray
+    below: np.ndarray
 
 
 class Tracer:
@@ -103,7 +117,7 @@ class Tracer:
             t, obj = self.world.nearest(rays.origin, rays.direction)
             hit = np.isfinite(t)
             miss = np.flatnonzero(~hit)
-            np.add.at(radiance, rays.sample[miss], rays.weight[miss, None] * self.background)
+            accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * self.background)
             if log is not None:
                 log.misses(rays.node[miss], rays.weight[miss, None] * self.background)
             idx = np.flatnonzero(hit)
@@ -113,7 +127,7 @@ class Tracer:
                 log.hits(rays.node, hits)
             local = self.shade(rays, hits, log)
             contribution = rays.weight[:, None] * local
-            np.add.at(radiance, rays.sample, contribution)
+            accumulate(radiance, rays.sample, contribution)
             if log is not None:
                 log.contributions(rays.node, contribution)
             if depth == self.max_depth:
@@ -124,12 +138,15 @@ class Tracer:
         return radiance
 
     def surface(self, rays: RayBatch, t, obj) -> Hits:
-        """Hit points ``P = O + t D`` and their normals."""
+        """Hit points ``P = O + t D``, their normals, mirror directions and offset origins."""
         point = rays.origin + t[:, None] * rays.direction
         ng = self.world.geometric_normal(point, obj)
-        inside = np.einsum("ij,ij->i", rays.direction, ng) > 0
+        inside = dot(rays.direction, ng) > 0
         normal = np.where(inside[:, None], -ng, ng)
-        return Hits(point, rays.direction, normal, ng, inside, obj, t)
+        offset = offset_scale(point)[:, None] * normal
+        mirror = optics.reflect(rays.direction, normal)
+        return Hits(point, rays.direction, normal, ng, inside, obj, t, mirror,
+                    point + offset, point - offset)
 
     # -- local illumination ---------------------------------------------------------------
 
@@ -141,29 +158,33 @@ class Tracer:
         ``I_local = ka Ia C + sum_j S_j I_j f(r_j) (kd C max(0, N.L_j) + ks max(0, R.V)^n)``
 
         with ``C`` the surface colour, ``S_j`` the shadow ray's transmittance towards light
-        ``j`` and ``R.V`` computed as ``R_V.L`` (``R_V`` the mirror image of the incoming ray,
-        the same number). Shadow rays are only cast where ``N.L > 0``: a light behind the
-        surface adds nothing, so its shadow ray could not change the image.
+        ``j``, and ``R.V`` computed as ``R_V.L`` (``R_V`` the mirror image of the incoming
+        ray: the same number). Shadow rays are cast only where ``N.L > 0`` and the surface
+        has a diffuse or specular term: elsewhere the light adds nothing, so a shadow ray
+        could not change the image. The highlight is computed only on glossy rows (ks > 0).
         """
         m, obj = self.materials, hits.obj
         color = m.surface_color(hits.point, obj, hits.geometric_normal)
         local = m.ka[obj, None] * self.ambient * color
-        mirror = optics.reflect(hits.direction, hits.normal)
-        kd, ks, shininess = m.kd[obj], m.ks[obj], m.shininess[obj]
+        diffuse_color = m.kd[obj, None] * color
+        receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
+        glossy = np.flatnonzero(m.ks[obj] > 0)
+        mirror, ks, shininess = hits.mirror[glossy], m.ks[obj[glossy]], m.shininess[obj[glossy]]
         for j, light in enumerate(self.lights):
-            L, r, radiance = light_directions(light, hits.point)
-            n_dot_l = np.einsum("ij,ij->i", hits.normal, L)
-            lit = np.flatnonzero((n_dot_l > 0) & ((kd > 0) | (ks > 0)))
-            origin = offset_origin(hits.point[lit], hits.geometric_normal[lit], L[lit])
-            S = self.shadow_transmittance(origin, L[lit], r[lit])
-            r_dot_v = np.maximum(np.einsum("ij,ij->i", mirror[lit], L[lit]), 0)
-            diffuse = kd[lit, None] * color[lit] * n_dot_l[lit, None]
-            specular = (ks[lit] * r_dot_v ** shininess[lit])[:, None]
-            light_in = S[:, None] * radiance[lit] * (diffuse + specular)
-            local[lit] += light_in
+            L, r, falloff = light_directions(light, hits.point)
+            n_dot_l = dot(hits.normal, L)
+            lit = np.flatnonzero((n_dot_l > 0) & receives)
+            S = np.zeros(len(obj), dtype=self.dtype)
+            S[lit] = self.shadow_transmittance(hits.above[lit], L[lit], r[lit])
+            received = S if falloff is None else S * falloff     # S_j f(r_j)
+            term = diffuse_color * (received * n_dot_l)[:, None]
+            r_dot_v = np.maximum(dot(mirror, L[glossy]), 0)
+            term[glossy] += (ks * received[glossy] * r_dot_v**shininess)[:, None]
+            term *= light_color(light, self.dtype)
+            local += term
             if log is not None:
-                log.shadows(rays.node[lit], j, origin, L[lit], r[lit], S,
-                            rays.weight[lit, None] * light_in)
+                log.shadows(rays.node[lit], j, hits.above[lit], L[lit], r[lit], S[lit],
+                            rays.weight[lit, None] * term[lit])
         return local
 
     def shadow_transmittance(self, origin, L, r) -> np.ndarray:
@@ -201,10 +222,7 @@ class Tracer:
         rows = self.keep(weight)
         if not len(rows):
             return None
-        direction = optics.reflect(hits.direction[rows], hits.normal[rows])
-        origin = offset_origin(hits.point[rows], hits.geometric_normal[rows], direction)
-        child = rays.take(rows)
-        child.origin, child.direction, child.weight = origin, direction, weight[rows]
+        child = rays.children(rows, hits.above[rows], hits.mirror[rows], weight[rows])
         self.rays["reflection"] += len(rows)
         if log is not None:
             child.node = log.new_rays("reflection", depth, child, rays.node[rows],
@@ -231,7 +249,7 @@ class Tracer:
         n1 = np.where(inside, m.ior[obj], here)
         n2 = np.where(inside, below, m.ior[obj])
         direction, tir = optics.refract(d, normal, n1, n2)
-        cos_i = np.clip(-np.einsum("ij,ij->i", d, normal), 0, 1)
+        cos_i = np.clip(-dot(d, normal), 0, 1)
         F = np.where(m.fresnel[obj], optics.fresnel_dielectric(cos_i, n1, n2), 0)
         F = np.where(tir, 1, F).astype(self.dtype)
         kt = rays.weight[rows] * m.kt[obj]
@@ -240,17 +258,13 @@ class Tracer:
         if log is not None:
             log.interfaces(rays.node[rows], n1, n2, tir)
         keep = self.keep(kt * (1 - F))
-        child = rays.take(rows[keep])
-        child.direction = direction[keep]
-        child.origin = offset_origin(hits.point[rows[keep]], hits.geometric_normal[rows[keep]],
-                                     child.direction)
-        child.weight = (kt * (1 - F))[keep]
-        child.media = child.media.copy()
+        at = rows[keep]
+        child = rays.children(at, hits.below[at], direction[keep], (kt * (1 - F))[keep])
         entering = ~inside[keep]
         child.top = np.where(entering, child.top + 1, np.maximum(child.top - 1, 0))
         child.media[entering, child.top[entering]] = m.ior[obj[keep]][entering]
         self.rays["transmission"] += len(keep)
         if log is not None:
-            child.node = log.new_rays("transmission", depth, child, rays.node[rows[keep]],
-                                      child.weight / rays.weight[rows[keep]])
+            child.node = log.new_rays("transmission", depth, child, rays.node[at],
+                                      child.weight / rays.weight[at])
         return child, kt * F

@@ -54,7 +54,7 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     >>> float(dot(np.array([1.0, 2.0, 3.0]), np.array([4.0, 5.0, 6.0])))
     32.0
     """
-    return np.einsum("...i,...i->...", a, b)
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
 
 def norm(v: np.ndarray) -> np.ndarray:

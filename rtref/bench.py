@@ -1,0 +1,118 @@
+"""``rtref bench``: seconds, rays per second by kind, and peak memory, on fixed scenes.
+
+Cases: the benchmark scene ``scenes/bench_spheres.toml`` (four spheres over a checkerboard,
+three point lights, depth 4, 1024x768, 1 sample per pixel) in float64 and float32, with
+the weight cutoff off (every ray of non-zero weight is traced) and on (the default 1/256);
+and the Whitted scene at its own size. Each case is timed ``repeat`` times and the median
+is reported; peak memory is measured in a separate run under ``tracemalloc`` (NumPy
+reports its buffers to it), so that the timed runs are not slowed down.
+"""
+
+from __future__ import annotations
+
+import cProfile
+import pstats
+import statistics
+import time
+import tracemalloc
+
+from rtref.cli import SCENES_DIR
+
+__all__ = ["run_bench", "CASES"]
+
+# name, scene file, render overrides
+CASES = [
+    ("spheres-f64-nocutoff", "bench_spheres.toml", dict(dtype="float64", weight_cutoff=0.0)),
+    ("spheres-f32-nocutoff", "bench_spheres.toml", dict(dtype="float32", weight_cutoff=0.0)),
+    ("spheres-f64-cutoff", "bench_spheres.toml", dict(dtype="float64")),
+    ("spheres-f32-cutoff", "bench_spheres.toml", dict(dtype="float32")),
+    ("whitted-f64", "whitted.toml", dict(dtype="float64")),
+    ("whitted-f32", "whitted.toml", dict(dtype="float32")),
+]
+
+# the tracer's stages, as the functions that implement them
+STAGES = {
+    "intersect (nearest hit)": "nearest",
+    "shadow rays": "transmittance",
+    "shading (Phong)": "shade",
+    "secondary rays (spawn)": "spawn",
+    "eye rays": "eye_rays",
+    "sampling": "pixel_samples",
+    "film (box filter)": "box_filter",
+}
+
+
+def _case_scene(file: str, quick: bool):
+    import rtref
+
+    scene = rtref.load_scene(SCENES_DIR / file)
+    size = dict(width=128, height=96) if quick else {}
+    return scene, size
+
+
+def measure(scene, overrides: dict, repeat: int) -> dict:
+    """Median seconds over ``repeat`` renders, the rays by kind, and the peak traced memory."""
+    import rtref
+
+    times, result = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        result = rtref.render(scene, **overrides)
+        times.append(time.perf_counter() - t0)
+    tracemalloc.start()
+    rtref.render(scene, **overrides)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    seconds = statistics.median(times)
+    rays = result.stats["rays"]
+    total = sum(rays.values())
+    return {
+        "seconds": seconds, "seconds_min": min(times), "rays": rays, "rays_total": total,
+        "rays_per_second": total / seconds,
+        "rays_per_second_by_kind": {k: v / seconds for k, v in rays.items()},
+        "peak_memory_mib": peak / 2**20,
+        "size": f"{result.stats['width']}x{result.stats['height']}",
+    }
+
+
+def profile_stages(scene, overrides: dict) -> dict:
+    """Cumulative seconds spent in each tracer stage during one render (under cProfile)."""
+    import rtref
+
+    profiler = cProfile.Profile()
+    profiler.enable()
+    rtref.render(scene, **overrides)
+    profiler.disable()
+    stats = pstats.Stats(profiler).stats
+    out = {}
+    for stage, func in STAGES.items():
+        out[stage] = sum(v[3] for (file, _, name), v in stats.items()
+                         if name == func and "rtref" in file)
+    return out
+
+
+def run_bench(repeat: int = 3, quick: bool = False, profile: bool = False, only: str | None = None,
+              echo: bool = True) -> dict:
+    """Run every case; print a table when ``echo``; return the numbers as a dict."""
+    report = {}
+    for name, file, overrides in CASES:
+        if only and only not in name:
+            continue
+        scene, size = _case_scene(file, quick)
+        row = measure(scene, {**overrides, **size}, repeat)
+        if profile:
+            row["stages"] = profile_stages(scene, {**overrides, **size})
+        report[name] = row
+        if echo:
+            _print_row(name, row)
+    return report
+
+
+def _print_row(name: str, row: dict) -> None:
+    kinds = ", ".join(f"{k} {v / 1e6:.2f}M/s" for k, v in row["rays_per_second_by_kind"].items())
+    print(f"{name:<22} {row['size']:>9}  {row['seconds']:7.3f} s  "
+          f"{row['rays_total'] / 1e6:7.2f} M rays  {row['rays_per_second'] / 1e6:6.2f} M rays/s  "
+          f"peak {row['peak_memory_mib']:7.1f} MiB", flush=True)
+    print(f"{'':<22} {kinds}", flush=True)
+    for stage, seconds in row.get("stages", {}).items():
+        print(f"{'':<22}   {stage:<26}{seconds:7.3f} s (under the profiler)", flush=True)
