@@ -54,16 +54,20 @@ class World:
                 obj = np.where(closer, object_id, obj)
         return t_best, obj
 
-    def geometric_normal(self, point: np.ndarray, obj: np.ndarray) -> np.ndarray:
-        """The outward unit normal ``Ng`` of object ``obj[i]`` at ``point[i]``."""
-        if len(self.kinds) == 1:
-            return np.broadcast_to(self.kinds[0][0].normal(point, self.local_index[obj]), point.shape)
-        normal = np.empty_like(point)
+    def refine(self, point: np.ndarray, obj: np.ndarray):
+        """Hit points ``point[i]`` on objects ``obj[i]`` projected onto the surface, and ``Ng`` there.
+
+        Returns
+        -------
+        point, geometric_normal : ndarray, shape (N, 3)
+            ``Ng`` is the outward unit normal.
+        """
+        refined, normal = np.empty_like(point), np.empty_like(point)
         kind = self.kind_of[obj]
         for k, (shapes, _) in enumerate(self.kinds):
-            rows = np.flatnonzero(kind == k)
-            normal[rows] = shapes.normal(point[rows], self.local_index[obj[rows]])
-        return normal
+            rows = np.flatnonzero(kind == k) if len(self.kinds) > 1 else slice(None)
+            refined[rows], normal[rows] = shapes.refine(point[rows], self.local_index[obj[rows]])
+        return refined, normal
 
     def transmittance(self, origin, direction, tmax, kt: np.ndarray) -> np.ndarray:
         """Shadow-ray transmittance: the product of ``kt`` over every object met in ``(0, tmax)``.

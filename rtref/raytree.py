@@ -188,7 +188,7 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     from rtref import sampling
     from rtref.camera import eye_rays
     from rtref.plan import plan_effects
-    from rtref.renderer import resolve_settings, row_chunks
+    from rtref.renderer import resolve_settings
     from rtref.scene import Scene
     from rtref.tracer import Tracer
 
@@ -204,9 +204,8 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     if s.sampler == "adaptive":
         xy = np.array([[x + 0.5, y + 0.5]], dtype=dtype)
     else:
-        r0, r1 = next((a, b) for a, b in row_chunks(s.width, s.height, s.spp) if a <= y < b)
-        all_xy, pixel = sampling.pixel_samples(s.sampler, s.width, s.height, s.spp,
-                                               sampling.chunk_rng(s.seed, r0), rows=(r0, r1), dtype=dtype)
+        all_xy, pixel = sampling.pixel_samples(s.sampler, s.width, s.height, s.spp, s.seed,
+                                               rows=(y, y + 1), dtype=dtype)
         xy = all_xy[pixel == y * s.width + x]
     effects = plan_effects(scene, max_depth=s.max_depth, spp=s.spp, sampler=s.sampler)
     tracer = Tracer(scene, effects, s.max_depth, s.weight_cutoff, dtype)

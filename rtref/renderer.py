@@ -2,9 +2,10 @@
 
 The image is rendered in bands of rows ("chunks") of about ``CHUNK_SAMPLES`` pixel samples
 each, so that memory stays bounded whatever the resolution and the samples per pixel, and
-the arrays of a chunk stay small enough to work in cache. Each chunk draws its random
-numbers from its own generator, derived from the seed and the chunk's first row, so the
-same seed gives the same image.
+the arrays of a chunk stay small enough to work in cache. Random sample positions
+are drawn row by row from generators derived from the seed and the row
+(:func:`rtref.sampling.chunk_rng`), so the same seed gives the same image whatever the
+chunking.
 """
 
 from __future__ import annotations
@@ -151,8 +152,7 @@ def _render_fixed(scene, settings, tracer, progress):
     w, h, dtype = settings.width, settings.height, np.dtype(settings.dtype)
     image = np.zeros((h * w, 3))
     for r0, r1 in _progress(row_chunks(w, h, settings.spp), progress):
-        rng = sampling.chunk_rng(settings.seed, r0)
-        xy, pixel = sampling.pixel_samples(settings.sampler, w, h, settings.spp, rng,
+        xy, pixel = sampling.pixel_samples(settings.sampler, w, h, settings.spp, settings.seed,
                                            rows=(r0, r1), dtype=dtype)
         radiance = _trace_positions(scene, settings, tracer, xy)
         band = slice(r0 * w, r1 * w)

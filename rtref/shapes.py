@@ -7,7 +7,8 @@ instances in the scene and answers, for a batch of rays ``P(t) = O + t D``:
   first hit with it, ``inf`` where there is none in ``(0, inf)``;
 - ``crossings(O, D, tmax)``: for each instance, whether it meets each ray in ``(0, tmax)``
   (shadow rays need every occluder, not only the nearest);
-- ``normal(P, i)``: the outward unit geometric normal at points ``P`` on instances ``i``.
+- ``refine(P, i)``: hit points on instances ``i`` projected back onto the surface, and the
+  outward unit geometric normals there.
 
 ``O`` and ``D`` come as three contiguous coordinate arrays each, ``(ox, oy, oz)``: every
 formula then runs on arrays of one number per ray, which stay in cache (several times
@@ -76,9 +77,15 @@ class Spheres:
             near = (t_near > 0) & (t_near < tmax)
             yield (delta >= 0) & (near | ((t_far > 0) & (t_far < tmax)))
 
-    def normal(self, point, i):
-        """``N = (P - C) / r``."""
-        return (point - self.center[i]) / self.radius[i][:, None]
+    def refine(self, point, i):
+        """Hit points projected back onto the spheres ``i``, and their unit normals.
+
+        ``N = normalize(P - C)``, ``P' = C + r N``: the computed ``P`` is off the surface by its
+        rounding error; projecting it back keeps that error from growing over many bounces
+        (inside a mirror sphere it would otherwise push the next origin out of the sphere).
+        """
+        normal = normalize(point - self.center[i])
+        return self.center[i] + self.radius[i][:, None] * normal, normal
 
 
 class Planes:
@@ -111,8 +118,11 @@ class Planes:
         for t in self.distances(o, d):
             yield t < tmax
 
-    def normal(self, point, i):
-        return self.unit_normal[i]
+    def refine(self, point, i):
+        """Hit points projected back onto the planes ``i``, ``P' = P - ((P - Q).n) n``, and ``n``."""
+        n = self.unit_normal[i]
+        distance = ((point - self.point[i]) * n).sum(axis=1)
+        return point - distance[:, None] * n, n
 
     def local_point(self, o, d, t, i):
         """The hit point relative to the shape's centre, ``O + t D - Q``, as three arrays."""

@@ -139,8 +139,7 @@ class Tracer:
 
     def surface(self, rays: RayBatch, t, obj) -> Hits:
         """Hit points ``P = O + t D``, their normals, mirror directions and offset origins."""
-        point = rays.origin + t[:, None] * rays.direction
-        ng = self.world.geometric_normal(point, obj)
+        point, ng = self.world.refine(rays.origin + t[:, None] * rays.direction, obj)
         inside = dot(rays.direction, ng) > 0
         normal = np.where(inside[:, None], -ng, ng)
         offset = offset_scale(point)[:, None] * normal
