@@ -113,10 +113,11 @@ def main(argv=None) -> int:
 
 def cmd_render(args) -> int:
     import rtref
+    from rtref.film import check_image_path
 
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
-    output = Path(args.output) if args.output else Path(f"{path.stem}.png")
+    output = check_image_path(args.output if args.output else f"{path.stem}.png")
     result = rtref.render(scene, progress=not args.quiet, **render_overrides(args))
     result.save(output)
     s = result.stats

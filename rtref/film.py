@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["box_filter", "encode_srgb", "save_image", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
+__all__ = ["box_filter", "encode_srgb", "check_image_path", "save_image", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
 
 DISPLAY_SUFFIXES = (".png", ".jpg", ".jpeg")
 LINEAR_SUFFIXES = (".npy", ".tif", ".tiff")
@@ -52,6 +52,24 @@ def encode_srgb(linear: np.ndarray) -> np.ndarray:
     return np.round(encoded * 255).astype(np.uint8)
 
 
+def check_image_path(path) -> Path:
+    """``path`` as a Path, if its suffix names a supported format and its folder exists.
+
+    Raises
+    ------
+    ValueError
+        Naming the path, what was expected and what was given.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in DISPLAY_SUFFIXES + LINEAR_SUFFIXES:
+        raise ValueError(f"{path}: unsupported image format {suffix or '(no suffix)'!r}; "
+                         f"expected one of {', '.join(DISPLAY_SUFFIXES + LINEAR_SUFFIXES)}")
+    if not path.parent.is_dir():
+        raise ValueError(f"{path}: the folder {str(path.parent)!r} does not exist")
+    return path
+
+
 def save_image(path, linear: np.ndarray) -> Path:
     """Write a linear ``(H, W, 3)`` image; the suffix chooses the format.
 
@@ -63,11 +81,8 @@ def save_image(path, linear: np.ndarray) -> Path:
     ValueError
         For any other suffix, naming it and the supported ones.
     """
-    path = Path(path)
+    path = check_image_path(path)
     suffix = path.suffix.lower()
-    if suffix not in DISPLAY_SUFFIXES + LINEAR_SUFFIXES:
-        raise ValueError(f"{path}: unsupported image format {suffix or '(no suffix)'!r}; "
-                         f"expected one of {', '.join(DISPLAY_SUFFIXES + LINEAR_SUFFIXES)}")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f"{suffix}.tmp",
                                dir=path.parent if str(path.parent) else ".")
     os.close(fd)
@@ -88,7 +103,7 @@ def _write(tmp: str, suffix: str, linear: np.ndarray) -> None:
     elif suffix in (".tif", ".tiff"):
         import tifffile
 
-        tifffile.imwrite(tmp, np.ascontiguousarray(linear, dtype=np.float32))
+        tifffile.imwrite(tmp, np.ascontiguousarray(linear, dtype=np.float32), photometric="rgb")
     else:
         import imageio.v3 as iio
 

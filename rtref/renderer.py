@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +27,6 @@ from rtref.tracer import Tracer
 __all__ = ["render", "RenderResult", "resolve_settings", "CHUNK_SAMPLES"]
 
 CHUNK_SAMPLES = 1 << 15
-SAMPLERS = ("center", "regular", "random", "jittered", "adaptive")
 
 
 @dataclass
@@ -55,32 +54,18 @@ class RenderResult:
 
 
 def resolve_settings(scene: Scene, **overrides):
-    """The scene's ``[render]`` settings with the non-None ``overrides`` applied and checked.
+    """The scene's ``[render]`` settings with the non-None ``overrides`` applied.
+
+    They are checked exactly like the ``[render]`` table of a scene file.
 
     Raises
     ------
-    ValueError
-        Naming the argument, what was expected and what was given.
+    rtref.errors.SceneError
+        (a ``ValueError``) naming the setting, what was expected and what was given.
     """
-    given = {k: v for k, v in overrides.items() if v is not None}
-    for name in ("width", "height", "spp"):
-        if name in given and (not isinstance(given[name], (int, np.integer)) or given[name] < 1):
-            raise ValueError(f"{name}: expected an integer >= 1, got {given[name]!r}")
-    if "max_depth" in given and (not isinstance(given["max_depth"], (int, np.integer))
-                                 or given["max_depth"] < 0):
-        raise ValueError(f"max_depth: expected an integer >= 0, got {given['max_depth']!r}")
-    if "sampler" in given and given["sampler"] not in SAMPLERS:
-        raise ValueError(f"sampler: expected one of {', '.join(SAMPLERS)}, got {given['sampler']!r}")
-    if "dtype" in given:
-        given["dtype"] = np.dtype(given["dtype"]).name
-        if given["dtype"] not in ("float32", "float64"):
-            raise ValueError(f"dtype: expected float32 or float64, got {overrides['dtype']!r}")
-    if "weight_cutoff" in given and not 0 <= given["weight_cutoff"] <= 1:
-        raise ValueError(f"weight_cutoff: expected a number in [0, 1], got {given['weight_cutoff']!r}")
-    settings = replace(scene.render, **given)
-    if settings.sampler == "regular" and round(settings.spp ** 0.5) ** 2 != settings.spp:
-        raise ValueError(f"spp: the regular sampler needs a square number (n x n grid), got {settings.spp}")
-    return settings
+    from rtref.scenefile import with_overrides
+
+    return with_overrides(scene, **overrides).render
 
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
