@@ -121,7 +121,7 @@ def cmd_render(args) -> int:
     result = rtref.render(scene, progress=not args.quiet, **render_overrides(args))
     result.save(output)
     s = result.stats
-    print(f"wrote {output} ({s['width']}x{s['height']}, {s['spp']} spp, {s['seconds']:.2f} s)")
+    print(f"wrote {output} ({s['width']}x{s['height']}, {s['mean_spp']:g} spp, {s['seconds']:.2f} s)")
     if args.stats:
         print(format_stats(s))
     return 0

@@ -107,6 +107,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         "seconds": seconds,
         "effects": sorted(effects | tracer.events),
         "width": settings.width, "height": settings.height, "spp": settings.spp,
+        "mean_spp": float(spp_image.mean()),
         "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
         "weight_cutoff": settings.weight_cutoff, "seed": settings.seed,
     }
@@ -155,7 +156,7 @@ def _render_adaptive(scene, settings, tracer, progress):
 
     for r0, r1 in _progress(row_chunks(w, h, 5 * 4 ** settings.adaptive_max_level), progress):
         image[r0:r1], spp_image[r0:r1] = sampling.adaptive_sample(
-            trace, w, h, settings.adaptive_threshold, settings.adaptive_max_level,
-            rng=sampling.chunk_rng(settings.seed, r0), min_level=settings.adaptive_min_level,
+            trace, w, h, settings.adaptive_threshold, settings.adaptive_max_level, dtype=dtype,
+            rng=settings.seed, min_level=settings.adaptive_min_level,
             jitter=settings.adaptive_jitter, rows=(r0, r1))
     return image, spp_image
