@@ -62,11 +62,14 @@ class World:
         point, geometric_normal : ndarray, shape (N, 3)
             ``Ng`` is the outward unit normal.
         """
+        if len(self.kinds) == 1:
+            return self.kinds[0][0].refine(point, self.local_index[obj])
         refined, normal = np.empty_like(point), np.empty_like(point)
         kind = self.kind_of[obj]
         for k, (shapes, _) in enumerate(self.kinds):
-            rows = np.flatnonzero(kind == k) if len(self.kinds) > 1 else slice(None)
-            refined[rows], normal[rows] = shapes.refine(point[rows], self.local_index[obj[rows]])
+            rows = np.flatnonzero(kind == k)
+            refined[rows], normal[rows] = shapes.refine(np.take(point, rows, axis=0),
+                                                        self.local_index[obj[rows]])
         return refined, normal
 
     def transmittance(self, origin, direction, tmax, kt: np.ndarray) -> np.ndarray:

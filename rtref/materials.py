@@ -51,11 +51,12 @@ class MaterialTable:
         plane lying on a cube boundary (the floor ``y = 0``) picks one side consistently
         instead of flickering with the rounding of its hit points.
         """
-        color = self.color[obj]
+        color = np.take(self.color, obj, axis=0)
         rows = np.flatnonzero(self.has_checker[obj])
         if len(rows):
-            size = self.checker_size[obj[rows]][:, None]
-            p = point[rows] / size - 1e-6 * geometric_normal[rows]
-            odd = np.floor(p).sum(axis=1) % 2 == 1
-            color[rows] = np.where(odd[:, None], self.checker_color[obj[rows]], color[rows])
+            size = self.checker_size[obj[rows]]
+            p = np.take(point, rows, axis=0) - np.take(geometric_normal, rows, axis=0) * (1e-6 * size)[:, None]
+            cube = np.floor(p[:, 0] / size) + np.floor(p[:, 1] / size) + np.floor(p[:, 2] / size)
+            odd = rows[np.remainder(cube, 2) == 1]
+            color[odd] = np.take(self.checker_color, obj[odd], axis=0)
         return color

@@ -6,7 +6,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-__all__ = ["RayBatch", "offset_origin"]
+__all__ = ["RayBatch", "offset_origin", "offset_scale", "take_rows"]
 
 
 @dataclass
@@ -59,8 +59,17 @@ class RayBatch:
         return RayBatch(**{f.name: cat(f.name) for f in fields(RayBatch)})
 
 
+def take_rows(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """The rows ``a[idx]`` of an array, through ``np.take``.
+
+    Same result as ``a[idx]``; for 2-D arrays such as ``(N, 3)`` vectors NumPy's ``take``
+    runs several times faster than fancy indexing, and gathers are everywhere in a wavefront.
+    """
+    return np.take(a, idx, axis=0)
+
+
 def _take(a, idx):
-    return None if a is None else a[idx]
+    return None if a is None else np.take(a, idx, axis=0)
 
 
 def offset_scale(point: np.ndarray) -> np.ndarray:

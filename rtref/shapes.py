@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene import Disk, Plane, Rect, Sphere
-from rtref.vecmath import cross, normalize
+from rtref.vecmath import cross, dot, normalize
 
 __all__ = ["Spheres", "Planes", "Rects", "Disks", "SHAPE_KINDS"]
 
@@ -84,8 +84,9 @@ class Spheres:
         rounding error; projecting it back keeps that error from growing over many bounces
         (inside a mirror sphere it would otherwise push the next origin out of the sphere).
         """
-        normal = normalize(point - self.center[i])
-        return self.center[i] + self.radius[i][:, None] * normal, normal
+        center = np.take(self.center, i, axis=0)
+        normal = normalize(point - center)
+        return center + self.radius[i][:, None] * normal, normal
 
 
 class Planes:
@@ -120,8 +121,8 @@ class Planes:
 
     def refine(self, point, i):
         """Hit points projected back onto the planes ``i``, ``P' = P - ((P - Q).n) n``, and ``n``."""
-        n = self.unit_normal[i]
-        distance = ((point - self.point[i]) * n).sum(axis=1)
+        n, q = np.take(self.unit_normal, i, axis=0), np.take(self.point, i, axis=0)
+        distance = dot(point - q, n)
         return point - distance[:, None] * n, n
 
     def local_point(self, o, d, t, i):

@@ -29,11 +29,23 @@ from rtref import optics
 from rtref.geometry import World
 from rtref.lights import light_color, light_directions
 from rtref.materials import MaterialTable
-from rtref.rays import RayBatch, offset_scale
+from rtref.rays import RayBatch, offset_scale, take_rows
 from rtref.vecmath import dot
 from rtref.scene import Scene
 
-__all__ = ["Tracer", "Hits", "accumulate"]
+__all__ = ["Tracer", "Hits", "accumulate", "phong_power"]
+
+
+def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """The Phong highlight ``max(0, cos alpha)^n``, as ``exp(n ln cos alpha)``.
+
+    The same number as ``cos_alpha ** n`` (``0^n = 0`` for ``n > 0``, ``x^0 = 1``), computed
+    through ``exp`` and ``log``, which NumPy runs about ten times faster than ``power`` with
+    an array exponent.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = np.exp(n * np.log(cos_alpha))
+    return np.where(n == 0, 1, np.where(cos_alpha > 0, value, 0)).astype(cos_alpha.dtype)
 
 
 def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
@@ -168,17 +180,18 @@ class Tracer:
         diffuse_color = m.kd[obj, None] * color
         receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         glossy = np.flatnonzero(m.ks[obj] > 0)
-        mirror, ks, shininess = hits.mirror[glossy], m.ks[obj[glossy]], m.shininess[obj[glossy]]
+        mirror, ks, shininess = take_rows(hits.mirror, glossy), m.ks[obj[glossy]], m.shininess[obj[glossy]]
         for j, light in enumerate(self.lights):
             L, r, falloff = light_directions(light, hits.point)
             n_dot_l = dot(hits.normal, L)
             lit = np.flatnonzero((n_dot_l > 0) & receives)
             S = np.zeros(len(obj), dtype=self.dtype)
-            S[lit] = self.shadow_transmittance(hits.above[lit], L[lit], r[lit])
+            S[lit] = self.shadow_transmittance(take_rows(hits.above, lit), take_rows(L, lit), r[lit])
             received = S if falloff is None else S * falloff     # S_j f(r_j)
-            term = diffuse_color * (received * n_dot_l)[:, None]
-            r_dot_v = np.maximum(dot(mirror, L[glossy]), 0)
-            term[glossy] += (ks * received[glossy] * r_dot_v**shininess)[:, None]
+            specular = np.zeros_like(S)
+            r_dot_v = np.maximum(dot(mirror, take_rows(L, glossy)), 0)
+            specular[glossy] = ks * received[glossy] * phong_power(r_dot_v, shininess)
+            term = (diffuse_color * (received * n_dot_l)[:, None] + specular[:, None])
             term *= light_color(light, self.dtype)
             local += term
             if log is not None:
@@ -221,7 +234,8 @@ class Tracer:
         rows = self.keep(weight)
         if not len(rows):
             return None
-        child = rays.children(rows, hits.above[rows], hits.mirror[rows], weight[rows])
+        child = rays.children(rows, take_rows(hits.above, rows), take_rows(hits.mirror, rows),
+                              weight[rows])
         self.rays["reflection"] += len(rows)
         if log is not None:
             child.node = log.new_rays("reflection", depth, child, rays.node[rows],
@@ -241,7 +255,7 @@ class Tracer:
         reflection ``F = 1``: the whole transmitted weight goes along the reflected direction.
         """
         m, obj = self.materials, hits.obj[rows]
-        d, normal, inside = hits.direction[rows], hits.normal[rows], hits.inside[rows]
+        d, normal, inside = take_rows(hits.direction, rows), take_rows(hits.normal, rows), hits.inside[rows]
         top = rays.top[rows]
         here = rays.media[rows, top]
         below = rays.media[rows, np.maximum(top - 1, 0)]
@@ -258,7 +272,8 @@ class Tracer:
             log.interfaces(rays.node[rows], n1, n2, tir)
         keep = self.keep(kt * (1 - F))
         at = rows[keep]
-        child = rays.children(at, hits.below[at], direction[keep], (kt * (1 - F))[keep])
+        child = rays.children(at, take_rows(hits.below, at), take_rows(direction, keep),
+                              (kt * (1 - F))[keep])
         entering = ~inside[keep]
         child.top = np.where(entering, child.top + 1, np.maximum(child.top - 1, 0))
         child.media[entering, child.top[entering]] = m.ior[obj[keep]][entering]
