@@ -1,0 +1,675 @@
+"""Tests of the ray-tree viewer, off screen.
+
+The scene and the ray trees are made here by hand (a tiny analytic tracer for
+spheres and planes below), so the viewer is tested on its own; the tests at the
+end use ``rtref.trace_pixel`` and ``rtref.render`` when the tracer provides them.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import numpy as np
+import pytest
+
+from rtref.raytree import RayNode, RayTree
+from rtref.scene import Camera, Checker, Light, Material, Plane, RenderSettings, Scene, Sphere
+from viewer import panel
+from viewer.geometry import image_plane
+from viewer.ray_layers import HIGHLIGHT, NORMALS, STYLES, Lengths, build_layers
+from viewer.steps import generations, step_plan
+
+try:
+    import pyvista as pv
+except ImportError:          # the pure parts and the command's message are still tested
+    pv = None
+
+
+def _offscreen_works() -> str | None:
+    """None if an off-screen render works here, else the reason it does not."""
+    if pv is None:
+        return "pyvista is not installed (pip install 'rtref[viewer]')"
+    try:
+        from viewer.app import _prefer_egl_without_display
+        _prefer_egl_without_display()
+        pl = pv.Plotter(off_screen=True, window_size=[32, 24])
+        pl.add_mesh(pv.Sphere(), color="red")
+        img = pl.screenshot(None, return_img=True)
+        pl.close()
+        if img is None or img.shape[:2] != (24, 32) or img.std() == 0:
+            return "an off-screen render gave a blank image"
+    except Exception as exc:   # noqa: BLE001 - any failure means no off-screen rendering
+        return f"off-screen rendering is unavailable here ({type(exc).__name__}: {exc})"
+    return None
+
+
+_NO_OFFSCREEN = _offscreen_works()
+offscreen = pytest.mark.skipif(_NO_OFFSCREEN is not None, reason=_NO_OFFSCREEN or "")
+
+
+# -- a scene and a small analytic tracer that makes ray trees by hand ---------------------
+
+def whitted_scene(width=32, height=24, camera=None) -> Scene:
+    """A glass sphere and a mirror sphere over a checkered floor, one point light."""
+    return Scene(
+        render=RenderSettings(width=width, height=height, max_depth=4,
+                              background=(0.2, 0.3, 0.6)),
+        camera=camera or Camera(position=(0.0, 1.0, 5.0), look_at=(0.0, 1.0, 0.0), fov=45.0),
+        materials={
+            "floor": Material("floor", color=(0.9, 0.1, 0.1), checker=Checker((0.9, 0.9, 0.1), 1.0)),
+            "glass": Material("glass", color=(1.0, 1.0, 1.0), diffuse=0.0, reflection=0.1,
+                              transmission=0.9, ior=1.5),
+            "mirror": Material("mirror", color=(0.7, 0.7, 0.7), reflection=0.8),
+        },
+        lights=(Light(type="point", position=(3.0, 6.0, 4.0)),
+                Light(type="directional", direction=(-0.3, -1.0, -0.2))),
+        objects=(Sphere((0.0, 1.0, 0.0), 1.0, "glass"),
+                 Sphere((1.8, 0.7, -1.5), 0.7, "mirror"),
+                 Plane((0.0, 0.0, 0.0), (0.0, 1.0, 0.0), "floor")),
+    )
+
+
+def _intersect(scene, o, d):
+    """Nearest hit (t, object index, outward normal) of the ray o + t d, or (inf, -1, None)."""
+    best = (math.inf, -1, None)
+    for i, obj in enumerate(scene.objects):
+        if obj.type == "sphere":
+            c, r = np.asarray(obj.center), obj.radius
+            f = o - c
+            b = f @ d
+            disc = r * r - np.sum((f - b * d) ** 2)
+            if disc < 0:
+                continue
+            for t in (-b - math.sqrt(disc), -b + math.sqrt(disc)):
+                if 1e-6 < t < best[0]:
+                    p = o + t * d
+                    best = (t, i, (p - c) / r)
+                    break
+        else:
+            n = np.asarray(obj.normal, float)
+            den = d @ n
+            if abs(den) > 1e-12:
+                t = ((np.asarray(obj.point) - o) @ n) / den
+                if 1e-6 < t < best[0]:
+                    best = (t, i, n)
+    return best
+
+
+def trace_by_hand(scene, x, y, max_depth=4) -> RayTree:
+    """The Whitted ray tree of pixel (x, y): eye, shadow, reflection, transmission, TIR."""
+    plane = image_plane(scene.camera, scene.render.width, scene.render.height)
+    eye = plane.eye
+    d0 = plane.pixel_center(x, y) - eye
+    nodes: list[RayNode] = []
+
+    def add(parent, kind, depth, o, d, factor, weight, inside=False, tir=False):
+        t, obj, n = _intersect(scene, o, d)
+        node = RayNode(index=len(nodes), parent=parent, kind=kind, depth=depth, sample=0,
+                       origin=o, direction=d, t=t, hit=obj >= 0, factor=factor,
+                       weight=np.full(3, weight), inside=inside, tir=tir)
+        if parent >= 0:
+            nodes[parent].children.append(node.index)
+        nodes.append(node)
+        if obj < 0:
+            node.contribution = weight * np.asarray(scene.render.background)
+            return node
+        mat = scene.materials[scene.objects[obj].material]
+        p = o + t * d
+        back = d @ n > 0
+        ns = -n if back else n                       # shading normal, towards the ray
+        node.point, node.normal, node.object_index, node.material = p, ns, obj, mat.name
+        node.n1, node.n2 = (mat.ior, 1.0) if back else (1.0, mat.ior)
+        node.contribution = weight * 0.1 * np.asarray(mat.color)
+        if not back:
+            for li, light in enumerate(scene.lights):
+                if light.type == "point":
+                    to = np.asarray(light.position) - p
+                    dist = float(np.linalg.norm(to))
+                else:
+                    to, dist = -np.asarray(light.direction, float), math.inf
+                ld = to / np.linalg.norm(to)
+                ts, occ, _ = _intersect(scene, p + 1e-6 * ns, ld)
+                blocked = occ >= 0 and ts < dist
+                kt = scene.materials[scene.objects[occ].material].transmission if blocked else 1.0
+                s = RayNode(index=len(nodes), parent=node.index, kind="shadow", depth=depth,
+                            sample=0, origin=p, direction=ld, t=dist, hit=blocked,
+                            point=(p + ts * ld) if blocked else None, light_index=li,
+                            transmittance=np.full(3, kt), weight=np.full(3, weight),
+                            light=np.full(3, 0.5 * weight * kt))
+                node.children.append(s.index)
+                nodes.append(s)
+        return node
+
+    queue = [add(-1, "eye", 0, eye, d0 / np.linalg.norm(d0), 1.0, 1.0)]
+    while queue:
+        node = queue.pop(0)
+        if not node.hit or node.depth + 1 > max_depth:
+            continue
+        mat = scene.materials[node.material]
+        d, ns, p = node.direction, node.normal, node.point
+        cos_i = -(d @ ns)
+        w = node.weight[0]
+        if mat.reflection > 0:
+            r = d + 2 * cos_i * ns
+            queue.append(add(node.index, "reflection", node.depth + 1, p + 1e-6 * ns, r,
+                             mat.reflection, w * mat.reflection, inside=node.inside))
+        if mat.transmission > 0:
+            eta = node.n1 / node.n2
+            k = 1 - eta * eta * (1 - cos_i * cos_i)
+            if k < 0:       # total internal reflection: the transmitted weight goes to reflection
+                r = d + 2 * cos_i * ns
+                queue.append(add(node.index, "reflection", node.depth + 1, p + 1e-6 * ns, r,
+                                 mat.transmission, w * mat.transmission, inside=True, tir=True))
+            else:
+                t = eta * d + (eta * cos_i - math.sqrt(k)) * ns
+                queue.append(add(node.index, "transmission", node.depth + 1, p - 1e-6 * ns,
+                                 t / np.linalg.norm(t), mat.transmission,
+                                 w * mat.transmission, inside=not node.inside))
+    color = sum((n.contribution for n in nodes), np.zeros(3))
+    return RayTree(x=x, y=y, nodes=nodes, color=color)
+
+
+def big_tree(n_segments=1000, seed=0) -> RayTree:
+    """A synthetic tree of ``n_segments`` rays over 10 levels, for timing."""
+    rng = np.random.default_rng(seed)
+    nodes = []
+    kinds = ["reflection", "transmission", "shadow"]
+    for i in range(n_segments):
+        parent = -1 if i == 0 else int(rng.integers(max(0, i - 100), i))
+        kind = "eye" if i == 0 else kinds[i % 3]
+        o = rng.normal(size=3)
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        hit = i % 5 != 0
+        nodes.append(RayNode(i, parent, kind, 0, 0, o, d, 1.0 if hit else math.inf, hit,
+                             point=o + d if hit else None, normal=-d if hit else None,
+                             transmittance=np.ones(3) if kind == "shadow" else None))
+        if parent >= 0:
+            nodes[parent].children.append(i)
+    return RayTree(0, 0, nodes, np.zeros(3))
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return whitted_scene()
+
+
+@pytest.fixture(scope="module")
+def glass_tree(scene):
+    return trace_by_hand(scene, 16, 12)      # through the glass sphere's centre region
+
+
+def test_hand_tree_has_the_whitted_kinds(glass_tree):
+    kinds = {n.kind for n in glass_tree.nodes}
+    assert {"eye", "shadow", "reflection", "transmission"} <= kinds
+
+
+def tiny_tree() -> RayTree:
+    """Seven rays written out by hand, one of each case the viewer draws differently.
+
+    The eye ray meets a glass floor ``y = 0`` (n = 1.5) at 45 degrees; it spawns a
+    lit, an attenuated and a blocked shadow ray, a reflection that misses and a
+    transmission ray, which is reflected totally at the next surface.
+    """
+    s = math.sqrt(0.5)
+    d0 = np.array([s, -s, 0.0])
+    p0 = np.array([1.0, 0.0, 0.0])
+    n0 = np.array([0.0, 1.0, 0.0])
+    one = np.ones(3)
+    t_dir = np.array([math.sin(math.radians(28.1255057)), -math.cos(math.radians(28.1255057)), 0.0])
+    p1 = p0 + 2.0 * t_dir
+    nodes = [
+        RayNode(0, -1, "eye", 0, 0, np.array([0.0, 1.0, 0.0]), d0, math.sqrt(2), True,
+                point=p0, normal=n0, object_index=0, material="glass", n1=1.0, n2=1.5,
+                contribution=np.array([0.1, 0.2, 0.3])),
+        RayNode(1, 0, "shadow", 0, 0, p0, n0, 5.0, False, light_index=0,
+                transmittance=one, light=0.5 * one),
+        RayNode(2, 0, "shadow", 0, 0, p0, np.array([s, s, 0.0]), 4.0, True, light_index=1,
+                point=p0 + np.array([s, s, 0.0]), transmittance=0.4 * one, light=0.2 * one),
+        RayNode(3, 0, "shadow", 0, 0, p0, np.array([-s, s, 0.0]), 4.0, True, light_index=2,
+                point=p0 + np.array([-s, s, 0.0]), transmittance=0 * one, light=0 * one),
+        RayNode(4, 0, "reflection", 1, 0, p0, np.array([s, s, 0.0]), math.inf, False,
+                factor=0.04, weight=0.04 * one, contribution=np.array([0.01, 0.01, 0.02])),
+        RayNode(5, 0, "transmission", 1, 0, p0, t_dir, 2.0, True, point=p1,
+                normal=np.array([-1.0, 0.0, 0.0]), object_index=1, material="glass",
+                n1=1.5, n2=1.0, inside=True, factor=0.96, weight=0.96 * one),
+        RayNode(6, 5, "reflection", 2, 0, p1, t_dir * np.array([-1, 1, 1]), math.inf, False,
+                inside=True, tir=True, factor=1.0, weight=0.96 * one),
+    ]
+    for n in nodes[1:]:
+        nodes[n.parent].children.append(n.index)
+    return RayTree(3, 2, nodes, sum((n.contribution for n in nodes), np.zeros(3)))
+
+
+# -- pure parts: steps, layers, panel, geometry ---------------------------------------------
+
+def test_generations_put_shadow_rays_one_level_below_their_hit():
+    assert generations(tiny_tree()).tolist() == [0, 1, 1, 1, 1, 1, 2]
+
+
+def test_step_plans():
+    tree = tiny_tree()
+    level = step_plan(tree, "level")
+    assert level.n_steps == 3
+    assert level.nodes_at(0).tolist() == [0]
+    assert level.nodes_at(1).tolist() == [1, 2, 3, 4, 5]
+    node = step_plan(tree, "node")
+    assert node.n_steps == 7 and node.order.tolist() == list(range(7))
+    assert node.clamp(-3) == 0 and node.clamp(99) == 6
+    with pytest.raises(ValueError, match="mode"):
+        step_plan(tree, "depth")
+
+
+def test_layers_sort_each_kind_by_step_and_mark_the_special_cases():
+    tree = tiny_tree()
+    layers = build_layers(tree, step_plan(tree, "level").step_of_node, Lengths())
+    assert {k: len(v) for k, v in layers.items()} == {
+        "eye": 1, "shadow:lit": 1, "shadow:partial": 1, "shadow:blocked": 1, "reflection": 2,
+        "transmission": 1, "highlight": 7, "normal": 2, "blocker": 2, "miss": 2, "tir": 1}
+    refl = layers["reflection"]
+    assert refl.steps.tolist() == [1, 2] and refl.count(1) == 1 and refl.span(2) == (1, 2)
+    # a miss is a stub of the given length; a blocked shadow ray stops at its blocker
+    assert np.allclose(np.linalg.norm(refl.points[1] - refl.points[0]), Lengths().stub)
+    assert np.allclose(layers["shadow:blocked"].points[1], tree.nodes[3].point)
+    assert np.allclose(layers["tir"].points[0], tree.nodes[6].origin)
+    assert np.allclose(layers["highlight"].colors[0], STYLES["eye"].color)
+
+
+def test_panel_shows_the_numbers_of_a_hand_calculation():
+    tree = tiny_tree()
+    text = panel.node_text(tree, 0)
+    for expected in ["ray 0: eye", "origin     (+0.0000, +1.0000, +0.0000)",
+                     "direction  (+0.7071, -0.7071, +0.0000)", "distance t 1.41421",
+                     "normal     (+0.0000, +1.0000, +0.0000)", "n1 1.0000   n2 1.5000",
+                     "incidence 45.0000 deg   refraction 28.1255 deg",
+                     "contribution (+0.1000, +0.2000, +0.3000)"]:
+        assert expected in text, expected
+    text = panel.node_text(tree, 5)                       # the transmission ray
+    assert "leaves its parent's hit at 28.1255 deg" in text
+    assert "factor 0.96" in text and "weight (+0.9600, +0.9600, +0.9600)" in text
+    assert "transmittance (+0.4000, +0.4000, +0.4000)" in panel.node_text(tree, 2)
+    assert "(partial)" in panel.node_text(tree, 2) and "(blocked)" in panel.node_text(tree, 3)
+    assert "[total internal reflection]" in panel.node_text(tree, 6)
+
+
+@pytest.mark.parametrize("camera", [
+    Camera(position=(0.5, 2.0, 6.0), look_at=(0.0, 0.5, 0.0), fov=50.0),
+    Camera(type="orthographic", position=(0.0, 3.0, 3.0), look_at=(0.0, 0.0, 0.0), view_height=3.0),
+])
+def test_pixel_centres_follow_the_camera_conventions_and_map_back(camera):
+    w, h = 40, 30
+    plane = image_plane(camera, w, h, distance=2.0)
+    eye, u, v, wv = plane.eye, plane.u, plane.v, plane.w
+    x, y = 7, 22
+    a = ((x + 0.5) / w * 2 - 1) * plane.half_width
+    b = (1 - (y + 0.5) / h * 2) * plane.half_height
+    assert np.allclose(plane.pixel_center(x, y), eye - 2.0 * wv + a * u + b * v)
+    if camera.type == "perspective":
+        # the point lies on the eye ray of the tracer's image plane at distance 1
+        hh = math.tan(math.radians(camera.fov) / 2)
+        d1 = -wv + ((x + 0.5) / w * 2 - 1) * hh * w / h * u + (1 - (y + 0.5) / h * 2) * hh * v
+        d2 = plane.pixel_center(x, y) - eye
+        assert np.allclose(np.cross(d1, d2), 0)
+    for px, py in [(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1), (w // 2, h // 2)]:
+        assert plane.pixel_at(plane.pixel_center(px, py)) == (px, py)
+    assert plane.pixel_at(plane.corners[0]) == (0, 0)           # top-left corner
+    assert plane.pixel_at(plane.corners[2]) == (w - 1, h - 1)   # bottom-right corner
+
+
+# -- the viewer, off screen -------------------------------------------------------------------
+
+def _image(w, h):
+    """A test image that no flip or shift leaves alike: smooth ramps plus noise."""
+    rng = np.random.default_rng(1)
+    img = np.zeros((h, w, 3))
+    img[..., 0] = np.linspace(0.0, 1.0, w)[None, :]
+    img[..., 1] = np.linspace(0.0, 1.0, h)[:, None] ** 2
+    img[..., 2] = rng.random((h, w))
+    return img
+
+
+@pytest.fixture
+def viewer(scene, glass_tree):
+    from viewer import RayTreeViewer
+    v = RayTreeViewer(scene, image=_image(32, 24), tree=glass_tree, off_screen=True,
+                      window_size=(640, 480))
+    yield v
+    v.close()
+
+
+def _ray_actors(v):
+    return [name for name in v.plotter.renderer.actors if name.startswith("rays:")]
+
+
+def _expected_counts(tree, step):
+    """Segments per ray layer at ``step`` (level mode), counted from the tree itself."""
+    from viewer.ray_layers import ray_layer_name
+    gen = generations(tree)
+    counts = {}
+    for node in tree.nodes:
+        if gen[node.index] <= step:
+            name = ray_layer_name(node)
+            counts[name] = counts.get(name, 0) + 1
+    return counts
+
+
+@offscreen
+def test_each_layer_is_one_mesh_whatever_the_tree(viewer):
+    names = _ray_actors(viewer)
+    assert len(names) == len(STYLES) == len(set(names))
+    viewer.set_tree(big_tree(1000))
+    assert len(_ray_actors(viewer)) == len(STYLES)     # no actor per segment
+    last = viewer.n_steps - 1
+    assert viewer.step == last
+    assert viewer.rays.meshes["reflection"].n_cells == len(big_tree(1000).by_kind("reflection"))
+
+
+@offscreen
+def test_set_step_shows_exactly_the_levels_up_to_k(viewer, glass_tree):
+    assert viewer.n_steps == generations(glass_tree).max() + 1
+    for k in range(viewer.n_steps):
+        assert viewer.set_step(k) == k
+        expected = _expected_counts(glass_tree, k)
+        for name, n in expected.items():
+            mesh = viewer.rays.meshes[name]
+            assert mesh.n_lines == n, (k, name)
+            assert viewer.rays.actors[name].GetVisibility()
+        shown = {name: n for name, n in viewer.visible_segments().items() if ":" in name
+                 or name in ("eye", "reflection", "transmission")}
+        assert shown == expected
+        at_k = int(np.sum(generations(glass_tree) == k))
+        assert viewer.rays.meshes[HIGHLIGHT].n_lines == at_k
+    viewer.set_step(0)
+    assert viewer.visible_segments()["eye"] == 1
+    assert "reflection" not in viewer.visible_segments()
+    assert viewer.visible_segments()[NORMALS] == 1
+
+
+@offscreen
+def test_node_mode_adds_one_ray_per_step(viewer, glass_tree):
+    viewer.set_mode("node")
+    assert viewer.n_steps == len(glass_tree.nodes)
+    viewer.set_step(0)
+    for k in range(1, viewer.n_steps):
+        before = sum(n for name, n in viewer.visible_segments().items() if name != HIGHLIGHT
+                     and name not in ("normal", "miss", "tir", "blocker"))
+        viewer.next_step()
+        after = sum(n for name, n in viewer.visible_segments().items() if name != HIGHLIGHT
+                    and name not in ("normal", "miss", "tir", "blocker"))
+        assert after == before + 1 and viewer.visible_segments()[HIGHLIGHT] == 1
+        assert viewer.current == viewer.plan.order[k]
+
+
+@offscreen
+def test_next_and_prev_clamp_at_the_ends(viewer):
+    last = viewer.n_steps - 1
+    assert viewer.set_step(0) == 0
+    assert viewer.prev_step() == 0
+    assert viewer.next_step() == 1
+    assert viewer.set_step(10**6) == last
+    assert viewer.next_step() == last
+    assert viewer.set_step(-5) == 0
+
+
+@offscreen
+def test_a_real_key_press_advances_the_step(viewer):
+    viewer.set_step(0)
+    viewer.plotter.screenshot(None, return_img=True)   # the window is drawn before keys arrive
+    iren = viewer.plotter.iren.interactor
+    for key, expected in [("n", 1), ("Right", 2), ("p", 1), ("Left", 0), ("End", viewer.n_steps - 1)]:
+        iren.SetKeySym(key)
+        iren.SetKeyCode(key if len(key) == 1 else "\0")
+        iren.KeyPressEvent()
+        assert viewer.step == expected, key
+    slider_value = viewer._slider.GetRepresentation().GetValue()
+    assert slider_value == viewer.step
+
+
+@offscreen
+def test_the_slider_calls_set_step(viewer):
+    viewer._on_slider(1.4)
+    assert viewer.step == 1
+
+
+@offscreen
+def test_panel_shows_the_current_node(viewer, glass_tree):
+    viewer.set_step(0)
+    assert viewer.current == 0
+    text = viewer.panel_text
+    node = glass_tree.nodes[0]
+    assert "ray 0: eye" in text and panel.fmt_vec(node.origin) in text
+    assert panel.fmt_vec(node.direction) in text and panel.fmt_vec(node.normal) in text
+    assert f"distance t {node.t:.6g}" in text and "n1 1.0000   n2 1.5000" in text
+    assert "pixel (16, 12)" in text
+    viewer.set_step(1)
+    first = viewer.current
+    viewer.next_node()
+    assert viewer.current != first and viewer.current in viewer.plan.nodes_at(1)
+    assert f"ray {viewer.current}:" in viewer.panel_text
+
+
+def _psnr(a, b) -> float:
+    mse = np.mean((a.astype(float) - b.astype(float)) ** 2)
+    return float("inf") if mse == 0 else 10 * math.log10(255.0 ** 2 / mse)
+
+
+@offscreen
+@pytest.mark.parametrize("camera", [
+    None,
+    Camera(type="orthographic", position=(0.0, 3.0, 6.0), look_at=(0.0, 1.0, 0.0), view_height=4.0),
+])
+def test_through_the_pinhole_the_image_plane_matches_the_render(scene, camera):
+    """Looking through the pinhole at a window k times the image size, each k x k block
+    is one texel (nearest-texel sampling). With Mesa's llvmpipe the match is exact
+    (infinite PSNR); the 30 dB threshold leaves room for other drivers' rounding at
+    block edges, which the test also skips (2 screen pixels per side). Against this
+    test image a flipped texture scores 8 dB, a mirrored one 10 dB, a texture shifted
+    by one pixel 15 dB: all far below."""
+    from viewer import RayTreeViewer
+    from viewer.scene_meshes import to_srgb8
+    w, h, k = 32, 24, 8
+    if camera is not None:
+        from dataclasses import replace
+        scene = replace(scene, camera=camera)
+    img = _image(w, h)
+    v = RayTreeViewer(scene, image=img, off_screen=True, window_size=(w * k, h * k),
+                      interactive=False)
+    v.show_overlays(False)
+    v.look_through_camera()
+    shot = v.plotter.screenshot(None, return_img=True)
+    v.close()
+    assert shot.shape[:2] == (h * k, w * k)
+    blocks = shot[..., :3].reshape(h, k, w, k, 3)[:, 2:-2, :, 2:-2].mean(axis=(1, 3))
+    ref = to_srgb8(img)
+    assert _psnr(blocks, ref) > 30.0
+    assert _psnr(blocks, ref[::-1]) < 20.0          # what a flipped texture would give
+    assert _psnr(blocks, ref[:, ::-1]) < 20.0
+    assert _psnr(blocks[:, 1:], ref[:, :-1]) < 20.0  # one pixel off
+
+
+@offscreen
+def test_picking_the_image_plane_traces_the_pixel_under_the_mouse(viewer, monkeypatch):
+    import rtref
+    monkeypatch.setattr(rtref, "trace_pixel", lambda scene, x, y: trace_by_hand(scene, x, y),
+                        raising=False)
+    viewer.look_through_camera()
+    viewer.plotter.screenshot(None, return_img=True)      # a first render sets up the view
+    ren = viewer.plotter.renderer
+    w, h = viewer.image_plane.width, viewer.image_plane.height
+    for px, py in [(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1), (w // 2, h // 2)]:
+        ren.SetWorldPoint(*viewer.image_plane.pixel_center(px, py), 1.0)
+        ren.WorldToDisplay()
+        dx, dy, _ = ren.GetDisplayPoint()
+        viewer.plotter.iren._mouse_right_button_click(int(round(dx)), int(round(dy)))
+        assert (viewer.tree.x, viewer.tree.y) == (px, py)
+
+
+@offscreen
+def test_screenshot_is_written_atomically_and_shows_the_rays(viewer, tmp_path):
+    out = tmp_path / "view.png"
+    assert viewer.screenshot(out, step=0) == str(out)
+    assert out.stat().st_size > 1000
+    assert [p.name for p in tmp_path.iterdir()] == ["view.png"]     # no temporary file left
+    import imageio.v3 as iio
+    img = iio.imread(out)[..., :3].astype(int)
+    assert img.shape == (480, 640, 3) and img.std() > 10
+    eye = np.round(np.array(STYLES["eye"].color) * 255).astype(int)
+    assert np.sum(np.all(np.abs(img - eye) <= 8, axis=-1)) > 30        # the eye ray is drawn
+    viewer.screenshot(out, step=viewer.n_steps - 1)
+    img = iio.imread(out)[..., :3].astype(int)
+    for kind in ("transmission", "shadow:lit"):
+        color = np.round(np.array(STYLES[kind].color) * 255).astype(int)
+        assert np.sum(np.all(np.abs(img - color) <= 8, axis=-1)) > 10, kind
+
+
+@offscreen
+def test_stepping_a_1000_segment_tree_redraws_fast(scene, capsys):
+    from viewer import RayTreeViewer
+    t0 = time.perf_counter()
+    v = RayTreeViewer(scene, image=_image(32, 24), tree=big_tree(1000), off_screen=True,
+                      mode="node")
+    v.plotter.screenshot(None, return_img=True)           # the first view, really drawn
+    first = time.perf_counter() - t0
+    times = []
+    for k in range(0, 1000, 25):
+        t = time.perf_counter()
+        v.set_step(k)                                    # updates the meshes and renders
+        times.append(time.perf_counter() - t)
+    v.close()
+    with capsys.disabled():
+        print(f"\n[viewer] 1000-segment tree, 1024x768: first view {first:.2f} s, "
+              f"step redraw mean {np.mean(times) * 1e3:.0f} ms, max {np.max(times) * 1e3:.0f} ms")
+    assert np.median(times) < 0.5                        # generous: the goal is < 0.2 s
+
+
+# -- the command ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("argv, message", [
+    ([], "SCENE"),
+    (["s.toml", "--pixel", "a,b"], "--pixel"),
+    (["s.toml", "--size", "0x10"], "--size"),
+    (["s.toml", "--step", "-1", "--screenshot", "x.png"], "--step"),
+    (["s.toml", "--pixel", "500,5", "--screenshot", "x.png"], "--pixel"),
+    (["s.toml", "--bogus"], "--bogus"),
+])
+def test_bad_arguments_give_one_line_and_exit_2(argv, message, capsys):
+    from viewer.app import main
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+
+
+def test_without_pyvista_the_command_says_how_to_install_it_and_exits_2(tmp_path):
+    import subprocess
+    import sys
+    code = ("import sys; sys.modules['pyvista'] = None\n"
+            "import viewer, viewer.geometry, viewer.steps, viewer.ray_layers, viewer.panel\n"
+            "from viewer.app import main\n"
+            "sys.exit(main(['scene.toml', '--screenshot', 'x.png']))\n")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    r = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "pip install" in r.stderr and r.stderr.count("\n") == 1
+
+
+# -- with the real tracer, once it is there ---------------------------------------------------
+
+def _rtref_has(*names) -> bool:
+    import rtref
+    try:
+        for name in names:
+            getattr(rtref, name)
+    except (AttributeError, ImportError):
+        return False
+    return True
+
+
+needs_tracer = pytest.mark.skipif(not _rtref_has("trace_pixel", "render"),
+                                  reason="rtref.trace_pixel and rtref.render are not there yet")
+WHITTED = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                       "scenes", "whitted.toml")
+
+
+@offscreen
+@needs_tracer
+def test_pick_pixel_uses_the_tracer(scene, tmp_path):
+    import rtref
+    from viewer import RayTreeViewer
+    result = rtref.render(scene, width=32, height=24)
+    v = RayTreeViewer(scene, image=result.image, pixel=(16, 12), off_screen=True)
+    tree = v.tree
+    assert (tree.x, tree.y) == (16, 12) and tree.nodes[0].kind == "eye"
+    assert np.allclose(tree.color, result.image[12, 16], atol=1e-6)
+    for k in range(v.n_steps):
+        v.set_step(k)
+        for name, n in _expected_counts(tree, k).items():
+            assert v.rays.meshes[name].n_lines == n
+    v.screenshot(tmp_path / "t.png", step=0)
+    v.close()
+
+
+@offscreen
+@pytest.mark.skipif(not (_rtref_has("load_scene", "render", "trace_pixel") and os.path.exists(WHITTED)),
+                    reason="needs rtref.load_scene, render, trace_pixel and scenes/whitted.toml")
+def test_view_command_writes_a_screenshot(tmp_path):
+    from viewer.app import main
+    out = tmp_path / "whitted-view.png"
+    assert main([WHITTED, "--pixel", "80,60", "--screenshot", str(out), "--step", "1",
+                 "--size", "160x120"]) == 0
+    assert out.stat().st_size > 1000
+
+
+@offscreen
+def test_the_viewer_draws_into_a_given_plotter(scene, glass_tree):
+    from viewer import RayTreeViewer
+    pl = pv.Plotter(off_screen=True, window_size=[320, 240])
+    v = RayTreeViewer(scene, tree=glass_tree, plotter=pl, interactive=False)
+    assert v.plotter is pl and v._slider is None
+    assert v.next_step() == v.n_steps - 1
+    img = pl.screenshot(None, return_img=True)
+    assert img.shape[:2] == (240, 320) and img.std() > 5
+    pl.close()
+
+
+@offscreen
+@pytest.mark.skipif(not (_rtref_has("load_scene", "render", "trace_pixel") and os.path.exists(WHITTED)),
+                    reason="needs rtref.load_scene, render, trace_pixel and scenes/whitted.toml")
+def test_a_pixel_through_the_glass_sphere_of_the_whitted_scene(tmp_path):
+    """Step by step: the eye ray; then the shadow ray, the reflection and the refraction
+    into the glass; then the refraction out of it (with the internal reflection and an
+    attenuated shadow ray), each in its colour on the screenshot. (The ray inside the
+    glass is seen through its semi-transparent surface, tinted, so its colour is
+    checked on the rays outside only.)"""
+    import imageio.v3 as iio
+    import rtref
+    from dataclasses import replace
+    from viewer import RayTreeViewer
+    scene = rtref.load_scene(WHITTED)
+    scene = replace(scene, render=replace(scene.render, width=160, height=120))
+    glass = next(i for i, o in enumerate(scene.objects)
+                 if scene.materials[o.material].transmission > 0)
+    v = RayTreeViewer(scene, pixel=(123, 60), off_screen=True, window_size=(640, 480))
+    tree = v.tree
+    gen = generations(tree)
+    eye = tree.nodes[0]
+    assert eye.hit and eye.object_index == glass
+    into = [n for n in tree.nodes if n.kind == "transmission" and gen[n.index] == 1]
+    out = [n for n in tree.nodes if n.kind == "transmission" and n.parent == into[0].index]
+    assert into[0].inside and into[0].object_index == glass and not out[0].inside
+    # Snell at the entry: n1 sin(theta_i) = n2 sin(theta_t), checked on the stored vectors
+    cos_i = abs(eye.direction @ eye.normal)
+    cos_t = abs(into[0].direction @ eye.normal)
+    assert math.isclose(eye.n1 * math.sqrt(1 - cos_i ** 2), eye.n2 * math.sqrt(1 - cos_t ** 2),
+                        rel_tol=1e-6)
+    v.view_rays()
+    seen = {0: ["eye"], 1: ["shadow:lit", "reflection"],
+            2: ["transmission", "shadow:partial"]}
+    for step, kinds in seen.items():
+        path = v.screenshot(tmp_path / f"glass-{step}.png", step=step)
+        img = iio.imread(path)[..., :3].astype(int)
+        for kind in kinds:
+            color = np.round(np.array(STYLES[kind].color) * 255).astype(int)
+            assert np.sum(np.all(np.abs(img - color) <= 10, axis=-1)) > 20, (step, kind)
+    v.close()

@@ -1,0 +1,677 @@
+"""The ray-tree viewer: a scene in 3D, its rendered image, and one pixel's rays.
+
+:class:`RayTreeViewer` draws the scene (shapes in their materials' colours, glass
+semi-transparent, the lights, the camera with its frustum, and the image plane
+textured with the render) and the ray tree of one pixel, which it reveals step by
+step. Keys, the slider and mouse picking all call the same plain methods
+(:meth:`~RayTreeViewer.set_step`, :meth:`~RayTreeViewer.next_step`,
+:meth:`~RayTreeViewer.pick_pixel`, ...), so a test or a notebook drives exactly
+what a user does.
+
+:func:`main` is the ``rtref view`` command.
+
+pyvista is imported only when a viewer is built, so that the command can say how
+to install it when it is missing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from viewer.geometry import image_plane
+from viewer.panel import HELP
+from viewer.steps import MODES, step_plan
+
+__all__ = ["RayTreeViewer", "main", "INSTALL_HINT"]
+
+INSTALL_HINT = ("rtref view needs pyvista: install it with  pip install 'rtref[viewer]'"
+                "  (or  pip install pyvista)")
+
+BACKGROUND = "#1b1d23"
+VIEWS = ("overview", "rays", "camera")
+
+
+def _import_pyvista():
+    """pyvista, or ImportError with the install hint."""
+    try:
+        import pyvista
+    except ImportError as exc:   # pragma: no cover - exercised with pyvista hidden
+        raise ImportError(INSTALL_HINT) from exc
+    return pyvista
+
+
+def _prefer_egl_without_display() -> None:
+    """On Linux without a display, let VTK open its EGL window first.
+
+    VTK's wheels pick a window system at run time; without ``DISPLAY`` they try X
+    first and log a warning before falling back to EGL. An explicit
+    ``VTK_DEFAULT_OPENGL_WINDOW`` set by the user is kept.
+    """
+    if (sys.platform.startswith("linux") and not os.environ.get("DISPLAY")
+            and not os.environ.get("WAYLAND_DISPLAY")
+            and "VTK_DEFAULT_OPENGL_WINDOW" not in os.environ):
+        import ctypes.util
+        if ctypes.util.find_library("EGL"):
+            os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = "vtkEGLRenderWindow"
+
+
+class RayTreeViewer:
+    """A scene in 3D with the ray tree of one pixel, revealed step by step.
+
+    Parameters
+    ----------
+    scene : rtref.scene.Scene
+    image : ndarray, shape (H, W, 3), optional
+        The render of ``scene`` (linear RGB float, or sRGB uint8), drawn on the image
+        plane. Its size sets the pixel grid; the viewer's scene has its render size
+        set to match, so that :meth:`pick_pixel` traces the same pixels. Without an
+        image, the plane is drawn blank at the scene's render size.
+    pixel : (int, int), optional
+        Column and row of a pixel to trace at once with ``rtref.trace_pixel``.
+    plotter : pyvista.Plotter, optional
+        Draw into this plotter (a notebook's, a Qt window's, or one with subplots)
+        instead of making one. With pyvista's Jupyter backend, pass
+        ``pv.Plotter(notebook=True)`` and call ``viewer.plotter.show(jupyter_backend=...)``;
+        the methods of this class then drive the notebook view (``viewer.render()``
+        after each call pushes the frame).
+    off_screen : bool
+        Render without a window (screenshots, tests, machines without a display).
+    tree : rtref.raytree.RayTree, optional
+        A ray tree to show instead of tracing ``pixel``.
+    mode : {"level", "node"}
+        Step by recursion level or by single ray (see :mod:`viewer.steps`).
+    image_distance : float
+        How far in front of the eye the image plane is drawn (perspective cameras).
+    window_size : (int, int)
+        The window's size in screen pixels (when the viewer makes the plotter).
+    interactive : bool
+        Add the keys, the slider and mouse picking.
+    multi_samples : int
+        MSAA samples of a plotter the viewer makes. 4 draws smooth lines at half the
+        cost of pyvista's default 8; with software OpenGL (Mesa llvmpipe), where the
+        frame is the whole cost of a step, 0 halves it again.
+
+    Attributes
+    ----------
+    plotter : pyvista.Plotter
+    tree : rtref.raytree.RayTree or None
+    step : int
+        The current step, ``0 .. n_steps - 1``.
+    mode : str
+    current : int or None
+        The node whose numbers the panel shows.
+
+    Notes
+    -----
+    Keys: ``n`` / ``Right`` next step, ``p`` / ``Left`` previous, ``Home`` / ``End``
+    first / last, ``m`` switch level / node mode, ``]`` / ``[`` next / previous ray of
+    the current step (for the panel); ``o`` the overview, ``z`` zoom to the rays, ``i``
+    look through the camera's pinhole at the image. Right-click on the image plane
+    traces that pixel.
+    """
+
+    def __init__(self, scene, image=None, pixel=None, plotter=None, off_screen=False, *,
+                 tree=None, mode="level", image_distance=1.0, window_size=(1024, 768),
+                 interactive=True, multi_samples=4):
+        pv = _import_pyvista()
+        from viewer import scene_meshes as sm
+        from viewer.ray_layers import STYLES, Lengths
+        from viewer.ray_meshes import RayMeshes
+
+        if mode not in MODES:
+            raise ValueError(f"mode: expected one of {MODES}, got {mode!r}")
+        if image is not None:
+            image = np.asarray(image)
+            if image.ndim != 3 or image.shape[2] < 3:
+                raise ValueError(f"image: expected an array of shape (H, W, 3), got {image.shape}")
+            h, w = image.shape[:2]
+            if (scene.render.width, scene.render.height) != (w, h):
+                scene = replace(scene, render=replace(scene.render, width=w, height=h))
+        self.scene = scene
+        self.image = image
+        self.mode = mode
+        self.tree = None
+        self.plan = None
+        self.step = 0
+        self.current = None
+        self._overlays = True
+        self.timings: dict[str, float] = {}
+        t0 = time.perf_counter()
+
+        if plotter is None:
+            if off_screen:
+                _prefer_egl_without_display()
+            plotter = pv.Plotter(off_screen=off_screen, window_size=list(window_size),
+                                 title="rtref view")
+            plotter.render_window.SetMultiSamples(int(multi_samples))
+        self.plotter = plotter
+        plotter.set_background(BACKGROUND)
+
+        r = scene.render
+        self.image_plane = image_plane(scene.camera, r.width, r.height, image_distance)
+        self.extent = sm.scene_extent(scene)
+        self.lengths = Lengths.for_scale(self.extent.radius)
+        self.scene_actors = self._add_scene(sm)
+        self.rays = RayMeshes(plotter, STYLES)
+        self._panel = plotter.add_text("", position="upper_left", font_size=10,
+                                       font="courier", color="white", name="rtref:panel")
+        text_prop = self._panel.GetTextProperty()
+        text_prop.SetBackgroundColor(0.07, 0.07, 0.09)
+        text_prop.SetBackgroundOpacity(0.7)
+        self._legend = self._add_legend()
+        self._slider = None
+        if interactive:
+            self._add_interaction()
+            self._panel.SetText(3, HELP)          # 3: the upper right corner
+        self._set_camera_overview()
+        self.timings["build"] = time.perf_counter() - t0
+
+        if tree is not None:
+            self.set_tree(tree)
+        elif pixel is not None:
+            self.pick_pixel(*pixel)
+        else:
+            self._update_panel()
+
+    # -- building -------------------------------------------------------------
+
+    def _add_scene(self, sm) -> dict:
+        pl, scene = self.plotter, self.scene
+        actors = {}
+        for i, obj in enumerate(scene.objects):
+            mesh, style = sm.shape_item(obj, scene.materials.get(obj.material), self.extent)
+            actors[f"object:{i}"] = pl.add_mesh(mesh, pickable=False, reset_camera=False,
+                                                name=f"rtref:object:{i}", **style)
+        for i, light in enumerate(scene.lights):
+            for j, (mesh, style) in enumerate(sm.light_meshes(light, self.extent)):
+                actors[f"light:{i}:{j}"] = pl.add_mesh(mesh, pickable=False, reset_camera=False,
+                                                       name=f"rtref:light:{i}:{j}", **style)
+        far = np.linalg.norm(self.extent.center - self.image_plane.eye) + self.extent.radius
+        eye, frustum = sm.camera_meshes(self.image_plane, far)
+        actors["camera"] = pl.add_mesh(eye, color="white", pickable=False, reset_camera=False,
+                                       name="rtref:camera")
+        actors["frustum"] = pl.add_mesh(frustum, color="#9aa0aa", line_width=1, lighting=False,
+                                        pickable=False, reset_camera=False, name="rtref:frustum")
+        plane = sm.image_plane_mesh(self.image_plane)
+        if self.image is not None:
+            actors["image"] = pl.add_mesh(plane, texture=sm.image_texture(self.image),
+                                          lighting=False, pickable=True, reset_camera=False,
+                                          name="rtref:image")
+        else:
+            actors["image"] = pl.add_mesh(plane, color="#40444c", lighting=False, pickable=True,
+                                          reset_camera=False, name="rtref:image")
+        return actors
+
+    def _add_legend(self):
+        from viewer.ray_layers import STYLES
+        names = ["eye", "shadow:lit", "shadow:partial", "shadow:blocked", "reflection",
+                 "transmission", "normal", "tir", "miss"]
+        labels = [[STYLES[n].label, STYLES[n].color, "rectangle"] for n in names]
+        return self.plotter.add_legend(labels=labels, bcolor=(0.1, 0.1, 0.12), border=False,
+                                       size=(0.2, 0.22), loc="lower left")
+
+    def show_overlays(self, visible: bool = True) -> None:
+        """Show or hide the text panel, the legend and the slider (for clean figures)."""
+        self._overlays = visible
+        self._panel.SetVisibility(visible)
+        self._legend.SetVisibility(visible)
+        if self._slider is not None:
+            self._slider.SetEnabled(visible and self.n_steps > 1)
+        self.render()
+
+    def _add_interaction(self) -> None:
+        pl = self.plotter
+        for key, fn in (("n", self.next_step), ("Right", self.next_step),
+                        ("p", self.prev_step), ("Left", self.prev_step),
+                        ("Home", self.first_step), ("End", self.last_step),
+                        ("m", self.toggle_mode), ("o", self.overview), ("z", self.view_rays),
+                        ("i", self.look_through_camera),
+                        ("bracketright", self.next_node), ("bracketleft", self.prev_node)):
+            pl.add_key_event(key, lambda fn=fn: fn())
+        self._slider = pl.add_slider_widget(
+            self._on_slider, rng=[0, 1], value=0, title="step",
+            pointa=(0.62, 0.08), pointb=(0.96, 0.08), fmt="%.0f",
+            interaction_event="always", style="modern", title_height=0.02)
+        self._slider.SetEnabled(False)
+        pl.enable_surface_point_picking(callback=self._on_pick, show_message=False,
+                                        show_point=False, picker="cell")
+        pl.pickable_actors = [self.scene_actors["image"]]
+
+    def _look_at_sphere(self, center, radius, direction=None, up=None) -> None:
+        """Frame a sphere, seen along ``-direction`` (default: from behind, right of
+        and above the scene's camera)."""
+        ip = self.image_plane
+        cam = self.plotter.camera
+        d = ip.w + 0.9 * ip.u + 0.6 * ip.v if direction is None else np.asarray(direction, float)
+        d = d / np.linalg.norm(d)
+        up = ip.v if up is None else np.asarray(up, float)
+        dist = 1.1 * radius / np.sin(np.radians(cam.view_angle) / 2)
+        cam.focal_point = tuple(center)
+        cam.position = tuple(np.asarray(center) + dist * d)
+        cam.up = tuple(up)
+        self.plotter.reset_camera_clipping_range()
+
+    def _set_camera_overview(self) -> None:
+        self._look_at_sphere(self.extent.center, self.extent.radius)
+
+    def view_rays(self) -> None:
+        """Zoom to the eye ray's first hit, looking at its plane of incidence.
+
+        The view frames the surface the eye ray hits (a sphere whole, other shapes
+        around the rays' hits on them) and looks along the normal of the plane that
+        holds the eye ray and the surface normal at its hit: the plane of the lecture's
+        reflection and refraction drawings (through a sphere, the refracted path stays
+        in it).
+        """
+        from viewer.ray_layers import is_shadow_kind
+        if self.tree is None:
+            return self.overview()
+        self._show_camera_marks(True)
+        self.plotter.camera.disable_parallel_projection()
+        eye_ray = self.tree.nodes[0]
+        if not eye_ray.hit or eye_ray.object_index < 0:
+            return self.overview()
+        # The first surface hit and what happens on it (the entry and exit of a glass).
+        obj = self.scene.objects[eye_ray.object_index]
+        if obj.type == "sphere":
+            center, radius = np.asarray(obj.center, float), 1.6 * float(obj.radius)
+        else:
+            pts = np.array([n.point for n in self.tree.nodes
+                            if n.object_index == eye_ray.object_index and n.point is not None
+                            and not is_shadow_kind(n.kind)])
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            center = 0.5 * (lo + hi)
+            radius = max(0.8 * float(np.linalg.norm(hi - lo)), 0.15 * self.extent.radius)
+        ip = self.image_plane
+        direction = up = None
+        if eye_ray.normal is not None:
+            side = np.cross(eye_ray.direction, eye_ray.normal)
+            if np.linalg.norm(side) > 1e-3:
+                side = side / np.linalg.norm(side)
+                # Of the two sides, the one nearer the camera's up (and its back).
+                direction = side if side @ (ip.v + 0.3 * ip.w) >= 0 else -side
+                up = ip.v - (ip.v @ direction) * direction
+                if np.linalg.norm(up) < 1e-3:
+                    up = np.asarray(eye_ray.normal, float)
+        self._look_at_sphere(center, radius, direction, up)
+        self.render()
+
+    def _show_camera_marks(self, visible: bool) -> None:
+        self.scene_actors["camera"].SetVisibility(visible)
+        self.scene_actors["frustum"].SetVisibility(visible)
+
+    def look_through_camera(self) -> None:
+        """Put the view at the scene camera's pinhole, looking along its axis.
+
+        From there the textured image plane covers exactly the view, and each of its
+        pixels lines up with the part of the scene that pixel's eye ray passes through.
+        The camera's own marks (the eye, the frustum) are hidden until :meth:`overview`.
+        """
+        ip, c = self.image_plane, self.scene.camera
+        self._show_camera_marks(False)
+        cam = self.plotter.camera
+        cam.position = tuple(ip.eye)
+        cam.focal_point = tuple(ip.eye - ip.w)
+        cam.up = tuple(ip.v)
+        if ip.orthographic:
+            cam.enable_parallel_projection()
+            cam.parallel_scale = ip.half_height
+        else:
+            cam.disable_parallel_projection()
+            cam.view_angle = float(c.fov)
+        self.plotter.reset_camera_clipping_range()
+        self.render()
+
+    def overview(self) -> None:
+        """Back to the default 3D view of the whole scene."""
+        self._show_camera_marks(True)
+        self.plotter.camera.disable_parallel_projection()
+        self._set_camera_overview()
+        self.render()
+
+    # -- the tree -------------------------------------------------------------
+
+    def set_tree(self, tree, step=None) -> None:
+        """Show ``tree``, at ``step`` (default: the whole tree).
+
+        Parameters
+        ----------
+        tree : rtref.raytree.RayTree
+        step : int, optional
+        """
+        from viewer.ray_layers import build_layers
+        self.tree = tree
+        self.plan = step_plan(tree, self.mode)
+        self.rays.set_layers(build_layers(tree, self.plan.step_of_node, self.lengths))
+        self._update_slider_range()
+        self.set_step(self.n_steps - 1 if step is None else step)
+
+    def pick_pixel(self, x: int, y: int):
+        """Trace pixel column ``x``, row ``y`` with ``rtref.trace_pixel`` and show its tree.
+
+        Returns
+        -------
+        rtref.raytree.RayTree
+        """
+        w, h = self.image_plane.width, self.image_plane.height
+        if not (0 <= int(x) < w and 0 <= int(y) < h):
+            raise ValueError(f"pixel: expected 0 <= x < {w} and 0 <= y < {h}, got ({x}, {y})")
+        import rtref
+        tree = rtref.trace_pixel(self.scene, int(x), int(y))
+        self.set_tree(tree)
+        return tree
+
+    def pixel_at(self, point) -> tuple[int, int]:
+        """The pixel of the image plane under a 3D ``point`` of it."""
+        return self.image_plane.pixel_at(point)
+
+    def pick_point(self, point):
+        """Trace the pixel under ``point`` on the image plane (what a click does)."""
+        return self.pick_pixel(*self.pixel_at(point))
+
+    def _on_pick(self, point) -> None:
+        if point is not None:
+            self.pick_point(np.asarray(point, dtype=np.float64))
+
+    # -- stepping -------------------------------------------------------------
+
+    @property
+    def n_steps(self) -> int:
+        """Number of steps of the current tree in the current mode (0 without a tree)."""
+        return self.plan.n_steps if self.plan is not None else 0
+
+    def set_step(self, k: int) -> int:
+        """Show the tree up to step ``k`` (clamped), highlighting step ``k``'s rays.
+
+        Returns
+        -------
+        int
+            The step now shown.
+        """
+        if self.plan is None:
+            return 0
+        t0 = time.perf_counter()
+        k = self.plan.clamp(k)
+        self.step = k
+        self.rays.show_step(k)
+        at = self.plan.nodes_at(k)
+        self.current = int(at[0]) if len(at) else None
+        self._update_panel()
+        if self._slider is not None:
+            self._slider.GetRepresentation().SetValue(k)
+        self.render()
+        self.timings["step"] = time.perf_counter() - t0
+        return k
+
+    def next_step(self) -> int:
+        """One step further (stays at the last)."""
+        return self.set_step(self.step + 1)
+
+    def prev_step(self) -> int:
+        """One step back (stays at the first)."""
+        return self.set_step(self.step - 1)
+
+    def first_step(self) -> int:
+        return self.set_step(0)
+
+    def last_step(self) -> int:
+        return self.set_step(self.n_steps - 1)
+
+    def set_mode(self, mode: str) -> None:
+        """Step by ``"level"`` or by ``"node"``; keeps the current ray in view."""
+        if mode not in MODES:
+            raise ValueError(f"mode: expected one of {MODES}, got {mode!r}")
+        self.mode = mode
+        if self.tree is None:
+            return
+        current = self.current
+        self.plan = step_plan(self.tree, mode)
+        from viewer.ray_layers import build_layers
+        self.rays.set_layers(build_layers(self.tree, self.plan.step_of_node, self.lengths))
+        self._update_slider_range()
+        self.set_step(self.plan.step_of_node[current] if current is not None else 0)
+
+    def toggle_mode(self) -> None:
+        self.set_mode(MODES[(MODES.index(self.mode) + 1) % len(MODES)])
+
+    def select_node(self, index: int) -> None:
+        """Show node ``index``'s numbers in the panel (it need not be in the current step)."""
+        if self.tree is None or not 0 <= index < len(self.tree.nodes):
+            raise ValueError(f"index: expected a node of the tree, got {index}")
+        self.current = int(index)
+        self._update_panel()
+        self.render()
+
+    def _cycle_node(self, delta: int) -> None:
+        if self.plan is None:
+            return
+        at = list(self.plan.nodes_at(self.step))
+        if not at:
+            return
+        i = at.index(self.current) if self.current in at else -delta
+        self.select_node(at[(i + delta) % len(at)])
+
+    def next_node(self) -> None:
+        """The panel shows the next ray of the current step."""
+        self._cycle_node(+1)
+
+    def prev_node(self) -> None:
+        """The panel shows the previous ray of the current step."""
+        self._cycle_node(-1)
+
+    def visible_segments(self) -> dict[str, int]:
+        """The number of items shown per layer (ray segments, normals, markers)."""
+        return self.rays.shown()
+
+    # -- panel and slider -----------------------------------------------------
+
+    @property
+    def panel_text(self) -> str:
+        """The text panel's content."""
+        return self._panel_text
+
+    def _update_panel(self) -> None:
+        from viewer.panel import node_text, summary_text
+        if self.tree is None:
+            text = "no pixel traced yet"
+        else:
+            n_in = len(self.plan.nodes_at(self.step))
+            text = summary_text(self.tree, self.mode, self.step, self.n_steps, self.current, n_in)
+            if self.current is not None:
+                text += "\n\n" + node_text(self.tree, self.current, self.scene)
+        self._panel_text = text
+        self._panel.SetText(2, text)           # 2: the upper left corner
+
+    def _update_slider_range(self) -> None:
+        if self._slider is None:
+            return
+        rep = self._slider.GetRepresentation()
+        rep.SetMinimumValue(0)
+        rep.SetMaximumValue(max(self.n_steps - 1, 1e-6))
+        self._slider.SetEnabled(self._overlays and self.n_steps > 1)
+
+    def _on_slider(self, value) -> None:
+        if self.plan is None:
+            return
+        k = int(round(value))
+        if k != self.step:
+            self.set_step(k)
+        else:
+            self._slider.GetRepresentation().SetValue(k)
+
+    # -- output ---------------------------------------------------------------
+
+    def render(self) -> None:
+        """Redraw (a no-op before the window is shown, when pyvista defers it)."""
+        self.plotter.render()
+
+    def show(self, **kwargs):
+        """Open the window (or the notebook view) and hand it to the user."""
+        return self.plotter.show(**kwargs)
+
+    def screenshot(self, path, step=None, window_size=None):
+        """Render off screen and write a PNG, atomically (a temporary file, then a rename).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+        step : int, optional
+            Show this step first (clamped to the tree's steps).
+        window_size : (int, int), optional
+
+        Returns
+        -------
+        str
+            The path written.
+        """
+        import imageio.v3 as iio
+        if step is not None:
+            self.set_step(step)
+        if window_size is not None:
+            self.plotter.window_size = list(window_size)
+        self.render()
+        img = self.plotter.screenshot(None, return_img=True)
+        path = os.fspath(path)
+        folder = os.path.dirname(os.path.abspath(path))
+        fd, tmp = tempfile.mkstemp(prefix=".rtref-view-", suffix=".png", dir=folder)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(iio.imwrite("<bytes>", img, extension=".png"))
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        return path
+
+    def close(self) -> None:
+        self.plotter.close()
+
+
+# -- the command ----------------------------------------------------------------
+
+class _ArgumentError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):          # one line, no usage dump
+        raise _ArgumentError(message)
+
+
+def _pair(text: str, sep: str, what: str) -> tuple[int, int]:
+    try:
+        a, b = (int(s) for s in text.lower().split(sep))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    return a, b
+
+
+def _pixel(text):
+    return _pair(text, ",", "X,Y (two integers)")
+
+
+def _size(text):
+    w, h = _pair(text, "x", "WxH (two positive integers)")
+    if w <= 0 or h <= 0:
+        raise argparse.ArgumentTypeError(f"expected WxH (two positive integers), got {text!r}")
+    return w, h
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="rtref view",
+                description="Show a scene in 3D and step through the ray tree of one pixel.")
+    p.add_argument("scene", metavar="SCENE", help="scene file (TOML)")
+    p.add_argument("--pixel", type=_pixel, metavar="X,Y",
+                   help="trace this pixel (column X, row Y; row 0 at the top)")
+    p.add_argument("--screenshot", metavar="OUT.png",
+                   help="render off screen to this PNG instead of opening a window")
+    p.add_argument("--step", type=int, metavar="K",
+                   help="show the tree up to step K (default: the whole tree)")
+    p.add_argument("--size", type=_size, default=(160, 120), metavar="WxH",
+                   help="size of the render on the image plane (default 160x120)")
+    p.add_argument("--mode", choices=MODES, default="level",
+                   help="step by recursion level or by single ray (default level)")
+    p.add_argument("--view", choices=VIEWS, default="overview",
+                   help="where to look from: the whole scene, close to the rays, or"
+                        " through the camera's pinhole (default overview)")
+    p.add_argument("--window", type=_size, default=(1024, 768), metavar="WxH",
+                   help="window or screenshot size in screen pixels (default 1024x768)")
+    return p
+
+
+def main(argv=None) -> int:
+    """``rtref view SCENE [--pixel X,Y] [--screenshot OUT.png] [--step K] [--size WxH]``.
+
+    Also ``--mode level|node``, ``--view overview|rays|camera`` and ``--window WxH``.
+    The image on the image plane is rendered with ``rtref.render`` at ``--size``
+    (default 160x120), and pixels are traced at that size.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``view`` (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, 2 for bad arguments, a bad scene, or pyvista missing
+        (each reported as one line on stderr).
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        args = _parser().parse_args(argv)
+    except _ArgumentError as exc:
+        print(f"rtref view: error: {exc}", file=sys.stderr)
+        return 2
+    except SystemExit as exc:          # --help
+        return int(exc.code or 0)
+    try:
+        _import_pyvista()
+    except ImportError:
+        print(INSTALL_HINT, file=sys.stderr)
+        return 2
+    if args.step is not None and args.step < 0:
+        print(f"rtref view: error: --step: expected K >= 0, got {args.step}", file=sys.stderr)
+        return 2
+    width, height = args.size
+    if args.pixel is not None and not (0 <= args.pixel[0] < width and 0 <= args.pixel[1] < height):
+        print(f"rtref view: error: --pixel: expected 0 <= X < {width} and 0 <= Y < {height},"
+              f" got {args.pixel[0]},{args.pixel[1]}", file=sys.stderr)
+        return 2
+    if args.screenshot is None and sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        print("rtref view: error: no display; use --screenshot OUT.png to render off screen",
+              file=sys.stderr)
+        return 2
+
+    import rtref
+    try:
+        scene = rtref.load_scene(args.scene)
+    except (OSError, ValueError) as exc:
+        print(f"rtref view: error: {exc}", file=sys.stderr)
+        return 2
+    scene = replace(scene, render=replace(scene.render, width=width, height=height))
+    image = rtref.render(scene, width=width, height=height).image
+
+    viewer = RayTreeViewer(scene, image=image, pixel=args.pixel, off_screen=bool(args.screenshot),
+                           mode=args.mode, window_size=args.window)
+    if args.step is not None:
+        viewer.set_step(args.step)
+    if args.view == "rays":
+        viewer.view_rays()
+    elif args.view == "camera":
+        viewer.look_through_camera()
+    if args.screenshot:
+        viewer.screenshot(args.screenshot)
+        viewer.close()
+        return 0
+    viewer.show()
+    return 0

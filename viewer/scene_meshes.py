@@ -1,0 +1,259 @@
+"""pyvista meshes of a scene: shapes, lights, the camera and its textured image plane.
+
+Every function returns plain :class:`pyvista.PolyData` (and the keyword arguments
+for ``Plotter.add_mesh``), so a plotter of any backend can show them. An infinite
+plane is drawn as a large square around the scene; glass (``transmission > 0``)
+is semi-transparent; lights are drawn emissive (unlit) in their colour.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pyvista as pv
+
+from viewer.geometry import ImagePlane
+
+__all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style",
+           "light_meshes", "camera_meshes", "image_plane_mesh", "image_texture"]
+
+_DEFAULT_COLOR = (0.8, 0.8, 0.8)
+
+
+@dataclass(frozen=True)
+class Extent:
+    """Where the bounded part of a scene is: a centre and a radius, in world units."""
+
+    center: np.ndarray
+    radius: float
+
+
+def scene_extent(scene) -> Extent:
+    """A sphere around the camera, its target, the bounded shapes and the placed lights.
+
+    Infinite planes are left out (they are drawn as squares sized from this).
+    """
+    pts = [np.asarray(scene.camera.position, float), np.asarray(scene.camera.look_at, float)]
+    for obj in scene.objects:
+        if obj.type == "sphere":
+            c, r = np.asarray(obj.center, float), float(obj.radius)
+            pts += [c - r, c + r]
+        elif obj.type == "rect":
+            r = 0.5 * float(np.hypot(*obj.size))
+            c = np.asarray(obj.center, float)
+            pts += [c - r, c + r]
+        elif obj.type == "disk":
+            c, r = np.asarray(obj.center, float), float(obj.radius)
+            pts += [c - r, c + r]
+    for light in scene.lights:
+        if light.type != "directional":
+            pts.append(np.asarray(light.position, float))
+    pts = np.array(pts)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    return Extent(center=0.5 * (lo + hi), radius=max(0.5 * float(np.linalg.norm(hi - lo)), 1e-3))
+
+
+def to_srgb8(image) -> np.ndarray:
+    """A linear RGB image as 8-bit sRGB, shape (H, W, 3) uint8 (uint8 input is kept).
+
+    Notes
+    -----
+    The sRGB transfer function: ``12.92 c`` for ``c <= 0.0031308``, else
+    ``1.055 c^(1/2.4) - 0.055``; values are clipped to ``[0, 1]`` first.
+    """
+    image = np.asarray(image)
+    if image.dtype == np.uint8:
+        return image[..., :3]
+    c = np.clip(np.nan_to_num(image[..., :3].astype(np.float64)), 0.0, 1.0)
+    s = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
+    return np.round(s * 255.0).astype(np.uint8)
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+def _tangents(normal, up=None) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors spanning the plane of ``normal``: ``a`` and ``b = up`` (if given)."""
+    n = _unit(normal)
+    if up is None:
+        e = np.eye(3)[int(np.argmin(np.abs(n)))]   # the world axis least along n
+        a = _unit(np.cross(n, e))
+        return a, np.cross(n, a)
+    b = np.asarray(up, dtype=np.float64)
+    b = _unit(b - (b @ n) * n)
+    return np.cross(b, n), b
+
+
+def _grid(center, a, b, size_a, size_b, res_a, res_b) -> pv.PolyData:
+    """A rectangle of ``res_a`` x ``res_b`` quads centred at ``center`` along ``a`` and ``b``."""
+    sa = np.linspace(-0.5, 0.5, res_a + 1) * size_a
+    sb = np.linspace(-0.5, 0.5, res_b + 1) * size_b
+    A, B = np.meshgrid(sa, sb, indexing="ij")
+    pts = np.asarray(center, float) + A.reshape(-1, 1) * a + B.reshape(-1, 1) * b
+    i, j = np.meshgrid(np.arange(res_a), np.arange(res_b), indexing="ij")
+    p0 = (i * (res_b + 1) + j).ravel()
+    quads = np.column_stack([np.full_like(p0, 4), p0, p0 + res_b + 1, p0 + res_b + 2, p0 + 1])
+    return pv.PolyData(pts, faces=quads.ravel())
+
+
+def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.PolyData:
+    """The surface of one scene shape.
+
+    Parameters
+    ----------
+    shape : rtref.scene.Sphere, Plane, Rect or Disk
+    extent : Extent
+        Sizes the square that stands for an infinite plane (5 scene radii wide).
+    checker_size : float, optional
+        If the material has a checkerboard, its cube edge: the mesh is made fine
+        enough to show it.
+
+    Returns
+    -------
+    pyvista.PolyData
+    """
+    kind = shape.type
+    if kind == "sphere":
+        res = 96 if checker_size else 48
+        return pv.Sphere(radius=float(shape.radius), center=shape.center,
+                         theta_resolution=res, phi_resolution=res * 2 // 3)
+    if kind == "plane":
+        n = _unit(shape.normal)
+        p0 = np.asarray(shape.point, float)
+        c = extent.center - ((extent.center - p0) @ n) * n   # the scene's centre, on the plane
+        side = 5.0 * extent.radius
+        a, b = _tangents(n)
+        if checker_size:
+            # Snap the square to the checker so that cell edges fall on cube faces.
+            # (Exact for axis-aligned planes, whose tangents are world axes.)
+            c = c - (c @ a % checker_size) * a - (c @ b % checker_size) * b
+            res = 2 * int(min(100, max(1, np.ceil(side / checker_size / 2))))
+            side = res * checker_size
+        else:
+            res = 1
+        return _grid(c, a, b, side, side, res, res)
+    if kind == "rect":
+        a, b = _tangents(shape.normal, shape.up)
+        res = 64 if checker_size else 1
+        return _grid(shape.center, a, b, float(shape.size[0]), float(shape.size[1]), res, res)
+    if kind == "disk":
+        r_res, c_res = (24, 96) if checker_size else (1, 64)
+        return pv.Disc(center=shape.center, inner=0.0, outer=float(shape.radius),
+                       normal=shape.normal, r_res=r_res, c_res=c_res)
+    raise ValueError(f"shape: unknown type {kind!r}")
+
+
+def _checker_colors(mesh: pv.PolyData, base, checker) -> np.ndarray:
+    """Per-cell uint8 RGB of a 3D checkerboard of cubes of edge ``checker.size``."""
+    c = mesh.cell_centers().points
+    parity = np.floor(c / float(checker.size)).astype(np.int64).sum(axis=1) % 2
+    colors = np.where(parity[:, None] == 0, np.asarray(base, float), np.asarray(checker.color, float))
+    return to_srgb8(colors)
+
+
+def material_style(material) -> dict:
+    """``add_mesh`` keyword arguments for a material: its colour; glass semi-transparent."""
+    if material is None:
+        return {"color": _DEFAULT_COLOR}
+    kt = float(material.transmission)
+    style = {"color": to_srgb8(np.asarray(material.color, float)).tolist(),
+             "specular": float(min(1.0, material.specular + material.reflection)),
+             "specular_power": float(max(1.0, min(128.0, material.shininess)))}
+    if kt > 0.0:
+        style["opacity"] = float(np.clip(1.0 - 0.75 * kt, 0.2, 0.85))
+    return style
+
+
+def shape_item(shape, material, extent: Extent) -> tuple[pv.PolyData, dict]:
+    """The mesh of a shape with the ``add_mesh`` arguments of its material."""
+    checker = getattr(material, "checker", None) if material is not None else None
+    mesh = shape_mesh(shape, extent, checker.size if checker else None)
+    style = material_style(material)
+    if checker:
+        mesh.cell_data["rgb"] = _checker_colors(mesh, material.color, checker)
+        style.pop("color")
+        style.update(scalars="rgb", rgb=True)
+    style["smooth_shading"] = shape.type == "sphere"
+    return mesh, style
+
+
+def light_meshes(light, extent: Extent) -> list[tuple[pv.PolyData, dict]]:
+    """How a light is drawn: a point as a small sphere, a directional light as an
+    arrow towards the scene, an area light as its shape; all in the light's colour."""
+    color = to_srgb8(np.clip(np.asarray(light.color, float), 0, 1)).tolist()
+    emissive = {"color": color, "lighting": False}
+    r = extent.radius
+    kind = light.type
+    if kind == "point":
+        return [(pv.Sphere(radius=0.03 * r, center=light.position), emissive)]
+    if kind == "directional":
+        d = _unit(light.direction)
+        start = extent.center - 1.1 * r * d
+        arrow = pv.Arrow(start=start, direction=d, scale=0.5 * r, tip_length=0.3,
+                         tip_radius=0.12, shaft_radius=0.04)
+        return [(arrow, {"color": color})]
+    if kind == "rect":
+        a, b = _tangents(light.normal, light.up)
+        mesh = _grid(light.position, a, b, float(light.size[0]), float(light.size[1]), 1, 1)
+    elif kind == "disk":
+        mesh = pv.Disc(center=light.position, inner=0.0, outer=float(light.radius),
+                       normal=light.normal, r_res=1, c_res=48)
+    elif kind == "sphere":
+        mesh = pv.Sphere(radius=float(light.radius), center=light.position)
+    else:
+        raise ValueError(f"light: unknown type {kind!r}")
+    items = [(mesh, emissive)]
+    if kind in ("rect", "disk"):
+        p = np.asarray(light.position, float)
+        items.append((pv.Line(p, p + 0.1 * r * _unit(light.normal)), emissive))
+    return items
+
+
+def _lines(points) -> pv.PolyData:
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    n = len(pts) // 2
+    cells = np.column_stack([np.full(n, 2), 2 * np.arange(n), 2 * np.arange(n) + 1]).ravel()
+    return pv.PolyData(pts, lines=cells)
+
+
+def camera_meshes(plane: ImagePlane, far: float) -> tuple[pv.PolyData, pv.PolyData]:
+    """The camera's eye (a small sphere) and its view frustum (lines) out to ``far``.
+
+    The frustum's edges pass through the image plane's corners; for an orthographic
+    camera they are parallel to ``-w``.
+    """
+    corners = plane.corners
+    segs = []
+    for c in corners:
+        if plane.orthographic:
+            start, d = c + plane.w * np.linalg.norm(plane.center - plane.eye), -plane.w
+        else:
+            start, d = plane.eye, _unit(c - plane.eye)
+        segs += [start, start + far * d]
+    for i in range(4):
+        segs += [corners[i], corners[(i + 1) % 4]]
+    scale = max(plane.half_width, plane.half_height)
+    eye = pv.Sphere(radius=0.04 * scale, center=plane.eye)
+    return eye, _lines(segs)
+
+
+def image_plane_mesh(plane: ImagePlane) -> pv.PolyData:
+    """The image rectangle, one quad with texture coordinates: row 0 of the image at the top."""
+    mesh = pv.PolyData(plane.corners, faces=[4, 0, 1, 2, 3])
+    mesh.active_texture_coordinates = np.array([[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
+    return mesh
+
+
+def image_texture(image) -> pv.Texture:
+    """The rendered image as a texture (nearest-pixel, so pixels show as squares).
+
+    ``pyvista.Texture`` takes row 0 of the array as the top of the image, the
+    image's own convention.
+    """
+    tex = pv.Texture(np.ascontiguousarray(to_srgb8(image)))
+    tex.interpolate = False
+    tex.mipmap = False
+    return tex
