@@ -88,6 +88,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--only", metavar="NAME", help="run only the cases whose name contains NAME")
     p.set_defaults(func=cmd_bench)
 
+    from rtref.study import add_study_parser
+
+    add_study_parser(sub)
+
     p = sub.add_parser("view", help="show a scene and a pixel's ray tree in 3D (pyvista)",
                        add_help=False)
     p.add_argument("rest", nargs=argparse.REMAINDER)
