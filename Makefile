@@ -9,7 +9,7 @@ STAMP   = $(VENV)/.installed-stamp
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[viewer,test,plots]'
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[viewer,test,plots,dask]'
 	touch $(STAMP)
 
 ## demo: set up, then render the default scene (scenes/whitted.toml) to whitted.png
