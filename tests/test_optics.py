@@ -698,12 +698,13 @@ def test_fresnel_is_one_beyond_and_tends_to_one_at_the_critical_angle(indices, l
         assert float(optics.fresnel_dielectric(cos_beyond, n1, n2)) == 1.0
         assert float(optics.schlick(cos_beyond, n1, n2)) == 1.0
     # below: 1 - F <= 2 (1 + eta^2) cos(theta_t) / (eta cos(theta_i)), which tends to 0 as theta -> theta_c
+    # (from 1 - r^2 = 4 a c2 / (a + c2)^2 <= 4 c2 / a). The computed cos^2(theta_t) = k may exceed
+    # the exact one by the rounding band.
     cos_below = dtype(math.cos(theta_c - delta))
-    k, cos_t = exact_cos_t(cos_below, n1, n2)
+    k, _ = exact_cos_t(cos_below, n1, n2)
+    cos_t_max = math.sqrt(max(k + 4 * e * (1 + eta**2), 0.0))
     r = float(optics.fresnel_dielectric(cos_below, n1, n2))
-    bound = 2 * (1 + eta**2) * cos_t / (eta * float(cos_below))
-    slack = 16 * e * float(sqrt_conditioning(np.array(k), dtype))
-    assert 1 - r <= bound + slack
+    assert 1 - r <= 2 * (1 + eta**2) * cos_t_max / (eta * float(cos_below)) + 16 * e
     assert r <= 1
 
 
