@@ -47,6 +47,8 @@ MEANINGS = {
         "adaptive_max_level": "adaptive: no cell is subdivided more than this many times; "
                               "at least `adaptive_min_level`",
         "adaptive_jitter": "adaptive: jitter the sample positions within their cells",
+        "importance": "sample area lights and glossy lobes by importance, in blocks of equal "
+                      "weight (see below); `false`: uniformly, for comparison",
     },
     "camera": {
         "type": "projection: perspective (rays from `position`) or orthographic (parallel rays)",
@@ -70,7 +72,9 @@ MEANINGS = {
                         "transmittance",
         "ior": "index of refraction of the material's inside",
         "fresnel": "weight `kr` and `kt` by the exact dielectric Fresnel term",
-        "roughness": "> 0: fuzzy (glossy) reflection and transmission; the spread of the lobe",
+        "roughness": "> 0: fuzzy (glossy) reflection and transmission: rays drawn in the lobe "
+                     "`cos^n` around the ideal ray, `n = 2 / roughness^2 - 2` (0 from 1 up); "
+                     "for small values about the lobe's RMS angle in radians",
         "checker": "a 3D checkerboard of `color` and a second colour (see below); "
                    "absent: a plain colour",
     },
@@ -90,7 +94,8 @@ MEANINGS = {
         "normal": "the side that emits",
         "up": "the direction of the height; made orthogonal to `normal`",
         "radius": "radius of the disk or sphere",
-        "samples": "shadow rays per shading point towards the area light",
+        "samples": "shadow rays per shading point towards the area light, to stratified points "
+                   "on it; with 1, the pixel's samples together cover the light",
     },
     "objects": {
         "type": "kind of shape",

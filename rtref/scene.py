@@ -37,6 +37,7 @@ class RenderSettings:
     adaptive_min_level: int = 0      # adaptive: subdivide every pixel at least this often
     adaptive_max_level: int = 2      # adaptive: never subdivide more often than this
     adaptive_jitter: bool = False    # adaptive: jitter the sample positions within their cells
+    importance: bool = True          # area lights and glossy lobes: importance sampling (False: uniform)
 
 
 @dataclass(frozen=True)

@@ -43,7 +43,7 @@ __all__ = ["load_scene", "scene_to_dict", "with_overrides"]
 # A vector whose length is within this of 1 counts as unit length, and an ``up``
 # whose cosine with ``normal`` is within this of 0 counts as orthogonal: such
 # vectors are kept bit for bit, so that loading a saved scene gives it back exactly.
-_EXACT = 1e-12
+_EXACT = 1e-15
 # Directions whose angle's sine is below this count as parallel.
 _PARALLEL = 1e-6
 
@@ -320,6 +320,7 @@ RENDER_KEYS = {
     "adaptive_min_level": COUNT,
     "adaptive_max_level": COUNT,
     "adaptive_jitter": BOOLEAN,
+    "importance": BOOLEAN,
 }
 
 CAMERA_KEYS = {
