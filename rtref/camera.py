@@ -14,7 +14,8 @@ import numpy as np
 from rtref.scene import Camera
 from rtref.vecmath import cross, normalize
 
-__all__ = ["camera_frame", "image_plane_half_size", "screen_coordinates", "eye_rays"]
+__all__ = ["camera_frame", "image_plane_half_size", "screen_coordinates", "eye_rays", "thin_lens",
+           "shutter_times"]
 
 
 def camera_frame(camera: Camera, dtype=np.float64) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -49,12 +50,13 @@ def screen_coordinates(xy: np.ndarray, width: int, height: int, half_w: float, h
     return s, t
 
 
-def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int):
+def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int, lens=None):
     """Eye rays through the image-plane positions ``xy``.
 
     Perspective: from the eye ``E`` through the point ``E + s u + t v - w`` of the image plane,
     ``D = normalize(s u + t v - w)``. Orthographic: parallel rays in the direction of
-    projection ``-w``, starting on the image plane at ``E + s u + t v``.
+    projection ``-w``, starting on the image plane at ``E + s u + t v``. With ``lens``
+    samples the rays start on the lens instead (:func:`thin_lens`).
 
     Parameters
     ----------
@@ -62,6 +64,8 @@ def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int):
     xy : ndarray, shape (N, 2)
         Positions in pixel units (see the module's conventions); its dtype is the rays' dtype.
     width, height : int
+    lens : ndarray, shape (N, 2), optional
+        Points of the unit disk, one per ray (depth of field); None: the pinhole camera.
 
     Returns
     -------
@@ -78,4 +82,58 @@ def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int):
     else:
         origin = np.broadcast_to(eye, offset.shape).copy()
         direction = normalize(offset - w)
+    if lens is not None:
+        origin, direction = thin_lens(camera, origin, direction, lens)
     return origin, direction
+
+
+def thin_lens(camera: Camera, origin: np.ndarray, direction: np.ndarray, lens: np.ndarray):
+    """Eye rays of a thin lens: from points on the lens through the point in focus.
+
+    Notes
+    -----
+    The pinhole ray ``O + s D`` meets the plane in focus, at distance ``z_f`` (``focus_distance``)
+    in front of the camera, at ``F = O + (z_f / (D.(-w))) D``. All rays through the lens that
+    leave towards the image of that pixel meet there (a thin lens focuses the plane at
+    ``z_f`` onto the image plane), so the ray of lens point ``(a, b)`` of the unit disk is
+
+        O' = O + A (a u + b v),     D' = normalize(F - O'),
+
+    with ``A`` the lens radius (``aperture``). A point at depth ``z`` is then imaged to a disk
+    (the circle of confusion) whose diameter, measured on the plane in focus, is
+    ``2 A |z - z_f| / z``.
+
+    Parameters
+    ----------
+    camera : Camera
+    origin, direction : ndarray, shape (N, 3)
+        The pinhole camera's rays.
+    lens : ndarray, shape (N, 2)
+        Points of the unit disk.
+
+    Returns
+    -------
+    origin, direction : ndarray, shape (N, 3)
+
+    Examples
+    --------
+    A camera at the origin looking down ``-z``, in focus at 5: the axial ray from the lens's
+    right rim (``A = 0.5``) starts at ``x = 0.5`` and aims at ``(0, 0, -5)``, 5.71 degrees inwards.
+
+    >>> cam = Camera(position=(0, 0, 0), look_at=(0, 0, -1), aperture=0.5, focus_distance=5.0)
+    >>> o, d = thin_lens(cam, np.zeros((1, 3)), np.array([[0.0, 0.0, -1.0]]), np.array([[1.0, 0.0]]))
+    >>> o.round(4).tolist(), round(float(np.degrees(np.arctan2(-d[0, 0], -d[0, 2]))), 2)
+    ([[0.5, 0.0, 0.0]], 5.71)
+    """
+    u, v, w = camera_frame(camera, origin.dtype)
+    depth = direction @ -w                           # D.(-w) > 0 for every eye ray
+    focus = origin + (camera.focus_distance / depth)[:, None] * direction
+    a = camera.aperture * lens
+    lens_origin = origin + a[:, :1] * u + a[:, 1:] * v
+    return lens_origin, normalize(focus - lens_origin)
+
+
+def shutter_times(camera: Camera, fraction: np.ndarray) -> np.ndarray:
+    """Times in the shutter interval, ``t = t_open + (t_close - t_open) x`` for fractions ``x`` in [0, 1)."""
+    t_open, t_close = camera.shutter
+    return (t_open + (t_close - t_open) * fraction).astype(fraction.dtype, copy=False)

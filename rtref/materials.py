@@ -6,7 +6,19 @@ import numpy as np
 
 from rtref.scene import Scene
 
-__all__ = ["MaterialTable"]
+__all__ = ["MaterialTable", "phong_power"]
+
+
+def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """The Phong highlight ``max(0, cos alpha)^n``, as ``exp(n ln cos alpha)``.
+
+    The same number as ``cos_alpha ** n`` (``0^n = 0`` for ``n > 0``, ``x^0 = 1``), computed
+    through ``exp`` and ``log``, which NumPy runs about ten times faster than ``power`` with
+    an array exponent.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = np.exp(n * np.log(cos_alpha))
+    return np.where(n == 0, 1, np.where(cos_alpha > 0, value, 0)).astype(cos_alpha.dtype)
 
 
 class MaterialTable:
@@ -17,7 +29,7 @@ class MaterialTable:
     color, checker_color : ndarray, shape (n_objects, 3)
         ``C`` and the checkerboard's second colour (equal to ``C`` without a checker).
     checker_size : ndarray, shape (n_objects,)
-    ka, kd, ks, shininess, kr, kt, ior : ndarray, shape (n_objects,)
+    ka, kd, ks, shininess, kr, kt, ior, roughness : ndarray, shape (n_objects,)
     fresnel : ndarray of bool, shape (n_objects,)
     """
 
@@ -37,6 +49,7 @@ class MaterialTable:
         self.kr = arr(lambda m: m.reflection)
         self.kt = arr(lambda m: m.transmission)
         self.ior = arr(lambda m: m.ior)
+        self.roughness = arr(lambda m: m.roughness)
         self.fresnel = np.asarray([m.fresnel for m in mats], dtype=bool)
         self.has_checker = np.asarray([m.checker is not None for m in mats], dtype=bool)
 

@@ -12,6 +12,15 @@ The rules, effect by effect (the names are those of ``result.stats["effects"]``)
 - ``attenuation``: some light has ``falloff = "inverse_square"``;
 - ``supersampling``: more than one sample per pixel with the regular, random or jittered
   sampler; ``adaptive_sampling``: the adaptive sampler;
+- ``glossy_reflection``: reflection, and some material with ``roughness > 0`` reflects
+  (``reflection > 0``, or it transmits and reflection rays carry a part of that);
+- ``glossy_transmission``: transmission, and some material with ``roughness > 0`` transmits;
+- ``soft_shadows``: there is an object and an area light (``rect``, ``disk``, ``sphere``);
+- ``depth_of_field``: the camera's ``aperture > 0`` (with 0 it is exactly the pinhole camera,
+  and no lens samples are drawn);
+- ``motion_blur``: the shutter is open (``close > open``) and some object has a non-zero
+  ``velocity`` (otherwise no time samples are drawn, and a closed shutter takes the picture
+  at its one instant);
 - ``total_internal_reflection`` is not planned but reported by a render in which it happened.
 """
 
@@ -24,6 +33,7 @@ __all__ = ["plan_effects", "EFFECT_NAMES"]
 EFFECT_NAMES = (
     "shadows", "transparent_shadows", "reflection", "transmission", "total_internal_reflection",
     "attenuation", "supersampling", "adaptive_sampling",
+    "glossy_reflection", "glossy_transmission", "soft_shadows", "depth_of_field", "motion_blur",
 )
 
 
@@ -66,6 +76,7 @@ def plan_effects(scene: Scene, *, max_depth: int | None = None, spp: int | None 
             effects.add("reflection")
         if any(m.transmission > 0 for m in mats):
             effects.add("transmission")
+    effects |= _distributed_effects(scene, mats, effects)
     if any(light.falloff == "inverse_square" for light in scene.lights):
         effects.add("attenuation")
     if sampler == "adaptive":
@@ -73,3 +84,21 @@ def plan_effects(scene: Scene, *, max_depth: int | None = None, spp: int | None 
     elif spp > 1:
         effects.add("supersampling")
     return effects
+
+
+def _distributed_effects(scene: Scene, mats, effects: set[str]) -> set[str]:
+    """The distributed ray tracing effects (Cook 1984) that ``scene`` calls for."""
+    out = set()
+    rough = [m for m in mats if m.roughness > 0]
+    if "reflection" in effects and any(m.reflection > 0 or m.transmission > 0 for m in rough):
+        out.add("glossy_reflection")
+    if "transmission" in effects and any(m.transmission > 0 for m in rough):
+        out.add("glossy_transmission")
+    if scene.objects and any(light.type in ("rect", "disk", "sphere") for light in scene.lights):
+        out.add("soft_shadows")
+    if scene.camera.aperture > 0:
+        out.add("depth_of_field")
+    t_open, t_close = scene.camera.shutter
+    if t_close > t_open and any(any(o.velocity) for o in scene.objects):
+        out.add("motion_blur")
+    return out

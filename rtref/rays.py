@@ -28,6 +28,8 @@ class RayBatch:
     top : ndarray, shape (N,), int, or None
     node : ndarray, shape (N,), int, or None
         Ray-tree node ids, only when a ray tree is being recorded.
+    time : ndarray, shape (N,), or None
+        The time each ray sees the scene at (motion blur); None when nothing moves.
     """
 
     origin: np.ndarray
@@ -37,6 +39,7 @@ class RayBatch:
     media: np.ndarray | None = None
     top: np.ndarray | None = None
     node: np.ndarray | None = None
+    time: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.weight)
@@ -46,9 +49,9 @@ class RayBatch:
         return RayBatch(**{f.name: _take(getattr(self, f.name), idx) for f in fields(self)})
 
     def children(self, rows: np.ndarray, origin, direction, weight) -> "RayBatch":
-        """New rays spawned at ``rows``: they inherit the sample, the media and the tree node."""
+        """New rays spawned at ``rows``: they inherit the sample, the media, the tree node and the time."""
         return RayBatch(origin, direction, weight, self.sample[rows], _take(self.media, rows),
-                        _take(self.top, rows), _take(self.node, rows))
+                        _take(self.top, rows), _take(self.node, rows), _take(self.time, rows))
 
     @staticmethod
     def concatenate(batches: list["RayBatch"]) -> "RayBatch":

@@ -25,7 +25,9 @@ class RayNode:
     parent : int
         Index of the ray that spawned it, -1 for an eye ray.
     kind : str
-        ``eye``, ``shadow``, ``reflection``, ``transmission`` (and the distributed kinds).
+        ``eye``, ``shadow``, ``reflection``, ``transmission``, and the distributed kinds
+        ``area_shadow`` (to a sampled point of an area light), ``glossy_reflection`` and
+        ``glossy_transmission`` (fuzzy rays, drawn in a lobe around the ideal ray).
     depth : int
         Recursion level: 0 for eye rays; a shadow ray has its parent's depth.
     sample : int
@@ -122,10 +124,12 @@ class TreeLog:
         self.scale = scale
 
     def new_rays(self, kind, depth, batch, parents, factors):
+        """``kind``: one name for the whole batch, or an array of names, one per ray."""
         ids = np.arange(len(self.nodes), len(self.nodes) + len(batch))
-        for i, parent, sample, o, d, w, f in zip(ids, parents, batch.sample, batch.origin,
-                                                  batch.direction, batch.weight, factors):
-            self.nodes.append(RayNode(int(i), int(parent), kind, depth, int(sample), _v(o), _v(d),
+        kinds = np.broadcast_to(np.asarray(kind), (len(batch),))
+        for i, k, parent, sample, o, d, w, f in zip(ids, kinds, parents, batch.sample, batch.origin,
+                                                     batch.direction, batch.weight, factors):
+            self.nodes.append(RayNode(int(i), int(parent), str(k), depth, int(sample), _v(o), _v(d),
                                       np.inf, False, weight=np.full(3, w * self.scale),
                                       factor=float(f)))
             if parent >= 0:
@@ -152,12 +156,12 @@ class TreeLog:
             node = self.nodes[i]
             node.n1, node.n2, node.tir = float(a), float(b), bool(t)
 
-    def shadows(self, parents, light_index, origin, L, r, S, light_in):
+    def shadows(self, parents, light_index, origin, L, r, S, light_in, kind="shadow"):
         for parent, o, d, dist, s, amount in zip(parents, origin, L, r, S, light_in):
             p = self.nodes[parent]
             i = len(self.nodes)
             self.nodes.append(RayNode(
-                i, int(parent), "shadow", p.depth, p.sample, _v(o), _v(d), float(dist), bool(s < 1),
+                i, int(parent), kind, p.depth, p.sample, _v(o), _v(d), float(dist), bool(s < 1),
                 light_index=int(light_index), transmittance=np.full(3, float(s)),
                 weight=p.weight.copy(), contribution=np.zeros(3), light=_v(amount) * self.scale))
             p.children.append(i)
@@ -171,8 +175,9 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     """The ray tree of pixel column ``x``, row ``y`` (row 0 at the top).
 
     It traces the same samples as :func:`rtref.render` with the same settings draws for that
-    pixel, through the same tracer, so ``tree.color`` equals the rendered pixel (for the
-    adaptive sampler the tree holds the centre sample only).
+    pixel, with the same lens, time, light and lobe samples, through the same tracer, so
+    ``tree.color`` equals the rendered pixel (for the adaptive sampler the tree holds the
+    centre sample only).
 
     Parameters
     ----------
@@ -186,9 +191,8 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     RayTree
     """
     from rtref import sampling
-    from rtref.camera import eye_rays
     from rtref.plan import plan_effects
-    from rtref.renderer import resolve_settings
+    from rtref.renderer import resolve_settings, trace_positions
     from rtref.scene import Scene
     from rtref.tracer import Tracer
 
@@ -201,17 +205,19 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
         if not isinstance(value, (int, np.integer)) or not 0 <= value < limit:
             raise ValueError(f"{name}: expected an integer pixel index in [0, {limit}), got {value!r}")
     dtype = np.dtype(s.dtype)
+    select = None
     if s.sampler == "adaptive":
         xy = np.array([[x + 0.5, y + 0.5]], dtype=dtype)
     else:
         all_xy, pixel = sampling.pixel_samples(s.sampler, s.width, s.height, s.spp, s.seed,
                                                rows=(y, y + 1), dtype=dtype)
-        xy = all_xy[pixel == y * s.width + x]
+        select = np.flatnonzero(pixel == y * s.width + x)
+        xy = all_xy[select]
     effects = plan_effects(scene, max_depth=s.max_depth, spp=s.spp, sampler=s.sampler)
-    tracer = Tracer(scene, effects, s.max_depth, s.weight_cutoff, dtype)
+    tracer = Tracer(scene, effects, s.max_depth, s.weight_cutoff, dtype, s.importance)
     log = TreeLog(scale=1.0 / len(xy))
-    origin, direction = eye_rays(scene.camera, xy, s.width, s.height)
-    radiance = tracer.trace(tracer.start(origin, direction, log), len(xy), log)
+    rows = None if s.sampler == "adaptive" else (y, y + 1)
+    radiance = trace_positions(scene, s, tracer, xy, rows=rows, select=select, log=log)
     for node in log.nodes:
         if node.object_index >= 0:
             node.material = scene.objects[node.object_index].material

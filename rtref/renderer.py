@@ -5,7 +5,8 @@ each, so that memory stays bounded whatever the resolution and the samples per p
 the arrays of a chunk stay small enough to work in cache. Random sample positions
 are drawn row by row from generators derived from the seed and the row
 (:func:`rtref.sampling.chunk_rng`), so the same seed gives the same image whatever the
-chunking.
+chunking; so are the distributed dimensions of the samples (lens, time, light and lobe
+samples, :mod:`rtref.distributed`), drawn only when the scene calls for them.
 """
 
 from __future__ import annotations
@@ -19,12 +20,13 @@ import numpy as np
 
 from rtref import sampling
 from rtref.camera import eye_rays
+from rtref.distributed import HashedDimensions, PixelDimensions
 from rtref.film import box_filter, save_image
 from rtref.plan import plan_effects
 from rtref.scene import Scene
 from rtref.tracer import Tracer
 
-__all__ = ["render", "RenderResult", "resolve_settings", "CHUNK_SAMPLES"]
+__all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
 
 CHUNK_SAMPLES = 1 << 15
 
@@ -38,7 +40,9 @@ class RenderResult:
     image : ndarray, shape (H, W, 3)
         Linear RGB in the render's dtype.
     stats : dict
-        ``rays`` (kind -> count), ``seconds``, ``effects`` (sorted names of what ran), and the
+        ``rays`` (kind -> count), ``seconds``, ``effects`` (sorted names of what ran),
+        ``lens_samples`` and ``time_samples`` (how many points on the lens and times in the
+        shutter interval were drawn: 0 without depth of field and motion blur), and the
         settings used.
     samples_per_pixel : ndarray, shape (H, W)
         Eye-ray samples spent on each pixel (constant except with the adaptive sampler).
@@ -69,14 +73,14 @@ def resolve_settings(scene: Scene, **overrides):
 
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
-           dtype=None, weight_cutoff=None, progress=False) -> RenderResult:
+           dtype=None, weight_cutoff=None, importance=None, progress=False) -> RenderResult:
     """Render ``scene`` to a linear image.
 
     Parameters
     ----------
     scene : Scene, str, Path or dict
         A loaded scene, or what :func:`rtref.load_scene` takes.
-    width, height, spp, sampler, max_depth, seed, dtype, weight_cutoff : optional
+    width, height, spp, sampler, max_depth, seed, dtype, weight_cutoff, importance : optional
         Override the scene's ``[render]`` settings; None keeps the scene's own.
     progress : bool
         Show a progress bar on stderr (only if it is a terminal and the render takes > 1 s).
@@ -91,10 +95,11 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         scene = load_scene(scene)
     settings = resolve_settings(scene, width=width, height=height, spp=spp, sampler=sampler,
                                 max_depth=max_depth, seed=seed, dtype=dtype,
-                                weight_cutoff=weight_cutoff)
+                                weight_cutoff=weight_cutoff, importance=importance)
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
-    tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype)
+    tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype,
+                    settings.importance)
     start = time.perf_counter()
     if settings.sampler == "adaptive":
         image, spp_image = _render_adaptive(scene, settings, tracer, progress)
@@ -106,10 +111,12 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         "rays_total": int(sum(tracer.rays.values())),
         "seconds": seconds,
         "effects": sorted(effects | tracer.events),
+        "lens_samples": tracer.drawn["lens"], "time_samples": tracer.drawn["time"],
         "width": settings.width, "height": settings.height, "spp": settings.spp,
         "mean_spp": float(spp_image.mean()),
         "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
         "weight_cutoff": settings.weight_cutoff, "seed": settings.seed,
+        "importance": settings.importance,
     }
     return RenderResult(image.astype(settings.dtype), stats, spp_image)
 
@@ -128,10 +135,31 @@ def _progress(chunks, enabled: bool):
     return tqdm(chunks, desc="render", unit="chunk", delay=1.0, file=sys.stderr, leave=False)
 
 
-def _trace_positions(scene, settings, tracer, xy):
-    """Radiance (N, 3) of eye rays through the pixel-unit positions ``xy`` (N, 2)."""
-    origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height)
-    return tracer.trace(tracer.start(origin, direction), len(xy))
+def trace_positions(scene, settings, tracer, xy, rows=None, select=None, log=None):
+    """Radiance (N, 3) of eye rays through the pixel-unit positions ``xy`` (N, 2).
+
+    Parameters
+    ----------
+    rows : (int, int), optional
+        The band of rows whose pixel samples ``xy`` are (in the order of
+        :func:`rtref.sampling.pixel_samples`): their distributed dimensions are stratified per
+        pixel. None: positions chosen by the adaptive sampler, whose dimensions are hashed
+        from the positions.
+    select : ndarray of int, optional
+        ``xy`` are only these samples of the band (one pixel's, for a ray tree).
+    log : TreeLog, optional
+    """
+    dims = None
+    if tracer.distributed:
+        if rows is None:
+            dims = HashedDimensions(settings.seed, xy, xy.dtype)
+        else:
+            dims = PixelDimensions(settings.seed, settings.width, settings.spp, rows, xy.dtype, select)
+    origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height,
+                                 tracer.lens_samples(dims))
+    # the eye batch is not bound to a name here: the tracer frees it after its first compaction
+    return tracer.trace(tracer.start(origin, direction, log, time=tracer.time_samples(dims)),
+                        len(xy), log, dims)
 
 
 def _render_fixed(scene, settings, tracer, progress):
@@ -140,7 +168,7 @@ def _render_fixed(scene, settings, tracer, progress):
     for r0, r1 in _progress(row_chunks(w, h, settings.spp), progress):
         xy, pixel = sampling.pixel_samples(settings.sampler, w, h, settings.spp, settings.seed,
                                            rows=(r0, r1), dtype=dtype)
-        radiance = _trace_positions(scene, settings, tracer, xy)
+        radiance = trace_positions(scene, settings, tracer, xy, rows=(r0, r1))
         band = slice(r0 * w, r1 * w)
         image[band] = box_filter(pixel - r0 * w, radiance, (r1 - r0) * w)
     return image.reshape(h, w, 3), np.full((h, w), settings.spp)
@@ -152,7 +180,7 @@ def _render_adaptive(scene, settings, tracer, progress):
     spp_image = np.zeros((h, w))
 
     def trace(xy):
-        return _trace_positions(scene, settings, tracer, np.asarray(xy, dtype=dtype))
+        return trace_positions(scene, settings, tracer, np.asarray(xy, dtype=dtype))
 
     for r0, r1 in _progress(row_chunks(w, h, 5 * 4 ** settings.adaptive_max_level), progress):
         image[r0:r1], spp_image[r0:r1] = sampling.adaptive_sample(

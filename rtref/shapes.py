@@ -10,6 +10,10 @@ instances in the scene and answers, for a batch of rays ``P(t) = O + t D``:
 - ``refine(P, i)``: hit points on instances ``i`` projected back onto the surface, and the
   outward unit geometric normals there.
 
+Moving instances (motion blur) are handled by :class:`Motion`: at time ``t`` instance ``i``
+is its shape at rest translated by ``v_i t``, and a ray ``O + s D`` meets the moved shape
+where the ray ``(O - v_i t) + s D`` meets the shape at rest, at the same ``s``.
+
 ``O`` and ``D`` come as three contiguous coordinate arrays each, ``(ox, oy, oz)``: every
 formula then runs on arrays of one number per ray, which stay in cache (several times
 faster than ``(N, S, 3)`` arrays over all instances at once). The loop over instances is a
@@ -27,11 +31,41 @@ import numpy as np
 from rtref.scene import Disk, Plane, Rect, Sphere
 from rtref.vecmath import cross, dot, normalize
 
-__all__ = ["Spheres", "Planes", "Rects", "Disks", "SHAPE_KINDS"]
+__all__ = ["Spheres", "Planes", "Rects", "Disks", "SHAPE_KINDS", "Motion"]
 
 
 def _rows(values, dtype, width=3):
     return np.asarray(values, dtype=dtype).reshape(-1, width)
+
+
+class Motion:
+    """The instances of one kind moving at constant velocity, seen by rays at their own times.
+
+    Parameters
+    ----------
+    velocity : ndarray, shape (S, 3)
+        Each instance's velocity ``v_i`` (world units per unit time).
+    time : ndarray, shape (N,)
+        Each ray's time ``t``.
+    """
+
+    def __init__(self, velocity: np.ndarray, time: np.ndarray):
+        self.velocity, self.time = velocity, time
+        self.moves = velocity.any(axis=1)
+
+    def origin(self, o, i):
+        """The ray origins relative to instance ``i`` at rest: ``O - v_i t`` (``o`` itself if it stands still)."""
+        if not self.moves[i]:
+            return o
+        (vx, vy, vz), t = self.velocity[i], self.time
+        return o[0] - vx * t, o[1] - vy * t, o[2] - vz * t
+
+
+def _origins(o, n, motion):
+    """The ray origins to intersect each of ``n`` instances with."""
+    if motion is None:
+        return [o] * n
+    return (motion.origin(o, i) for i in range(n))
 
 
 class Spheres:
@@ -65,15 +99,15 @@ class Spheres:
             other = c / q
         return np.fmin(q, other), np.fmax(q, other), delta  # fmin/fmax: a NaN never wins
 
-    def distances(self, o, d):
-        for i in range(len(self.radius)):
-            t_near, t_far, delta = self.roots(o, d, i)
+    def distances(self, o, d, motion=None):
+        for i, oi in enumerate(_origins(o, len(self.radius), motion)):
+            t_near, t_far, delta = self.roots(oi, d, i)
             t = np.where(t_near > 0, t_near, t_far)
             yield np.where((delta >= 0) & (t > 0), t, np.inf)
 
-    def crossings(self, o, d, tmax):
-        for i in range(len(self.radius)):
-            t_near, t_far, delta = self.roots(o, d, i)
+    def crossings(self, o, d, tmax, motion=None):
+        for i, oi in enumerate(_origins(o, len(self.radius), motion)):
+            t_near, t_far, delta = self.roots(oi, d, i)
             near = (t_near > 0) & (t_near < tmax)
             yield (delta >= 0) & (near | ((t_far > 0) & (t_far < tmax)))
 
@@ -109,14 +143,14 @@ class Planes:
         """Whether the hit point at ``t`` lies on the bounded shape (always, for a plane)."""
         return None
 
-    def distances(self, o, d):
-        for i in range(len(self.point)):
-            t = self.plane_t(o, d, i)
-            inside = self.inside(o, d, t, i)
+    def distances(self, o, d, motion=None):
+        for i, oi in enumerate(_origins(o, len(self.point), motion)):
+            t = self.plane_t(oi, d, i)
+            inside = self.inside(oi, d, t, i)
             yield t if inside is None else np.where(inside, t, np.inf)
 
-    def crossings(self, o, d, tmax):
-        for t in self.distances(o, d):
+    def crossings(self, o, d, tmax, motion=None):
+        for t in self.distances(o, d, motion):
             yield t < tmax
 
     def refine(self, point, i):

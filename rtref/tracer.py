@@ -1,4 +1,4 @@
-"""The recursive (Whitted) ray tracer as a wavefront.
+"""The recursive (Whitted) ray tracer as a wavefront, with the distributed effects.
 
 The lecture's trace algorithm is recursive, one ray at a time::
 
@@ -16,36 +16,39 @@ product of the factors along its path (its ``weight``) and the pixel sample it b
 what it finds is added straight into that sample: the sum over the tree equals the
 recursive result. Every stage works on a whole batch; rays that are done are compacted
 away (``flatnonzero`` once, then ``take``).
+
+Distributed ray tracing (Cook 1984) adds, only where the scene calls for it: shadow rays
+to sampled points of area lights (``area_shadow``, :mod:`rtref.area_lights`), reflection and
+transmission rays perturbed in a lobe around the ideal ray (``glossy_reflection``,
+``glossy_transmission``, :mod:`rtref.glossy`), eye rays from points on a lens
+(:func:`rtref.camera.thin_lens`) and at times in the shutter interval, which every ray of
+the sample keeps (its shadow and reflection rays see the scene at that same time). The
+sampled values come per pixel sample from :mod:`rtref.distributed`.
 """
 
 from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from rtref import optics
+from rtref.area_lights import AREA_LIGHT_TYPES, AreaLight, LightSampler
+from rtref.camera import shutter_times
 from rtref.geometry import World
+from rtref.glossy import glossy_directions
 from rtref.lights import light_color, light_directions
-from rtref.materials import MaterialTable
+from rtref.materials import MaterialTable, phong_power
 from rtref.rays import RayBatch, offset_scale, take_rows
 from rtref.vecmath import dot
 from rtref.scene import Scene
 
-__all__ = ["Tracer", "Hits", "accumulate", "phong_power"]
+__all__ = ["Tracer", "Hits", "accumulate", "phong_power", "DISTRIBUTED_EFFECTS"]
 
-
-def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The Phong highlight ``max(0, cos alpha)^n``, as ``exp(n ln cos alpha)``.
-
-    The same number as ``cos_alpha ** n`` (``0^n = 0`` for ``n > 0``, ``x^0 = 1``), computed
-    through ``exp`` and ``log``, which NumPy runs about ten times faster than ``power`` with
-    an array exponent.
-    """
-    with np.errstate(divide="ignore", invalid="ignore"):
-        value = np.exp(n * np.log(cos_alpha))
-    return np.where(n == 0, 1, np.where(cos_alpha > 0, value, 0)).astype(cos_alpha.dtype)
+DISTRIBUTED_EFFECTS = frozenset({"glossy_reflection", "glossy_transmission", "soft_shadows",
+                                 "depth_of_field", "motion_blur"})
 
 
 def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
@@ -53,6 +56,10 @@ def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> 
     n = len(radiance)
     for c in range(3):
         radiance[:, c] += np.bincount(sample, weights=values[:, c], minlength=n)
+
+
+def _rows_of(a, idx):
+    return None if a is None else a[idx]
 
 
 @dataclass
@@ -79,6 +86,21 @@ class Hits:
     below: np.ndarray
 
 
+class Phong(NamedTuple):
+    """The per-hit Phong coefficients that every light's terms use.
+
+    ``diffuse_color = kd C`` (N, 3); ``receives``: rows with a diffuse or specular term;
+    ``glossy``: the rows with ``ks > 0``, and their mirror directions, ``ks`` and exponents.
+    """
+
+    diffuse_color: np.ndarray
+    receives: np.ndarray
+    glossy: np.ndarray
+    mirror: np.ndarray
+    ks: np.ndarray
+    shininess: np.ndarray
+
+
 class Tracer:
     """Traces ray batches through one scene.
 
@@ -92,11 +114,20 @@ class Tracer:
     weight_cutoff : float
         Child rays whose weight is below it are not traced (0: only zero-weight rays are dropped).
     dtype : numpy dtype
+    importance : bool
+        Sample area lights and glossy lobes by importance (True) or uniformly (False).
     """
 
-    def __init__(self, scene: Scene, effects, max_depth: int, weight_cutoff: float, dtype):
+    def __init__(self, scene: Scene, effects, max_depth: int, weight_cutoff: float, dtype,
+                 importance: bool = True):
         self.dtype = np.dtype(dtype)
-        self.world = World(scene, self.dtype)
+        self.camera = scene.camera
+        self.importance = importance
+        self.area_lights = {j: AreaLight(light, self.dtype) for j, light in enumerate(scene.lights)
+                            if light.type in AREA_LIGHT_TYPES}
+        # without motion blur the picture is taken at one instant, the shutter's opening time
+        instant = 0.0 if "motion_blur" in effects else scene.camera.shutter[0]
+        self.world = World(scene, self.dtype, instant)
         self.materials = MaterialTable(scene, self.dtype)
         self.lights = scene.lights
         self.background = np.asarray(scene.render.background, dtype=self.dtype)
@@ -107,13 +138,32 @@ class Tracer:
         self.media_depth = max_depth + 2
         self.rays = Counter()         # rays traced, by kind
         self.events = set()           # effects seen while tracing, e.g. total_internal_reflection
+        self.drawn = Counter()        # distributed samples drawn: lens, time
+        self.distributed = bool(self.effects & DISTRIBUTED_EFFECTS)
+        self.dims = None              # the distributed dimensions of the batch being traced
 
     # -- the wavefront loop -------------------------------------------------------------
 
-    def start(self, origin, direction, log=None) -> RayBatch:
+    def lens_samples(self, dims):
+        """Points of the unit disk (N, 2) for the eye rays' lens, or None without depth of field."""
+        if "depth_of_field" not in self.effects:
+            return None
+        lens = dims.lens()
+        self.drawn["lens"] += len(lens)
+        return lens
+
+    def time_samples(self, dims):
+        """The eye rays' times (N,) in the shutter interval, or None without motion blur."""
+        if "motion_blur" not in self.effects:
+            return None
+        fraction = dims.time()
+        self.drawn["time"] += len(fraction)
+        return shutter_times(self.camera, fraction)
+
+    def start(self, origin, direction, log=None, time=None) -> RayBatch:
         """A batch of eye rays, one per pixel sample, each of weight 1 and in air (n = 1)."""
         n = len(origin)
-        batch = RayBatch(origin, direction, np.ones(n, self.dtype), np.arange(n))
+        batch = RayBatch(origin, direction, np.ones(n, self.dtype), np.arange(n), time=time)
         if "transmission" in self.effects:
             batch.media = np.ones((n, self.media_depth), dtype=self.dtype)
             batch.top = np.zeros(n, dtype=np.intp)
@@ -122,11 +172,19 @@ class Tracer:
             batch.node = log.new_rays("eye", 0, batch, np.full(n, -1), np.ones(n))
         return batch
 
-    def trace(self, rays: RayBatch, n_samples: int, log=None) -> np.ndarray:
-        """Radiance of each pixel sample, (n_samples, 3) float64, from the batch of eye rays."""
+    def trace(self, rays: RayBatch, n_samples: int, log=None, dims=None) -> np.ndarray:
+        """Radiance of each pixel sample, (n_samples, 3) float64, from the batch of eye rays.
+
+        ``dims``: the samples' distributed dimensions (:mod:`rtref.distributed`), needed when
+        the effects include area lights or glossy lobes.
+        """
+        if dims is None and self.effects & {"soft_shadows", "glossy_reflection", "glossy_transmission"}:
+            raise ValueError("dims: this scene has area lights or rough materials; pass the samples' "
+                             "distributed dimensions (rtref.distributed.PixelDimensions), got None")
+        self.dims = dims
         radiance = np.zeros((n_samples, 3))
         for depth in range(self.max_depth + 1):
-            t, obj = self.world.nearest(rays.origin, rays.direction)
+            t, obj = self.world.nearest(rays.origin, rays.direction, rays.time)
             hit = np.isfinite(t)
             miss = np.flatnonzero(~hit)
             accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * self.background)
@@ -151,7 +209,7 @@ class Tracer:
 
     def surface(self, rays: RayBatch, t, obj) -> Hits:
         """Hit points ``P = O + t D``, their normals, mirror directions and offset origins."""
-        point, ng = self.world.refine(rays.origin + t[:, None] * rays.direction, obj)
+        point, ng = self.world.refine(rays.origin + t[:, None] * rays.direction, obj, rays.time)
         inside = dot(rays.direction, ng) > 0
         normal = np.where(inside[:, None], -ng, ng)
         offset = offset_scale(point)[:, None] * normal
@@ -173,38 +231,71 @@ class Tracer:
         ray: the same number). Shadow rays are cast only where ``N.L > 0`` and the surface
         has a diffuse or specular term: elsewhere the light adds nothing, so a shadow ray
         could not change the image. The highlight is computed only on glossy rows (ks > 0).
+        An area light's term is the mean over its samples of such terms
+        (:meth:`area_light`). A moving object's texture moves with it.
         """
         m, obj = self.materials, hits.obj
-        color = m.surface_color(hits.point, obj, hits.geometric_normal)
+        color = m.surface_color(self.world.at_rest(hits.point, obj, rays.time), obj,
+                                hits.geometric_normal)
         local = m.ka[obj, None] * self.ambient * color
-        diffuse_color = m.kd[obj, None] * color
-        receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         glossy = np.flatnonzero(m.ks[obj] > 0)
-        mirror, ks, shininess = take_rows(hits.mirror, glossy), m.ks[obj[glossy]], m.shininess[obj[glossy]]
+        phong = Phong(m.kd[obj, None] * color, (m.kd[obj] > 0) | (m.ks[obj] > 0), glossy,
+                      take_rows(hits.mirror, glossy), m.ks[obj[glossy]], m.shininess[obj[glossy]])
         for j, light in enumerate(self.lights):
-            L, r, falloff = light_directions(light, hits.point)
-            n_dot_l = dot(hits.normal, L)
-            lit = np.flatnonzero((n_dot_l > 0) & receives)
-            S = np.zeros(len(obj), dtype=self.dtype)
-            S[lit] = self.shadow_transmittance(take_rows(hits.above, lit), take_rows(L, lit), r[lit])
-            received = S if falloff is None else S * falloff     # S_j f(r_j)
-            specular = np.zeros_like(S)
-            r_dot_v = np.maximum(dot(mirror, take_rows(L, glossy)), 0)
-            specular[glossy] = ks * received[glossy] * phong_power(r_dot_v, shininess)
-            term = (diffuse_color * (received * n_dot_l)[:, None] + specular[:, None])
-            term *= light_color(light, self.dtype)
-            local += term
-            if log is not None:
-                log.shadows(rays.node[lit], j, hits.above[lit], L[lit], r[lit], S[lit],
-                            rays.weight[lit, None] * term[lit])
+            if j in self.area_lights:
+                local += self.area_light(rays, hits, phong, j, log)
+            else:
+                L, r, falloff = light_directions(light, hits.point)
+                local += self.light_term(rays, hits, phong, j, L, r, falloff, "shadow", log)
         return local
 
-    def shadow_transmittance(self, origin, L, r) -> np.ndarray:
+    def light_term(self, rays, hits, phong: Phong, j: int, L, r, falloff, kind="shadow", log=None):
+        """The Phong terms of light ``j`` seen along ``L`` at distance ``r``, with their shadow rays, (N, 3).
+
+        ``S I f (kd C max(0, N.L) + ks max(0, R.L)^n)``; ``falloff`` is ``f`` (None: 1).
+        Area-light samples (``kind = "area_shadow"``) cast no shadow ray where ``f = 0``.
+        """
+        n_dot_l = dot(hits.normal, L)
+        lit = (n_dot_l > 0) & phong.receives
+        if kind == "area_shadow":
+            lit &= falloff > 0
+        lit = np.flatnonzero(lit)
+        S = np.zeros(len(hits.obj), dtype=self.dtype)
+        S[lit] = self.shadow_transmittance(take_rows(hits.above, lit), take_rows(L, lit), r[lit],
+                                           _rows_of(rays.time, lit), kind)
+        received = S if falloff is None else S * falloff     # S_j f(r_j)
+        specular = np.zeros_like(S)
+        r_dot_v = np.maximum(dot(phong.mirror, take_rows(L, phong.glossy)), 0)
+        specular[phong.glossy] = phong.ks * received[phong.glossy] * phong_power(r_dot_v, phong.shininess)
+        term = (phong.diffuse_color * (received * n_dot_l)[:, None] + specular[:, None])
+        term *= light_color(self.lights[j], self.dtype)
+        if log is not None:
+            log.shadows(rays.node[lit], j, hits.above[lit], L[lit], r[lit], S[lit],
+                        rays.weight[lit, None] * term[lit], kind)
+        return term
+
+    def area_light(self, rays, hits, phong: Phong, j: int, log=None) -> np.ndarray:
+        """The terms of area light ``j``: the mean over its ``m`` samples per shading point, (N, 3).
+
+        Sample ``k`` of each shading point is a point ``Q_k`` on the light, towards which a
+        shadow ray is cast; its term is :meth:`light_term` with ``f = f_k``, the estimator
+        factor of :class:`rtref.area_lights.LightSampler` (which includes the ``1/m``).
+        """
+        source = self.area_lights[j]
+        u = np.take(self.dims.light(j, source.samples), rays.sample, axis=0)   # (N, m, 2)
+        sampler = LightSampler(source, hits.point, hits.normal, self.importance)
+        total = np.zeros((len(hits.obj), 3), dtype=self.dtype)
+        for k in range(source.samples):                   # a loop over light samples, not rays
+            L, r, f = sampler.sample(u[:, k])
+            total += self.light_term(rays, hits, phong, j, L, r, f, "area_shadow", log)
+        return total
+
+    def shadow_transmittance(self, origin, L, r, time=None, kind="shadow") -> np.ndarray:
         """``S``: 1 unblocked, 0 behind opaque objects, the product of the occluders' kt otherwise."""
-        self.rays["shadow"] += len(origin)
+        self.rays[kind] += len(origin)
         if "shadows" not in self.effects:
             return np.ones(len(origin), dtype=self.dtype)
-        return self.world.transmittance(origin, L, r, self.materials.kt)
+        return self.world.transmittance(origin, L, r, self.materials.kt, time)
 
     # -- secondary rays -----------------------------------------------------------------
 
@@ -230,17 +321,74 @@ class Tracer:
         return np.flatnonzero((weight > 0) & (weight >= self.weight_cutoff))
 
     def reflection_rays(self, rays, hits, weight, depth, log=None):
-        """Mirror rays ``R = D - 2 (D.N) N`` carrying ``weight`` (kr, plus any reflected kt)."""
+        """Mirror rays ``R = D - 2 (D.N) N`` carrying ``weight`` (kr, plus any reflected kt).
+
+        On rough materials the rays are fuzzy (``glossy_reflection``): spread in the lobe
+        around ``R`` (:meth:`fuzzy`).
+        """
         rows = self.keep(weight)
         if not len(rows):
             return None
-        child = rays.children(rows, take_rows(hits.above, rows), take_rows(hits.mirror, rows),
-                              weight[rows])
-        self.rays["reflection"] += len(rows)
+        direction, weight, rough = take_rows(hits.mirror, rows), weight[rows], None
+        if "glossy_reflection" in self.effects:
+            direction, weight, rough = self.fuzzy("reflection", rays, hits, rows, direction,
+                                                  weight, depth, side=1)
+            again = self.keep(weight)
+            rows, direction, weight, rough = rows[again], take_rows(direction, again), weight[again], rough[again]
+        child = rays.children(rows, take_rows(hits.above, rows), direction, weight)
+        kinds = self.count("reflection", len(rows), rough)
         if log is not None:
-            child.node = log.new_rays("reflection", depth, child, rays.node[rows],
-                                      weight[rows] / rays.weight[rows])
+            child.node = log.new_rays(kinds, depth, child, rays.node[rows], weight / rays.weight[rows])
         return child
+
+    def fuzzy(self, kind, rays, hits, rows, direction, weight, depth, side):
+        """Perturb the ideal directions of the rough rows in their glossy lobes.
+
+        Parameters
+        ----------
+        kind : {"reflection", "transmission"}
+        rows : ndarray of int
+            The hits the rays leave from; ``direction`` (len(rows), 3) and ``weight`` are theirs.
+        side : {+1, -1}
+            Which side of the shading normal the rays must leave by (see :mod:`rtref.glossy`).
+
+        Returns
+        -------
+        direction, weight : ndarray
+            With the rough rows' directions drawn from the lobe (per pixel sample, from the
+            ``kind`` lobe stream of this depth) and their weights times ``p / pdf``.
+        rough : ndarray of bool
+            Which rows are rough (their rays are ``glossy_<kind>``).
+        """
+        roughness = self.materials.roughness[hits.obj[rows]]
+        rough = roughness > 0
+        at = np.flatnonzero(rough)
+        if len(at):
+            u = np.take(self.dims.lobe(kind, depth), rays.sample[rows[at]], axis=0)
+            d, f = glossy_directions(take_rows(direction, at), take_rows(hits.normal, rows[at]), side,
+                                     roughness[at], u, self.importance)
+            direction, weight = direction.copy(), weight.copy()
+            direction[at] = d
+            weight[at] *= f
+        return direction, weight, rough
+
+    def count(self, kind, n, rough=None):
+        """Count ``n`` new rays of ``kind``, those where ``rough`` is True as ``glossy_<kind>``.
+
+        Returns the kind of each ray (one name, or an array of names), for the ray tree.
+        """
+        if rough is None:
+            self.rays[kind] += n
+            return kind
+        glossy = int(np.count_nonzero(rough))
+        if not glossy:
+            if n:
+                self.rays[kind] += n
+            return kind
+        self.rays["glossy_" + kind] += glossy
+        if n > glossy:
+            self.rays[kind] += n - glossy
+        return np.where(rough, "glossy_" + kind, kind)
 
     def transmission_rays(self, rays, hits, rows, depth, log=None):
         """Refracted rays at the transparent hits ``rows``, and the weight that goes to reflection.
@@ -253,6 +401,8 @@ class Tracer:
         ray's stack of media. With Fresnel weighting the reflectance ``F`` splits ``kt``:
         ``kt F`` is reflected and ``kt (1 - F)`` transmitted. Under total internal
         reflection ``F = 1``: the whole transmitted weight goes along the reflected direction.
+        On rough materials the transmitted rays are fuzzy (``glossy_transmission``), spread
+        in the lobe around the refracted direction.
         """
         m, obj = self.materials, hits.obj[rows]
         d, normal, inside = take_rows(hits.direction, rows), take_rows(hits.normal, rows), hits.inside[rows]
@@ -271,14 +421,19 @@ class Tracer:
         if log is not None:
             log.interfaces(rays.node[rows], n1, n2, tir)
         keep = self.keep(kt * (1 - F))
-        at = rows[keep]
-        child = rays.children(at, take_rows(hits.below, at), take_rows(direction, keep),
-                              (kt * (1 - F))[keep])
+        at, direction, weight, rough = rows[keep], take_rows(direction, keep), (kt * (1 - F))[keep], None
+        if "glossy_transmission" in self.effects:
+            direction, weight, rough = self.fuzzy("transmission", rays, hits, at, direction,
+                                                  weight, depth, side=-1)
+            again = self.keep(weight)
+            keep, at, weight, rough = keep[again], at[again], weight[again], rough[again]
+            direction = take_rows(direction, again)
+        child = rays.children(at, take_rows(hits.below, at), direction, weight)
         entering = ~inside[keep]
         child.top = np.where(entering, child.top + 1, np.maximum(child.top - 1, 0))
         child.media[entering, child.top[entering]] = m.ior[obj[keep]][entering]
-        self.rays["transmission"] += len(keep)
+        kinds = self.count("transmission", len(keep), rough)
         if log is not None:
-            child.node = log.new_rays("transmission", depth, child, rays.node[at],
+            child.node = log.new_rays(kinds, depth, child, rays.node[at],
                                       child.weight / rays.weight[at])
         return child, kt * F

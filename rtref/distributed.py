@@ -1,0 +1,200 @@
+"""The distributed dimensions of the pixel samples (Cook, Porter and Carpenter, 1984).
+
+Distributed ray tracing samples more than the image plane: each pixel sample also draws a
+point on the lens (depth of field), a time in the shutter interval (motion blur), points on
+each area light (soft shadows) and directions in the glossy lobes (fuzzy reflection and
+transmission). One pass of samples per pixel covers all these dimensions at once:
+
+- in every dimension the samples of one pixel are *stratified*: the dimension's domain (the
+  unit interval or square) is cut into as many strata as the pixel has samples, and each
+  stratum holds exactly one sample, jittered uniformly inside it;
+- the strata are handed to the pixel samples by an independent random permutation per
+  pixel and per dimension, so the dimensions are *decorrelated*: pixel sample ``s`` (in
+  image stratum ``s``) does not always look through lens stratum ``s`` at shutter stratum
+  ``s``, which would tie the blur to the position in the pixel.
+
+:class:`PixelDimensions` draws these values for a band of rows, row by row from
+``chunk_rng(seed, row, stream)`` with one stream per dimension (``"lens"``, ``"time"``,
+``"light/J"``, ``"reflection_lobe/D"``, ...), so that they depend on the seed and the
+pixel alone: the image does not depend on the chunking, and :func:`rtref.trace_pixel`
+draws the same values for its pixel as the render. The adaptive sampler traces positions
+it chooses as it goes; :class:`HashedDimensions` gives those positions values that are a
+hash of the position itself (uniform, not stratified).
+
+Only the dimensions a scene calls for are ever drawn: each is made on first use.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtref.sampling import chunk_rng, concentric_disk, disk_samples, grid_shape, stratified_unit_square
+
+__all__ = ["PixelDimensions", "HashedDimensions", "stratified_unit_interval", "nested_strata"]
+
+
+def stratified_unit_interval(n_per_item: int, count: int, rng: np.random.Generator,
+                             dtype=np.float64) -> np.ndarray:
+    """``n_per_item`` stratified samples of ``[0, 1)`` for each of ``count`` items, in random order.
+
+    Sample ``s`` of item ``p`` is ``(perm_p[s] + xi) / n`` with ``xi`` uniform in ``[0, 1)`` and
+    ``perm_p`` an independent random permutation of ``0 .. n-1`` per item.
+
+    Returns
+    -------
+    ndarray, shape (count * n_per_item,)
+
+    Examples
+    --------
+    >>> t = stratified_unit_interval(4, 1, np.random.default_rng(0))
+    >>> sorted((t * 4).astype(int).tolist())
+    [0, 1, 2, 3]
+    """
+    strata = rng.permuted(np.tile(np.arange(n_per_item), (count, 1)), axis=1)
+    xi = rng.random((count, n_per_item), dtype=dtype)
+    return ((strata + xi) * (1 / n_per_item)).astype(dtype).ravel()
+
+
+def nested_strata(inner: np.ndarray, m: int) -> np.ndarray:
+    """Put ``m`` samples per shading point into the ``m`` cells of a grid, ``inner`` within each cell.
+
+    Parameters
+    ----------
+    inner : ndarray, shape (N, m, 2)
+        Points of the unit square; ``inner[:, k]`` goes into cell ``k``.
+    m : int
+        Samples per shading point, on the grid ``grid_shape(m) = (ny, nx)``.
+
+    Returns
+    -------
+    ndarray, shape (N, m, 2)
+        Sample ``k`` lies in cell ``(a, b) = divmod(k, nx)``: ``((b + x) / nx, (a + y) / ny)``.
+
+    Notes
+    -----
+    With ``inner[p, s, k]`` stratified over the ``spp`` samples ``s`` of pixel ``p`` (a
+    random stratum per sample), each shading point's ``m`` samples cover the ``m`` cells, and
+    the pixel's ``spp * m`` samples cover the ``spp * m`` sub-cells once each.
+    """
+    ny, nx = grid_shape(m)
+    a, b = np.divmod(np.arange(m), nx)
+    x = (b + inner[..., 0]) * (1 / nx)
+    y = (a + inner[..., 1]) * (1 / ny)
+    return np.stack([x, y], axis=-1).astype(inner.dtype, copy=False)
+
+
+class PixelDimensions:
+    """The distributed dimensions of the samples of a band of rows, stratified per pixel.
+
+    Parameters
+    ----------
+    seed : int
+        The render's seed.
+    width, spp : int
+        Image width and samples per pixel; the samples come pixel by pixel, the ``spp``
+        samples of a pixel next to each other (the order of :func:`rtref.sampling.pixel_samples`).
+    rows : (int, int)
+        The band ``r0 <= row < r1``.
+    dtype : numpy dtype
+    select : ndarray of int, optional
+        Keep only these samples of the band (one pixel's, for a ray tree).
+    """
+
+    def __init__(self, seed: int, width: int, spp: int, rows: tuple[int, int], dtype,
+                 select: np.ndarray | None = None):
+        self.seed, self.width, self.spp, self.rows = seed, width, spp, rows
+        self.dtype = np.dtype(dtype)
+        self.select = select
+        self._memo = {}
+
+    def _draw(self, stream: str, draw_row):
+        """``draw_row(rng)`` for each row of the band, from ``chunk_rng(seed, row, stream)``, joined."""
+        if stream not in self._memo:
+            parts = [draw_row(chunk_rng(self.seed, row, stream)) for row in range(*self.rows)]
+            values = np.concatenate(parts)
+            self._memo[stream] = values if self.select is None else values[self.select]
+        return self._memo[stream]
+
+    def lens(self) -> np.ndarray:
+        """Points of the unit disk (N, 2), stratified over the disk per pixel."""
+        return self._draw("lens", lambda rng: disk_samples(self.spp, self.width, rng, self.dtype))
+
+    def time(self) -> np.ndarray:
+        """Fractions of the shutter interval (N,), stratified over ``[0, 1)`` per pixel."""
+        return self._draw("time", lambda rng: stratified_unit_interval(self.spp, self.width, rng,
+                                                                       self.dtype))
+
+    def light(self, j: int, m: int) -> np.ndarray:
+        """``m`` points of the unit square per sample for area light ``j``, (N, m, 2).
+
+        Stratified twice (:func:`nested_strata`): each shading point's ``m`` samples lie one
+        in each cell of an ``m``-cell grid, and the pixel's samples cover every sub-cell.
+        """
+        def draw(rng):
+            u = stratified_unit_square(self.spp, self.width * m, rng, self.dtype)
+            inner = u.reshape(self.width, m, self.spp, 2).transpose(0, 2, 1, 3)
+            return nested_strata(inner.reshape(-1, m, 2), m)
+
+        return self._draw(f"light/{j}", draw)
+
+    def lobe(self, kind: str, depth: int) -> np.ndarray:
+        """Points of the unit square (N, 2) for the ``kind`` lobe (reflection, transmission) at ``depth``.
+
+        Each recursion level draws its own values, so that the directions of one path are
+        independent from bounce to bounce.
+        """
+        return self._draw(f"{kind}_lobe/{depth}",
+                          lambda rng: stratified_unit_square(self.spp, self.width, rng, self.dtype))
+
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+def _mix(z: np.ndarray) -> np.ndarray:
+    """The splitmix64 finalizer: a bijective scrambling of 64-bit integers."""
+    z = z + _GOLDEN
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+class HashedDimensions:
+    """Distributed dimensions for arbitrary image positions (the adaptive sampler), by hashing.
+
+    Each value is a uniform number that is a pure function of ``(seed, stream, the position's
+    bits, the coordinate)``: a position traced twice (by two bands of rows) gets the same
+    values, so the image does not depend on the chunking. The values are independent
+    uniform samples, not stratified: the adaptive sampler does not know in advance how
+    many samples a pixel will take. Area-light samples are still stratified per shading
+    point (:func:`nested_strata`).
+
+    Parameters
+    ----------
+    seed : int
+    xy : ndarray, shape (N, 2)
+        The image-plane positions of the samples.
+    dtype : numpy dtype
+    """
+
+    def __init__(self, seed: int, xy: np.ndarray, dtype):
+        bits = np.ascontiguousarray(xy, dtype=np.float64).view(np.uint64)
+        self.key = _mix(bits[:, 0] ^ _mix(bits[:, 1] ^ np.uint64(seed)))
+        self.dtype = np.dtype(dtype)
+
+    def _uniforms(self, stream: str, n: int) -> np.ndarray:
+        """(N, n) uniform numbers in ``[0, 1)`` for ``stream``."""
+        salt = np.uint64(sum(ord(c) << (8 * (i % 7)) for i, c in enumerate(stream)))
+        z = _mix(self.key[:, None] ^ _mix(salt + np.arange(n, dtype=np.uint64)))
+        return ((z >> np.uint64(11)).astype(np.float64) * 2.0**-53).astype(self.dtype)
+
+    def lens(self) -> np.ndarray:
+        return concentric_disk(self._uniforms("lens", 2))
+
+    def time(self) -> np.ndarray:
+        return self._uniforms("time", 1)[:, 0]
+
+    def light(self, j: int, m: int) -> np.ndarray:
+        return nested_strata(self._uniforms(f"light/{j}", 2 * m).reshape(-1, m, 2), m)
+
+    def lobe(self, kind: str, depth: int) -> np.ndarray:
+        return self._uniforms(f"{kind}_lobe/{depth}", 2)
