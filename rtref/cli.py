@@ -62,6 +62,12 @@ def render_overrides(args) -> dict:
                 dtype="float32" if args.float32 else None)
 
 
+def default_workers() -> int:
+    from rtref.parallel import default_workers as cores
+
+    return cores()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="rtref", description="An educational reference ray tracer in pure NumPy.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -72,6 +78,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="image file (.png; .npy or .tiff for linear floats); default SCENE.png")
     p.add_argument("--stats", action="store_true", help="print rays by kind and the effects that ran")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help=f"processes rendering tiles in parallel (default: the {default_workers()} cores)")
+    p.add_argument("--tile-rows", type=int, metavar="R", help="rows per tile (default: one chunk)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="send the tiles to a Dask distributed scheduler (tcp://host:8786)")
     p.set_defaults(func=cmd_render)
 
     p = sub.add_parser("scenes", help="list the bundled scenes")
@@ -102,11 +113,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Run the command line; returns the exit status."""
     from rtref.errors import SceneError
+    from rtref.parallel import TileError
 
     try:
         args = build_parser().parse_args(argv)
         return args.func(args)
-    except (UsageError, SceneError, ValueError, FileNotFoundError) as exc:
+    except (UsageError, SceneError, ValueError, FileNotFoundError, TileError) as exc:
         message = str(exc) if isinstance(exc, UsageError) else f"rtref: error: {exc}"
         print(message.splitlines()[0] if message else "rtref: error", file=sys.stderr)
         return 2
@@ -122,7 +134,10 @@ def cmd_render(args) -> int:
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
-    result = rtref.render(scene, progress=not args.quiet, **render_overrides(args))
+    workers = args.workers if args.workers is not None else default_workers()
+    result = rtref.render(scene, progress=not args.quiet, workers=workers,
+                          tile_rows=args.tile_rows, scheduler=args.scheduler,
+                          **render_overrides(args))
     result.save(output)
     s = result.stats
     print(f"wrote {output} ({s['width']}x{s['height']}, {s['mean_spp']:g} spp, {s['seconds']:.2f} s)")

@@ -90,8 +90,9 @@ def run_tiles(task, bands, workers: int = 1, scheduler: str | None = None, progr
                 progress()
             yield futures[future], result
     except BaseException:
+        processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
-        for process in list(getattr(pool, "_processes", {}).values()):
+        for process in processes:   # stop the workers now, not after their current tile
             process.terminate()
         raise
     pool.shutdown()
@@ -103,12 +104,12 @@ def _run_dask(task, bands, scheduler: str, progress):
     except ImportError:
         raise ValueError("scheduler: sending tiles to a cluster needs Dask "
                          "(pip install 'rtref[dask]')") from None
-    with Client(scheduler, set_as_default=False) as client:
+    with Client(scheduler) as client:
         futures = client.map(_call, [task] * len(bands), bands, pure=False)
         band_of = {f.key: band for f, band in zip(futures, bands)}
         try:
             for future in dask_completed(futures):
-                result = future.result()
+                result = client.gather(future)
                 if progress:
                     progress()
                 yield band_of[future.key], result

@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import sys
 import time
+from collections import Counter
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +24,7 @@ from rtref import sampling
 from rtref.camera import eye_rays
 from rtref.distributed import HashedDimensions, PixelDimensions
 from rtref.film import box_filter, save_image
+from rtref.parallel import run_tiles, tile_bands
 from rtref.plan import plan_effects
 from rtref.scene import Scene
 from rtref.tracer import Tracer
@@ -73,7 +76,8 @@ def resolve_settings(scene: Scene, **overrides):
 
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
-           dtype=None, weight_cutoff=None, importance=None, progress=False) -> RenderResult:
+           dtype=None, weight_cutoff=None, importance=None, progress=False, workers=1,
+           tile_rows=None, scheduler=None) -> RenderResult:
     """Render ``scene`` to a linear image.
 
     Parameters
@@ -83,11 +87,18 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     width, height, spp, sampler, max_depth, seed, dtype, weight_cutoff, importance : optional
         Override the scene's ``[render]`` settings; None keeps the scene's own.
     progress : bool
-        Show a progress bar on stderr (only if it is a terminal and the render takes > 1 s).
+        Show a progress bar of the tiles on stderr (if it is a terminal and the render takes > 1 s).
+    workers : int
+        Processes rendering tiles in parallel (1: this process alone).
+    tile_rows : int, optional
+        Rows per tile; default: one chunk of about ``CHUNK_SAMPLES`` samples.
+    scheduler : str, optional
+        Address of a Dask distributed scheduler to send the tiles to.
 
     Returns
     -------
     RenderResult
+        The image is the same, bit for bit, for any ``workers``, ``tile_rows`` or ``scheduler``.
     """
     if not isinstance(scene, Scene):
         from rtref.scenefile import load_scene
@@ -96,43 +107,87 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     settings = resolve_settings(scene, width=width, height=height, spp=spp, sampler=sampler,
                                 max_depth=max_depth, seed=seed, dtype=dtype,
                                 weight_cutoff=weight_cutoff, importance=importance)
+    if not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
-    tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype,
-                    settings.importance)
+    bands = tile_bands(settings.height, tile_rows or chunk_rows(settings))
     start = time.perf_counter()
-    if settings.sampler == "adaptive":
-        image, spp_image = _render_adaptive(scene, settings, tracer, progress)
-    else:
-        image, spp_image = _render_fixed(scene, settings, tracer, progress)
+    image, spp_image, totals = _render_tiles(scene, settings, effects, bands, workers, scheduler,
+                                             progress)
     seconds = time.perf_counter() - start
     stats = {
-        "rays": dict(tracer.rays),
-        "rays_total": int(sum(tracer.rays.values())),
+        "rays": dict(totals.rays),
+        "rays_total": int(sum(totals.rays.values())),
         "seconds": seconds,
-        "effects": sorted(effects | tracer.events),
-        "lens_samples": tracer.drawn["lens"], "time_samples": tracer.drawn["time"],
+        "effects": sorted(effects | totals.events),
+        "lens_samples": totals.drawn["lens"], "time_samples": totals.drawn["time"],
         "width": settings.width, "height": settings.height, "spp": settings.spp,
         "mean_spp": float(spp_image.mean()),
         "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
         "weight_cutoff": settings.weight_cutoff, "seed": settings.seed,
-        "importance": settings.importance,
+        "importance": settings.importance, "workers": workers, "tiles": len(bands),
     }
     return RenderResult(image.astype(settings.dtype), stats, spp_image)
 
 
-def row_chunks(width: int, height: int, spp: int):
-    """Bands of rows ``(r0, r1)`` holding about ``CHUNK_SAMPLES`` samples each."""
-    rows = max(1, CHUNK_SAMPLES // max(1, width * spp))
-    return [(r0, min(r0 + rows, height)) for r0 in range(0, height, rows)]
+@dataclass
+class Tally:
+    """What tiles report besides pixels: rays by kind, events seen, lens and time samples drawn."""
+
+    rays: Counter = field(default_factory=Counter)
+    events: set = field(default_factory=set)
+    drawn: Counter = field(default_factory=Counter)
+
+    def add(self, other: "Tally") -> None:
+        self.rays.update(other.rays)
+        self.events |= other.events
+        self.drawn.update(other.drawn)
 
 
-def _progress(chunks, enabled: bool):
+def render_band(scene, settings, effects, band):
+    """Render the rows ``band = (r0, r1)``: ``(image (r1-r0, W, 3), samples per pixel, Tally)``.
+
+    A module-level function of picklable arguments, so that a process pool or a Dask worker
+    can run it.
+    """
+    tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype,
+                    settings.importance)
+    if settings.sampler == "adaptive":
+        image, spp_image = _render_adaptive(scene, settings, tracer, band)
+    else:
+        image, spp_image = _render_fixed(scene, settings, tracer, band)
+    return image, spp_image, Tally(Counter(tracer.rays), set(tracer.events), Counter(tracer.drawn))
+
+
+def _render_tiles(scene, settings, effects, bands, workers, scheduler, progress):
+    w, h = settings.width, settings.height
+    image, spp_image, totals = np.zeros((h, w, 3)), np.zeros((h, w)), Tally()
+    task = partial(render_band, scene, settings, effects)
+    bar = _progress_bar(len(bands), progress)
+    try:
+        for (r0, r1), (part, spp_part, tally) in run_tiles(task, bands, workers, scheduler,
+                                                           bar.update if bar else None):
+            image[r0:r1], spp_image[r0:r1] = part, spp_part
+            totals.add(tally)
+    finally:
+        if bar:
+            bar.close()
+    return image, spp_image, totals
+
+
+def chunk_rows(settings) -> int:
+    """Rows per chunk: about ``CHUNK_SAMPLES`` eye samples (the adaptive sampler: 4 a pixel)."""
+    spp = 4 if settings.sampler == "adaptive" else settings.spp
+    return max(1, CHUNK_SAMPLES // max(1, settings.width * spp))
+
+
+def _progress_bar(tiles: int, enabled: bool):
     if not enabled or not sys.stderr.isatty():
-        return chunks
+        return None
     from tqdm import tqdm
 
-    return tqdm(chunks, desc="render", unit="chunk", delay=1.0, file=sys.stderr, leave=False)
+    return tqdm(total=tiles, desc="render", unit="tile", delay=1.0, file=sys.stderr, leave=False)
 
 
 def trace_positions(scene, settings, tracer, xy, rows=None, select=None, log=None):
@@ -162,29 +217,32 @@ def trace_positions(scene, settings, tracer, xy, rows=None, select=None, log=Non
                         len(xy), log, dims)
 
 
-def _render_fixed(scene, settings, tracer, progress):
-    w, h, dtype = settings.width, settings.height, np.dtype(settings.dtype)
-    image = np.zeros((h * w, 3))
-    for r0, r1 in _progress(row_chunks(w, h, settings.spp), progress):
-        xy, pixel = sampling.pixel_samples(settings.sampler, w, h, settings.spp, settings.seed,
-                                           rows=(r0, r1), dtype=dtype)
+def _render_fixed(scene, settings, tracer, band):
+    """The rows of ``band`` with a fixed number of samples per pixel, chunk by chunk."""
+    w, dtype = settings.width, np.dtype(settings.dtype)
+    b0, b1 = band
+    image = np.zeros(((b1 - b0) * w, 3))
+    for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
+        r0, r1 = r0 + b0, r1 + b0
+        xy, pixel = sampling.pixel_samples(settings.sampler, w, settings.height, settings.spp,
+                                           settings.seed, rows=(r0, r1), dtype=dtype)
         radiance = trace_positions(scene, settings, tracer, xy, rows=(r0, r1))
-        band = slice(r0 * w, r1 * w)
-        image[band] = box_filter(pixel - r0 * w, radiance, (r1 - r0) * w)
-    return image.reshape(h, w, 3), np.full((h, w), settings.spp)
+        image[(r0 - b0) * w:(r1 - b0) * w] = box_filter(pixel - r0 * w, radiance, (r1 - r0) * w)
+    return image.reshape(b1 - b0, w, 3), np.full((b1 - b0, w), settings.spp)
 
 
-def _render_adaptive(scene, settings, tracer, progress):
-    w, h, dtype = settings.width, settings.height, np.dtype(settings.dtype)
-    image = np.zeros((h, w, 3))
-    spp_image = np.zeros((h, w))
+def _render_adaptive(scene, settings, tracer, band):
+    """The rows of ``band`` with the adaptive sampler, chunk by chunk."""
+    w, dtype = settings.width, np.dtype(settings.dtype)
+    b0, b1 = band
+    image, spp_image = np.zeros((b1 - b0, w, 3)), np.zeros((b1 - b0, w))
 
     def trace(xy):
         return trace_positions(scene, settings, tracer, np.asarray(xy, dtype=dtype))
 
-    for r0, r1 in _progress(row_chunks(w, h, 5 * 4 ** settings.adaptive_max_level), progress):
+    for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
         image[r0:r1], spp_image[r0:r1] = sampling.adaptive_sample(
-            trace, w, h, settings.adaptive_threshold, settings.adaptive_max_level, dtype=dtype,
-            rng=settings.seed, min_level=settings.adaptive_min_level,
-            jitter=settings.adaptive_jitter, rows=(r0, r1))
+            trace, w, settings.height, settings.adaptive_threshold, settings.adaptive_max_level,
+            dtype=dtype, rng=settings.seed, min_level=settings.adaptive_min_level,
+            jitter=settings.adaptive_jitter, rows=(r0 + b0, r1 + b0))
     return image, spp_image
