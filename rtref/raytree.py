@@ -49,8 +49,9 @@ class RayNode:
     inside : bool
         True when the ray travels inside a dielectric (it hit the surface from the back).
     tir : bool
-        True for a reflection ray that carries the weight of a totally internally reflected
-        transmission ray (and for a transmission attempt that failed).
+        True when the transmission attempt at this ray's hit was totally internally
+        reflected: no transmission child exists, and the reflection child carries the
+        transmitted weight too.
     light_index : int
         Shadow rays: index into ``scene.lights``; -1 otherwise.
     transmittance : ndarray, shape (3,), or None
