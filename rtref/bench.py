@@ -3,9 +3,12 @@
 Cases: the benchmark scene ``scenes/bench_spheres.toml`` (four spheres over a checkerboard,
 three point lights, depth 4, 1024x768, 1 sample per pixel) in float64 and float32, with
 the weight cutoff off (every ray of non-zero weight is traced) and on (the default 1/256);
-and the Whitted scene at its own size. Each case is timed ``repeat`` times and the median
+the same with the weight cutoff on two worker processes (the speed-up over one worker is
+reported); the Whitted scene and a distributed-effects scene (area light, glossy surfaces)
+at their own sizes. Each case is timed ``repeat`` times and the median
 is reported; peak memory is measured in a separate run under ``tracemalloc`` (NumPy
-reports its buffers to it), so that the timed runs are not slowed down.
+reports its buffers to it), so that the timed runs are not slowed down (with workers, it is
+the main process's memory only).
 """
 
 from __future__ import annotations
@@ -26,8 +29,11 @@ CASES = [
     ("spheres-f32-nocutoff", "bench_spheres.toml", dict(dtype="float32", weight_cutoff=0.0)),
     ("spheres-f64-cutoff", "bench_spheres.toml", dict(dtype="float64")),
     ("spheres-f32-cutoff", "bench_spheres.toml", dict(dtype="float32")),
+    ("spheres-f64-cutoff-2workers", "bench_spheres.toml", dict(dtype="float64", workers=2)),
+    ("spheres-f32-cutoff-2workers", "bench_spheres.toml", dict(dtype="float32", workers=2)),
     ("whitted-f64", "whitted.toml", dict(dtype="float64")),
     ("whitted-f32", "whitted.toml", dict(dtype="float32")),
+    ("penumbra_glossy-f64", "penumbra_glossy.toml", dict(dtype="float64")),
 ]
 
 # the tracer's stages, as the functions that implement them
@@ -103,6 +109,9 @@ def run_bench(repeat: int = 3, quick: bool = False, profile: bool = False, only:
         if profile:
             row["stages"] = profile_stages(scene, {**overrides, **size})
         report[name] = row
+        single = report.get(name.replace("-2workers", ""))
+        if "-2workers" in name and single:
+            row["speedup_over_1_worker"] = single["seconds"] / row["seconds"]
         if echo:
             _print_row(name, row)
     return report
@@ -110,9 +119,11 @@ def run_bench(repeat: int = 3, quick: bool = False, profile: bool = False, only:
 
 def _print_row(name: str, row: dict) -> None:
     kinds = ", ".join(f"{k} {v / 1e6:.2f}M/s" for k, v in row["rays_per_second_by_kind"].items())
-    print(f"{name:<22} {row['size']:>9}  {row['seconds']:7.3f} s  "
+    print(f"{name:<28} {row['size']:>9}  {row['seconds']:7.3f} s  "
           f"{row['rays_total'] / 1e6:7.2f} M rays  {row['rays_per_second'] / 1e6:6.2f} M rays/s  "
           f"peak {row['peak_memory_mib']:7.1f} MiB", flush=True)
-    print(f"{'':<22} {kinds}", flush=True)
+    print(f"{'':<28} {kinds}", flush=True)
+    if "speedup_over_1_worker" in row:
+        print(f"{'':<28} speed-up over 1 worker: {row['speedup_over_1_worker']:.2f}x", flush=True)
     for stage, seconds in row.get("stages", {}).items():
-        print(f"{'':<22}   {stage:<26}{seconds:7.3f} s (under the profiler)", flush=True)
+        print(f"{'':<28}   {stage:<26}{seconds:7.3f} s (under the profiler)", flush=True)
