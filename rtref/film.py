@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["box_filter", "encode_srgb", "check_image_path", "save_image", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
+__all__ = ["box_filter", "encode_srgb", "check_image_path", "save_image", "write_atomically", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
 
 DISPLAY_SUFFIXES = (".png", ".jpg", ".jpeg")
 LINEAR_SUFFIXES = (".npy", ".tif", ".tiff")
@@ -83,11 +83,21 @@ def save_image(path, linear: np.ndarray) -> Path:
     """
     path = check_image_path(path)
     suffix = path.suffix.lower()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f"{suffix}.tmp",
+    return write_atomically(path, lambda tmp: _write(tmp, suffix, linear))
+
+
+def write_atomically(path, write) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it to ``path``.
+
+    The file at ``path`` is either the old one or the whole new one, never half written;
+    if ``write`` raises, the temporary file is removed and the error propagates.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f"{path.suffix}.tmp",
                                dir=path.parent if str(path.parent) else ".")
     os.close(fd)
     try:
-        _write(tmp, suffix, linear)
+        write(tmp)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tempfile
 import time
 from dataclasses import replace
 
@@ -538,18 +537,10 @@ class RayTreeViewer:
             self.plotter.window_size = list(window_size)
         self.render()
         img = self.plotter.screenshot(None, return_img=True)
-        path = os.fspath(path)
-        folder = os.path.dirname(os.path.abspath(path))
-        fd, tmp = tempfile.mkstemp(prefix=".rtref-view-", suffix=".png", dir=folder)
-        try:
-            with os.fdopen(fd, "wb") as f:
-                f.write(iio.imwrite("<bytes>", img, extension=".png"))
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-        return path
+        from rtref.film import write_atomically
+
+        write_atomically(path, lambda tmp: iio.imwrite(tmp, img, extension=".png"))
+        return os.fspath(path)
 
     def close(self) -> None:
         self.plotter.close()
