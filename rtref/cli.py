@@ -83,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tile-rows", type=int, metavar="R", help="rows per tile (default: one chunk)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="send the tiles to a Dask distributed scheduler (tcp://host:8786)")
+    p.add_argument("--use", metavar="DIR",
+                   help="render with the functions of a homework folder (docs/homework.md)")
     p.set_defaults(func=cmd_render)
 
     p = sub.add_parser("scenes", help="list the bundled scenes")
@@ -107,6 +109,10 @@ def build_parser() -> argparse.ArgumentParser:
                        add_help=False)
     p.add_argument("rest", nargs=argparse.REMAINDER)
     p.set_defaults(func=cmd_view)
+
+    from rtref.homework.cli import add_homework_parser
+
+    add_homework_parser(sub)
     return parser
 
 
@@ -134,10 +140,13 @@ def cmd_render(args) -> int:
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
+    from rtref.homework.plugin import use_student
+
     workers = args.workers if args.workers is not None else default_workers()
-    result = rtref.render(scene, progress=not args.quiet, workers=workers,
-                          tile_rows=args.tile_rows, scheduler=args.scheduler,
-                          **render_overrides(args))
+    with use_student(args.use):
+        result = rtref.render(scene, progress=not args.quiet, workers=workers,
+                              tile_rows=args.tile_rows, scheduler=args.scheduler,
+                              **render_overrides(args))
     result.save(output)
     s = result.stats
     print(f"wrote {output} ({s['width']}x{s['height']}, {s['mean_spp']:g} spp, {s['seconds']:.2f} s)")

@@ -1,0 +1,144 @@
+"""Render comparison: a scene rendered with the student's functions against rtref's render.
+
+Both renders are tiny (tens of pixels on a side) and compared in sRGB, the way the images
+are seen, with scikit-image's PSNR and SSIM. A correct implementation differs from rtref's
+only by rounding (PSNR of 60 dB or more); a wrong one shows as wrong pixels.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from rtref.homework.checks import StudentError, Unimplemented, fail
+
+__all__ = ["TEMPLATE_SCENES", "scene_path", "compare_render", "image_metrics"]
+
+TEMPLATE_SCENES = Path(__file__).resolve().parent.parent / "templates" / "scenes"
+
+
+def scene_path(name: str) -> Path:
+    """A homework scene by file name (``glass_ball.toml``)."""
+    return TEMPLATE_SCENES / name
+
+
+def image_metrics(reference: np.ndarray, image: np.ndarray) -> dict:
+    """PSNR (dB) and SSIM of ``image`` against ``reference`` (linear RGB), and the bad pixels.
+
+    Both are encoded to sRGB in ``[0, 1]`` first; NaN and infinite pixels are counted and
+    compared as black.
+    """
+    from skimage.metrics import peak_signal_noise_ratio, structural_similarity
+
+    bad = ~np.isfinite(image).all(axis=-1)
+    clean = np.where(bad[..., None], 0.0, image)
+    a, b = srgb(reference), srgb(clean)
+    mse = float(np.mean((a - b) ** 2))
+    psnr = float("inf") if mse == 0 else float(peak_signal_noise_ratio(a, b, data_range=1.0))
+    side = min(a.shape[0], a.shape[1])
+    win = min(7, side if side % 2 else side - 1)
+    ssim = float(structural_similarity(a, b, data_range=1.0, channel_axis=-1, win_size=win))
+    error = np.abs(a - b).max(axis=-1)
+    return {"psnr": psnr, "ssim": ssim, "nonfinite": int(bad.sum()), "differ": float(np.mean(error > 2 / 255)),
+            "max_error": float(error.max()), "errors": np.sort(error.ravel())[::-1]}
+
+
+def srgb(linear) -> np.ndarray:
+    """The sRGB transfer function on linear values clipped to ``[0, 1]``.
+
+    ``V = 12.92 L`` for ``L <= 0.0031308``, else ``1.055 L^(1/2.4) - 0.055``: the curve of
+    :func:`rtref.film.encode_srgb`, written out here because the grader's worker would
+    otherwise import colour-science (seconds) for two lines.
+    """
+    x = np.clip(np.asarray(linear, np.float64), 0, 1)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
+def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_min: float = 0.98,
+                   max_error: float | None = 0.05, size=(40, 30), hint: str = "", **settings) -> str:
+    """Render ``scene`` with rtref's functions and with the student's; fail if they differ.
+
+    Parameters
+    ----------
+    functions : sequence of str
+        The student functions the render uses: if all of them are unimplemented the check
+        is too (the others fall back to rtref's own, which the message says).
+    psnr_min, ssim_min : float
+        The render passes with ``PSNR >= psnr_min`` and ``SSIM >= ssim_min`` and no NaN pixel,
+    max_error : float or None
+        and no pixel off by more than this in sRGB (0.05 is 13 of 255 levels; None: no
+        limit, for comparisons of noisy renders whose random numbers differ) but one in a
+        thousand (at least one): a ray within rounding of a discontinuity, such as the
+        critical angle, may go either way, and its pixel with it.
+    size : (int, int)
+        Width and height (scaled by ``ctx.render_scale``).
+    hint : str
+        Appended to a failure message: what a wrong picture usually means here.
+    settings
+        Further :func:`rtref.render` arguments (``sampler``, ``spp``, ``max_depth``, ...).
+
+    Returns
+    -------
+    str
+        The metrics, for the report.
+    """
+    import rtref
+    from rtref.homework.plugin import HomeworkError, plug_in
+
+    width = max(8, round(size[0] * ctx.render_scale))
+    height = max(8, round(size[1] * ctx.render_scale))
+    loaded = rtref.load_scene(scene_path(scene))
+    reference = rtref.render(loaded, width=width, height=height, **settings).image
+    notes = []
+    try:
+        with plug_in(ctx.assignment, ctx.module, notes.append, ctx.path) as plugged:
+            image = rtref.render(loaded, width=width, height=height, **settings).image
+    except Exception as exc:  # rtref's own render of the scene worked: the failure is the student's
+        text = str(exc)
+        if not isinstance(exc, HomeworkError) and "HomeworkError: " in text:  # wrapped by the tile runner
+            text = text.split("HomeworkError: ", 1)[1]
+        elif not isinstance(exc, HomeworkError):
+            text = f"{type(exc).__name__}: {text}"
+        raise StudentError(f"rendering {scene} with your functions failed: {text}") from None
+    used = [plugged.functions[f] for f in functions]
+    if all(f.mode == "reference" for f in used):
+        raise Unimplemented(", ".join(functions))
+    fallbacks = [f.name for f in used if f.mode == "reference"]
+    m = image_metrics(reference, image)
+    measured = f"PSNR {m['psnr']:.1f} dB, SSIM {m['ssim']:.3f}"
+    what = f"{scene} at {width}x{height}"
+    if fallbacks:
+        what += f" (with rtref's own {', '.join(fallbacks)}: not implemented yet)"
+    allowed = max(1, m["errors"].size // 1000)
+    worst = float(m["errors"][allowed]) if m["errors"].size > allowed else 0.0  # past the allowed outliers
+    too_far = max_error is not None and worst > max_error
+    if m["nonfinite"] or m["psnr"] < psnr_min or m["ssim"] < ssim_min or too_far:
+        problems = [f"{measured} against rtref's render (needs {psnr_min:g} dB and {ssim_min:g})",
+                    f"{100 * m['differ']:.1f}% of the pixels differ"]
+        if too_far:
+            many = int(np.count_nonzero(m["errors"] > max_error))
+            problems.append(f"{many} pixels are off by more than {255 * max_error:.0f} of 255 levels, up to "
+                            f"{255 * m['max_error']:.0f} (at most {allowed} may be)")
+        if m["nonfinite"]:
+            problems.append(f"{m['nonfinite']} pixels are NaN or infinite")
+        command = settings_text(settings)
+        fail(f"{what}: " + "; ".join(problems) + f". {hint} Compare the pictures: "
+             f"rtref render scenes/{scene} --use .{command} -o mine.png, and without --use.".replace("  ", " "),
+             example=f"scene {scene}, {width}x{height}{command}")
+    if fallbacks:
+        raise Unimplemented(", ".join(fallbacks), f"with rtref's own in its place the render of {scene} matches "
+                                                  f"({measured}); the points come when all of "
+                                                  f"{', '.join(functions)} are yours")
+    return f"{what}: {measured}"
+
+
+def settings_text(settings: dict) -> str:
+    flags = {"sampler": "--sampler", "spp": "--spp", "max_depth": "--depth", "dtype": None}
+    out = ""
+    for key, value in settings.items():
+        if key == "dtype" and str(value) == "float32":
+            out += " --float32"
+        elif flags.get(key):
+            out += f" {flags[key]} {value}"
+    return out

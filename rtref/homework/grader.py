@@ -1,0 +1,317 @@
+"""``rtref homework grade``: run the checks of a student folder in a subprocess, with a time limit.
+
+:func:`grade` starts a worker process (:mod:`rtref.homework.worker`) that imports the
+student's module and runs the assignment's checks one after the other, reporting each
+result as it ends. This process only reads those reports, so nothing the student's code
+does can bring the grader down:
+
+- an exception, a wrong result or a call of ``sys.exit`` is a failed check;
+- a check that runs past the time limit is stopped by an alarm in the worker, or, if that
+  does not help within a grace period, the worker is killed; the check is ``timeout``;
+- a worker that dies (a crash, ``os._exit``) fails the check it was running (``crash``);
+
+and in both of the last cases a fresh worker goes on with the next check. The result is a
+:class:`Report`: one row per check with its status, points, message and the first failing
+example (shrunk by hypothesis), and the total. ``--hidden FOLDER`` adds an instructor's
+pytest files (:mod:`rtref.homework.hidden`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import queue
+import subprocess
+import sys
+import tempfile
+import textwrap
+import threading
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from rtref.homework.plugin import read_marker
+
+__all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT"]
+
+DEFAULT_TIMEOUT = 10.0
+"""Seconds each check may take."""
+
+GRACE = 3.0
+"""Seconds the worker gets after a check's alarm before it is killed."""
+
+STARTUP = 60.0
+"""Seconds a fresh worker may take to start (NumPy, hypothesis and rtref imports)."""
+
+
+@dataclass
+class Row:
+    """One check: ``status`` is pass, fail, error, timeout, crash or todo (not implemented)."""
+
+    id: str
+    title: str
+    functions: list
+    status: str
+    points: float
+    max_points: float
+    message: str = ""
+    example: str | None = None
+    seconds: float = 0.0
+    kind: str = "property"
+    notes: list = field(default_factory=list)
+    shrunk: bool = False
+
+
+@dataclass
+class Report:
+    """The grade of a student folder."""
+
+    folder: str
+    assignment: str
+    number: int
+    module: str
+    rows: list
+    seconds: float
+    timeout: float
+
+    @property
+    def total(self) -> float:
+        return sum(r.points for r in self.rows)
+
+    @property
+    def max_total(self) -> float:
+        return sum(r.max_points for r in self.rows)
+
+    @property
+    def passed(self) -> bool:
+        return all(r.status == "pass" for r in self.rows)
+
+    def row(self, id: str) -> Row:
+        return next(r for r in self.rows if r.id == id)
+
+    def to_json(self) -> dict:
+        return {"folder": self.folder, "assignment": self.assignment, "number": self.number,
+                "module": self.module, "total": self.total, "max_total": self.max_total,
+                "passed": self.passed, "seconds": round(self.seconds, 3), "timeout": self.timeout,
+                "checks": [asdict(r) for r in self.rows]}
+
+    def table(self, width: int = 100) -> str:
+        """The grade as a table: each check, its result and points, what failed and on which input."""
+        lines = [f"rtref homework grade: {self.folder}: assignment {self.number} ({self.assignment}), "
+                 f"module {self.module}", ""]
+        title_width = min(64, max(len(r.title) for r in self.rows)) if self.rows else 10
+        lines.append(f"  {'#':>2}  {'check':<{title_width}}  {'result':<7}  points")
+        wrap = textwrap.TextWrapper(width=width, initial_indent=" " * 8, subsequent_indent=" " * 10)
+        seen_notes = set()
+        for i, r in enumerate(self.rows, 1):
+            title = r.title if len(r.title) <= title_width else r.title[:title_width - 3] + "..."
+            word = r.status if r.status in ("pass", "todo") else r.status.upper()
+            lines.append(f"  {i:>2}  {title:<{title_width}}  {word:<7}  {_pts(r.points):>3}/{_pts(r.max_points)}")
+            if r.status != "pass" and r.message:
+                lines += wrap.wrap(r.message)
+            if r.status != "pass" and r.example:
+                label = "first failing example (shrunk by hypothesis)" if r.shrunk else "failing input"
+                lines += wrap.wrap(f"{label}: {r.example}")
+            for note in r.notes:
+                if note not in seen_notes:
+                    seen_notes.add(note)
+                    lines += wrap.wrap(f"note: {note}")
+        lines.append(f"      {'total':<{title_width}}  {'':<7}  {_pts(self.total):>3}/{_pts(self.max_total)}")
+        left = [r for r in self.rows if r.status == "todo"]
+        if left:
+            lines.append(f"\n{len(left)} check{'s wait' if len(left) > 1 else ' waits'} for functions that are not "
+                         "implemented yet.")
+        return "\n".join(lines)
+
+
+def _pts(x: float) -> str:
+    return f"{x:g}"
+
+
+def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: int = 60,
+          render_scale: float = 1.0, only=None, python: str | None = None) -> Report:
+    """Grade a student folder.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Written by ``rtref homework new``.
+    hidden : str or Path, optional
+        A folder of the instructor's pytest files (see :mod:`rtref.homework.hidden`).
+    timeout : float
+        Seconds each check (and each hidden test) may take.
+    max_examples : int
+        Hypothesis examples per property check (derandomized: the same on every run).
+    render_scale : float
+        Scales the size of the render comparisons.
+    only : sequence of str, optional
+        Run only the checks whose id starts with one of these (``refract``, ``render``).
+    python : str, optional
+        The interpreter of the worker (default: this one).
+
+    Returns
+    -------
+    Report
+
+    Raises
+    ------
+    ValueError
+        If the folder is not a student folder, or ``hidden`` is not a folder.
+    """
+    shown = str(folder)
+    folder = Path(folder).resolve()
+    assignment, path = read_marker(folder)
+    if hidden is not None and not Path(hidden).is_dir():
+        raise ValueError(f"--hidden: {hidden}: no such folder")
+    checks = assignment.checks()
+    if only:
+        checks = [c for c in checks if any(c.id.startswith(prefix) for prefix in only)]
+    spec = {c.id: c for c in checks}
+    rows: dict[str, Row] = {}
+    hidden_rows: list[Row] = []
+    pending = [c.id for c in checks]
+    hidden_done: list[str] = []
+    started = time.perf_counter()
+    job = {"folder": str(folder), "module": str(path), "assignment": assignment.name, "timeout": timeout,
+           "max_examples": max_examples, "render_scale": render_scale,
+           "hidden": str(Path(hidden).resolve()) if hidden else None}
+
+    def record(event: dict) -> None:
+        cid = event["id"]
+        if cid in spec:
+            c = spec[cid]
+            status = event.get("status", "error")
+            rows[cid] = Row(cid, c.title, list(c.functions), status, c.points if status == "pass" else 0,
+                            c.points, event.get("message") or "", event.get("example"),
+                            event.get("seconds", 0.0), c.kind, event.get("notes") or [],
+                            bool(event.get("shrunk")))
+            if cid in pending:
+                pending.remove(cid)
+        elif cid.startswith("hidden:"):
+            points = float(event.get("points", 1))
+            status = event.get("status", "error")
+            hidden_rows.append(Row(cid, event.get("title") or cid, [], status, points if status == "pass" else 0,
+                                   points, event.get("message") or "", event.get("example"),
+                                   event.get("seconds", 0.0), "hidden", [], event.get("example") is not None))
+            hidden_done.append(cid)
+
+    def give_up(cid: str, status: str, message: str) -> None:
+        record({"id": cid, "status": status, "message": message,
+                "example": None, "title": cid.removeprefix("hidden:")})
+
+    while True:
+        outcome = _run_worker(dict(job, checks=list(pending), hidden_skip=list(hidden_done)),
+                              python or sys.executable, timeout, record)
+        if outcome.import_error is not None:
+            for cid in list(pending):
+                give_up(cid, "error", outcome.import_error)
+            break
+        if outcome.done:
+            break
+        if outcome.current is None or outcome.current == "import":
+            reason = outcome.describe("the grader's worker stopped before it could run a check")
+            for cid in list(pending):
+                give_up(cid, outcome.status, reason)
+            break
+        give_up(outcome.current, outcome.status, outcome.describe(""))
+    ordered = [rows[c.id] for c in checks if c.id in rows] + hidden_rows
+    return Report(shown, assignment.name, assignment.number, path.name, ordered,
+                  time.perf_counter() - started, timeout)
+
+
+@dataclass
+class _WorkerOutcome:
+    done: bool = False
+    current: str | None = None      # the check that was running when the worker stopped
+    status: str = "crash"           # timeout (killed after its time limit) or crash (it died)
+    returncode: int | None = None
+    stderr: str = ""
+    import_error: str | None = None
+    timeout: float = 0.0
+
+    def describe(self, default: str) -> str:
+        if self.status == "timeout":
+            return (f"did not finish within the time limit of {self.timeout:g} s and had to be stopped "
+                    f"(an infinite loop, or a very long computation)")
+        tail = [line for line in self.stderr.strip().splitlines() if line.strip()][-3:]
+        code = self.returncode
+        how = f"exit status {code}" if code is not None and code >= 0 else f"signal {-code}" if code else "?"
+        text = f"the student's code ended the process ({how})"
+        if tail:
+            text += ": " + " | ".join(tail)
+        return text if default == "" else f"{default}: {text}"
+
+
+def _run_worker(job: dict, python: str, timeout: float, record) -> _WorkerOutcome:
+    """Run one worker over ``job``; feed each result to ``record``; say how it ended."""
+    outcome = _WorkerOutcome(timeout=timeout)
+    with tempfile.TemporaryDirectory(prefix="rtref-grade-") as tmp:
+        job_file = Path(tmp) / "job.json"
+        job_file.write_text(json.dumps(job))
+        err_path = Path(tmp) / "stderr.txt"
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONUNBUFFERED="1")
+        env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).resolve().parents[2])]
+                                            + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+        with open(err_path, "w") as err:
+            # -P: the student folder (the working directory) does not go first on sys.path, so that a
+            # file of theirs named like a module (numpy.py, random.py) cannot replace it for the grader
+            proc = subprocess.Popen([python, "-P", "-m", "rtref.homework.worker", str(job_file)],
+                                    stdout=subprocess.PIPE, stderr=err, stdin=subprocess.DEVNULL,
+                                    cwd=job["folder"], env=env, text=True, start_new_session=True)
+            lines: queue.Queue = queue.Queue()
+
+            def pump():
+                for line in proc.stdout:
+                    lines.put(line)
+                lines.put(None)
+
+            threading.Thread(target=pump, daemon=True).start()
+            deadline = time.monotonic() + STARTUP
+            while True:
+                try:
+                    line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
+                except queue.Empty:  # past the deadline: the check's alarm did not stop it
+                    _kill(proc)
+                    if outcome.current is None:
+                        outcome.stderr = "the worker did not start in time"
+                    else:
+                        outcome.status = "timeout"
+                    break
+                if line is None:
+                    proc.wait()
+                    outcome.returncode = proc.returncode
+                    break
+                try:
+                    event = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                kind = event.get("event")
+                if kind == "start":
+                    outcome.current = event["id"]
+                    deadline = time.monotonic() + timeout + GRACE
+                elif kind == "result":
+                    if event["id"] == "import":
+                        if event.get("status") != "pass":
+                            outcome.import_error = event.get("message", "could not import the module")
+                    else:
+                        record(event)
+                    outcome.current = None
+                    deadline = time.monotonic() + timeout + GRACE
+                elif kind == "done":
+                    outcome.done = True
+                    deadline = time.monotonic() + GRACE
+            if proc.poll() is None:
+                _kill(proc)
+        outcome.stderr = outcome.stderr or err_path.read_text(errors="replace")[-2000:]
+    return outcome
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    """Kill the worker and whatever it started (it leads a process group of its own)."""
+    import signal
+
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        proc.kill()
+    proc.wait()

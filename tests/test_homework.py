@@ -1,0 +1,516 @@
+"""The homework scaffold: assignments, student folders, rendering with student code, the grader.
+
+Submissions are written into temporary folders: rtref's own functions (which must score full
+marks), textbook implementations as a student writes them, and the classic bugs seeded into
+those (each must fail the checks it should, with a message that names the mistake). The
+end-to-end tests run the grader's subprocess; the tests of single checks run them in this
+process, which is faster and shows the same messages.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rtref
+from rtref.homework import assignments, grader, plugin, scaffold
+from rtref.homework.checks.render import scene_path
+
+FAST = dict(max_examples=8, render_scale=0.5)  # the grader's settings for end-to-end runs here
+
+# --------------------------------------------------------------------------- submissions
+
+REFERENCE = """from rtref.homework.plugin import reference_functions as _reference
+globals().update({{k: v for k, v in _reference().items() if k in {names!r}}})
+"""
+
+OPTICS = '''
+import numpy as np
+
+
+def _dot(a, b):
+    return np.sum(a * b, axis=-1)
+
+
+def reflect(d, n):
+    return d - 2 * _dot(d, n)[..., None] * n
+
+
+def refract(d, n, n1, n2):
+    dn = _dot(d, n)
+    n_in = np.where((dn > 0)[..., None], -n, n)
+    c1 = -_dot(d, n_in)
+    eta = np.asarray(n1, float) / np.asarray(n2, float)  # ETA
+    k = 1 - eta ** 2 * (1 - c1 ** 2)
+    tir = k < 0  # TIR
+    c2 = np.sqrt(np.where(tir, 0, k))  # SQRT
+    eta_v = eta[..., None] if np.ndim(eta) else eta
+    t = eta_v * d + (eta * c1 - c2)[..., None] * n_in  # NORMAL TERM
+    return np.where(tir[..., None], np.nan, t), tir
+
+
+def fresnel_dielectric(cos_i, n1, n2):
+    c1, n1, n2 = (np.asarray(x, float) for x in (cos_i, n1, n2))
+    k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
+    tir = k < 0
+    c2 = np.sqrt(np.where(tir, 0, k))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rs = (n1 * c1 - n2 * c2) / (n1 * c1 + n2 * c2)
+        rp = (n2 * c1 - n1 * c2) / (n2 * c1 + n1 * c2)
+    r = np.where(n1 * c1 + n2 * c2 == 0, 0, (rs ** 2 + rp ** 2) / 2)
+    return np.where(tir, 1.0, r)
+
+
+def schlick(cos_i, n1, n2):
+    c1, n1, n2 = (np.asarray(x, float) for x in (cos_i, n1, n2))
+    r0 = ((n1 - n2) / (n1 + n2)) ** 2
+    k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
+    tir = k < 0
+    c = np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)  # COSINE
+    return np.where(tir, 1.0, r0 + (1 - r0) * (1 - c) ** 5)
+'''
+
+INTERSECT = '''
+import numpy as np
+
+
+def intersect_sphere(origin, direction, center, radius):
+    f = origin - center
+    b = np.sum(f * direction, axis=1)
+    h = f - b[:, None] * direction
+    delta = radius ** 2 - np.sum(h * h, axis=1)
+    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        other = (np.sum(f * f, axis=1) - radius ** 2) / q
+    near, far = np.fmin(q, other), np.fmax(q, other)
+    t = np.where(near > 0, near, far)  # FIRST HIT
+    return np.where((delta >= 0) & (t > 0), t, np.inf)
+
+
+def intersect_plane(origin, direction, point, normal):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = ((point - origin) @ normal) / (direction @ normal)
+    return np.where(t > 0, t, np.inf)
+'''
+
+SHADING = '''
+import numpy as np
+
+
+def phong(normal, to_light, to_eye, diffuse_color, specular, shininess):
+    nl = np.sum(normal * to_light, axis=1)
+    R = 2 * nl[:, None] * normal - to_light
+    rv = np.maximum(np.sum(R * to_eye, axis=1), 0)
+    out = diffuse_color * nl[:, None] + (specular * rv ** shininess)[:, None]
+    return np.where((nl > 0)[:, None], out, 0.0)
+
+
+def shadow_origin(point, normal):
+    scale = 64 * np.finfo(point.dtype).eps * (1 + np.abs(point).max(axis=1))
+    return point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET
+'''
+
+DELEGATING = """
+import rtref.optics
+
+
+def reflect(d, n):  # calls rtref's own at call time, also while plugged into the tracer
+    return rtref.optics.reflect(d, n)
+
+
+def refract(d, n, n1, n2):
+    return rtref.optics.refract(d, n, n1, n2)
+
+
+def fresnel_dielectric(cos_i, n1, n2):
+    return rtref.optics.fresnel_dielectric(cos_i, n1, n2)
+
+
+def schlick(cos_i, n1, n2):
+    return rtref.optics.schlick(cos_i, n1, n2)
+"""
+
+BUGS = {  # name: (assignment, source, [(find, replace)])
+    "flipped_sign": ("optics", OPTICS, [("(eta * c1 - c2)[..., None] * n_in  # NORMAL TERM",
+                                         "(eta * c1 + c2)[..., None] * n_in")]),
+    "n1_n2_inverted": ("optics", OPTICS, [("np.asarray(n1, float) / np.asarray(n2, float)  # ETA",
+                                           "np.asarray(n2, float) / np.asarray(n1, float)")]),
+    "tir_nan": ("optics", OPTICS, [("tir = k < 0  # TIR", "tir = np.zeros(np.shape(k), bool)"),
+                                   ("np.sqrt(np.where(tir, 0, k))  # SQRT", "np.sqrt(k)")]),
+    "tir_made_up": ("optics", OPTICS, [("tir = k < 0  # TIR", "tir = np.zeros(np.shape(k), bool)"),
+                                       ("np.sqrt(np.where(tir, 0, k))  # SQRT", "np.sqrt(np.abs(k))")]),
+    "schlick_cos_i": ("optics", OPTICS, [("np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)  # COSINE", "c1")]),
+    "far_root": ("intersect", INTERSECT, [("np.where(near > 0, near, far)  # FIRST HIT", "np.where(far > 0, far, near)")]),
+    "no_offset": ("shading", SHADING, [("point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET", "point")]),
+}
+
+
+def write_student(folder: Path, assignment: str, source: str) -> Path:
+    a = assignments.get_assignment(assignment)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / plugin.MARKER).write_text(f'assignment = "{a.name}"\nmodule = "{a.module}"\n')
+    (folder / a.module).write_text(source)
+    return folder
+
+
+def reference_source(assignment: str) -> str:
+    return REFERENCE.format(names=list(assignments.get_assignment(assignment).function_names))
+
+
+def buggy(tmp_path, name) -> Path:
+    assignment, source, edits = BUGS[name]
+    for find, replace in edits:
+        assert find in source, find
+        source = source.replace(find, replace)
+    return write_student(tmp_path / name, assignment, source)
+
+
+def run_here(folder: Path, only=(), max_examples: int = 30) -> dict:
+    """Run the checks of a folder in this process (as the worker does); rows by check id."""
+    from rtref.homework.worker import run_check
+
+    a, path = plugin.read_marker(folder)
+    module = plugin.import_path(path)
+    job = {"timeout": 30.0, "max_examples": max_examples, "render_scale": 0.5}
+    rows = {}
+    with np.errstate(all="ignore"), warnings.catch_warnings():  # as in the worker: student code may warn
+        warnings.simplefilter("ignore")
+        for check in a.checks():
+            if not only or any(check.id.startswith(prefix) for prefix in only):
+                rows[check.id] = run_check(check, a, module, path, job)
+    return rows
+
+
+# --------------------------------------------------------------------------- the registry and the folders
+
+
+def test_the_registry_lists_five_assignments_with_their_checks(capsys):
+    from rtref.homework.cli import main
+
+    names = list(assignments.ASSIGNMENTS)
+    assert names == ["optics", "intersect", "shading", "sampling", "disk"]
+    assert [f.name for f in assignments.get_assignment(1).functions] == [
+        "reflect", "refract", "fresnel_dielectric", "schlick"]
+    for a in assignments.ASSIGNMENTS.values():
+        checks = a.checks()
+        assert len({c.id for c in checks}) == len(checks) and all(c.points > 0 for c in checks)
+        assert {f for c in checks for f in c.functions} == set(a.function_names)  # every function is graded
+    with pytest.raises(ValueError, match="optics"):
+        assignments.get_assignment("optix")
+    assert main(["list", "-v"]) == 0
+    out = capsys.readouterr().out
+    assert "refract" in out and "shadow.acne" in out and "points" in out
+
+
+@pytest.mark.parametrize("name", list(assignments.ASSIGNMENTS))
+def test_new_writes_a_student_folder(tmp_path, name):
+    a = assignments.get_assignment(name)
+    folder = tmp_path / "hw"
+    written = scaffold.new_folder(name, folder)
+    names = {p.relative_to(folder).as_posix() for p in written}
+    assert {a.module, f"test_{a.module}", "README.md", plugin.MARKER} <= names
+    assert {f"scenes/{s}" for s in a.scenes} <= names
+    for scene in a.scenes:
+        rtref.load_scene(folder / "scenes" / scene)
+    readme = (folder / "README.md").read_text()
+    assert "$" not in readme and a.module in readme and "rtref homework grade ." in readme
+    module = plugin.import_path(folder / a.module)
+    for f in a.functions:
+        func = getattr(module, f.name)
+        doc = func.__doc__
+        assert "Parameters" in doc and "Returns" in doc and "Notes" in doc and "Examples" in doc
+        with pytest.raises(NotImplementedError):
+            func(*([None] * func.__code__.co_argcount))
+    assert plugin.read_marker(folder) == (a, folder / a.module)
+    with pytest.raises(ValueError, match="not empty"):
+        scaffold.new_folder(name, folder)
+    scaffold.new_folder(name, folder, force=True)
+
+
+@pytest.mark.parametrize("name", ["optics", "intersect", "shading", "sampling", "disk"])
+def test_visible_tests_pass_for_rtrefs_functions(tmp_path, name):
+    a = assignments.get_assignment(name)
+    folder = tmp_path / name
+    scaffold.new_folder(name, folder)
+    (folder / a.module).write_text(reference_source(name))
+    assert _pytest_in_process(folder) == 0
+
+
+def test_visible_tests_fail_for_the_unimplemented_template(tmp_path):
+    folder = tmp_path / "hw"
+    scaffold.new_folder("shading", folder)
+    assert _pytest_in_process(folder) == 1
+
+
+def _pytest_in_process(folder: Path) -> int:
+    """Run a student folder's visible tests in this process (importlib mode: no clash with rtref's own
+    test modules of the same names), with the folder on ``sys.path`` as pytest puts it when run there."""
+    sys.path.insert(0, str(folder))
+    try:
+        return int(pytest.main([str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder),
+                                "-o", "addopts=", "--no-header", "--import-mode=importlib"]))
+    finally:
+        sys.path.remove(str(folder))
+        for name, module in list(sys.modules.items()):  # the student module and its tests, for the next run
+            if str(getattr(module, "__file__", None) or "").startswith(str(folder)):
+                del sys.modules[name]
+
+
+# --------------------------------------------------------------------------- rendering with a student's functions
+
+
+def render(scene, **kwargs):
+    return rtref.render(scene_path(scene), width=24, height=18, **kwargs).image
+
+
+@pytest.mark.parametrize("name, scene, settings", [
+    ("optics", "glass_ball.toml", {}), ("optics", "bubble.toml", {}), ("intersect", "spheres.toml", {}),
+    ("shading", "shadows.toml", {}), ("sampling", "jaggies.toml", {"sampler": "jittered", "spp": 4}),
+    ("sampling", "jaggies.toml", {"sampler": "adaptive"}), ("disk", "soft_focus.toml", {"spp": 4}),
+])
+def test_rtrefs_own_functions_plugged_in_render_the_same_image(tmp_path, name, scene, settings):
+    folder = write_student(tmp_path / name, name, reference_source(name))
+    expected = render(scene, **settings)
+    with plugin.use_student(folder, notify=None) as plugged:
+        got = render(scene, **settings)
+    assert np.allclose(got, expected, rtol=0, atol=1e-12)  # bit for bit but for the order of the Phong sums
+    used = [f for f in plugged.functions.values() if f.calls]
+    assert used, "the render must call the student's functions"
+
+
+def test_unimplemented_functions_fall_back_to_rtrefs_with_a_notice(tmp_path):
+    folder = tmp_path / "hw"
+    scaffold.new_folder("optics", folder)
+    notices = []
+    with plugin.use_student(folder, notify=notices.append):
+        got = render("glass_ball.toml")
+    assert np.array_equal(got, render("glass_ball.toml"))
+    text = "\n".join(notices)
+    for name in ("reflect", "refract", "fresnel_dielectric"):
+        assert f"homework: {name} is not implemented yet (it raises NotImplementedError): using rtref's own" in text
+
+
+def test_a_wrong_function_is_a_wrong_picture_and_the_patches_are_undone(tmp_path):
+    from rtref import optics, sampling, shapes, tracer
+
+    originals = (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, sampling.concentric_disk)
+    with plugin.use_student(buggy(tmp_path, "flipped_sign"), notify=None):
+        assert optics.refract is not originals[0]
+        wrong = render("glass_ball.toml")
+    assert not np.allclose(wrong, render("glass_ball.toml"), atol=0.05)
+    with pytest.raises(RuntimeError), plugin.use_student(buggy(tmp_path, "far_root"), notify=None):
+        raise RuntimeError("an error inside the block")
+    for kind in ("shading", "disk"):
+        with plugin.use_student(write_student(tmp_path / kind, kind, reference_source(kind)), notify=None):
+            pass
+    assert (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, sampling.concentric_disk) == originals
+    with plugin.use_student(None) as plugged:  # what `rtref render` does without --use
+        assert plugged is None
+
+
+def test_a_function_for_one_ray_at_a_time_still_renders(tmp_path):
+    source = '''
+import math
+def intersect_sphere(origin, direction, center, radius):
+    f = [o - c for o, c in zip(origin, center)]
+    b = sum(x * d for x, d in zip(f, direction))
+    h = [x - b * d for x, d in zip(f, direction)]
+    delta = radius * radius - sum(x * x for x in h)
+    if delta < 0:
+        return math.inf
+    q = -b - math.copysign(math.sqrt(delta), b)
+    t0, t1 = sorted([q, (sum(x * x for x in f) - radius * radius) / q])
+    t = t0 if t0 > 0 else t1
+    return t if t > 0 else math.inf
+'''
+    notices = []
+    with plugin.use_student(write_student(tmp_path / "hw", "intersect", source), notify=notices.append):
+        got = render("spheres.toml")
+    assert np.allclose(got, render("spheres.toml"), atol=1e-9)
+    text = "\n".join(notices)
+    assert "does one ray at a time" in text and "has no function intersect_plane" in text
+
+
+def test_errors_in_student_code_name_the_function_and_the_line(tmp_path):
+    folder = write_student(tmp_path / "hw", "optics", OPTICS.replace("def refract(d, n, n1, n2):\n",
+                                                                     "def refract(d, n, n1, n2):\n    1 / 0\n"))
+    # a HomeworkError (a ValueError), which rtref's tile runner may wrap into its own error, with the message kept
+    with pytest.raises((plugin.HomeworkError, RuntimeError), match=r"refract raised ZeroDivisionError.*optics.py, line \d+"):
+        with plugin.use_student(folder, notify=None):
+            render("glass_ball.toml")
+    (tmp_path / "bad").mkdir()
+    write_student(tmp_path / "bad", "optics", "def reflect(d, n)\n    return d\n")
+    with pytest.raises(plugin.HomeworkError, match=r"could not import .*SyntaxError.*line 1"):
+        with plugin.use_student(tmp_path / "bad", notify=None):
+            pass
+    with pytest.raises(plugin.HomeworkError, match="no such folder"):
+        plugin.load_student(tmp_path / "missing")
+
+
+def test_homework_render_command_renders_with_the_folder(tmp_path, capsys, monkeypatch):
+    from rtref.homework.cli import main
+
+    folder = tmp_path / "hw"
+    scaffold.new_folder("optics", folder)
+    (folder / "optics.py").write_text(OPTICS)
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "mine.png"
+    assert main(["render", str(folder), "glass_ball", "--size", "24x18", "-o", str(out), "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert out.exists() and "wrote" in captured.out and "homework: rendering with" in captured.err
+
+
+# --------------------------------------------------------------------------- the grader
+
+
+@pytest.mark.parametrize("name", list(assignments.ASSIGNMENTS))
+def test_rtrefs_own_functions_score_full_marks(tmp_path, name):
+    report = grader.grade(write_student(tmp_path / name, name, reference_source(name)), **FAST)
+    assert report.passed, report.table()
+    assert report.total == report.max_total > 0
+    assert len(report.rows) == len(assignments.get_assignment(name).checks())
+
+
+@pytest.mark.parametrize("name, source", [("optics", OPTICS), ("intersect", INTERSECT), ("shading", SHADING),
+                                          ("optics", DELEGATING)])
+def test_a_correct_student_implementation_passes_every_check(tmp_path, name, source):
+    rows = run_here(write_student(tmp_path / name, name, source))
+    assert all(r["status"] == "pass" for r in rows.values()), rows
+
+
+@pytest.mark.parametrize("bug, fails, words", [
+    ("flipped_sign", ["refract.direction", "refract.tir", "render.glass_ball"], ["mirror image", "sign is flipped"]),
+    ("n1_n2_inverted", ["refract.direction", "render.glass_ball"], ["swapped", "eta = n1 / n2"]),
+    ("tir_nan", ["refract.tir", "render.bubble"], ["total internal reflection not handled", "t is NaN",
+                                                   "tir is False"]),
+    ("tir_made_up", ["refract.tir", "render.bubble"], ["total internal reflection not handled", "made-up direction"]),
+    ("schlick_cos_i", ["schlick.formula"], ["cos(theta_t)", "thinner side", "not cos(theta_i)"]),
+    ("far_root", ["sphere.first_hit", "render.spheres"], ["far root", "smaller root that is > 0"]),
+    ("no_offset", ["shadow.acne", "shadow.offset", "render.shadows"], ["shadow acne", "hit the surface they start on",
+                                                                      "eps_rel"]),
+])
+def test_seeded_bugs_fail_the_checks_they_should(tmp_path, bug, fails, words):
+    rows = run_here(buggy(tmp_path, bug))
+    failed = {cid for cid, r in rows.items() if r["status"] != "pass"}
+    assert set(fails) <= failed, {cid: rows[cid]["message"] for cid in fails}
+    first = rows[fails[0]]
+    assert first["status"] == "fail"
+    for word in words:
+        assert word in first["message"], (word, first["message"])
+    assert first["example"]  # the failing input (shrunk, where hypothesis found it)
+    assert {"vectorized"} - failed, "the other checks still pass"
+    if bug == "no_offset":
+        assert "PSNR" in rows["render.shadows"]["message"] and "speckles" in rows["render.shadows"]["message"]
+
+
+def test_shrunk_examples_are_small(tmp_path):
+    rows = run_here(buggy(tmp_path, "flipped_sign"), only=["refract.direction"])
+    assert rows["refract.direction"]["example"] == "refract(d=[0, 0, -1], n=[0, 0, 1], n1=1, n2=1.5)"
+
+
+def test_unimplemented_folder_grades_as_todo_with_no_points(tmp_path):
+    folder = tmp_path / "hw"
+    scaffold.new_folder("intersect", folder)
+    report = grader.grade(folder, **FAST)
+    assert report.total == 0 and {r.status for r in report.rows} == {"todo"}
+    assert "not implemented yet: intersect_sphere raises NotImplementedError" in report.table()
+
+
+HOSTILE = OPTICS.replace("def reflect(d, n):\n", "def reflect(d, n):\n    while True:\n        pass\n").replace(
+    "def refract(d, n, n1, n2):\n", "def refract(d, n, n1, n2):\n    raise ValueError('not today')\n").replace(
+    "def schlick(cos_i, n1, n2):\n", "def schlick(cos_i, n1, n2):\n    import time\n    while True:\n"
+    "        try:\n            time.sleep(0.01)\n        except BaseException:\n            pass\n").replace(
+    "def fresnel_dielectric(cos_i, n1, n2):\n", "def fresnel_dielectric(cos_i, n1, n2):\n    import os\n    os._exit(3)\n")
+
+
+def test_loops_raises_and_crashes_are_failed_checks_and_grading_ends_in_time(tmp_path):
+    timeout = 1.5
+    start = time.perf_counter()
+    report = grader.grade(write_student(tmp_path / "hw", "optics", HOSTILE), timeout=timeout,
+                          only=["reflect", "refract.tir", "fresnel", "schlick"], max_examples=8)
+    elapsed = time.perf_counter() - start
+    status = {r.id: r.status for r in report.rows}
+    assert status == {"reflect.formula": "timeout", "refract.tir": "error", "fresnel.formula": "crash",
+                      "schlick.formula": "timeout"}, report.table()
+    messages = {r.id: r.message for r in report.rows}
+    assert "time limit of 1.5 s" in messages["reflect.formula"] and report.row("reflect.formula").example
+    assert "refract raised ValueError: not today (optics.py, line" in messages["refract.tir"]
+    assert "exit status 3" in messages["fresnel.formula"]
+    assert "had to be stopped" in messages["schlick.formula"]  # it swallowed the alarm: the worker was killed
+    assert report.total == 0
+    # four checks, three fresh workers: each check within its limit (plus the grace to kill), each start in seconds
+    assert elapsed < 4 * (timeout + grader.GRACE) + 3 * 20, elapsed
+
+
+def test_a_module_that_does_not_import_fails_every_check(tmp_path):
+    report = grader.grade(write_student(tmp_path / "syntax", "shading", "def phong(:\n"), **FAST)
+    assert {r.status for r in report.rows} == {"error"}
+    assert "could not import shading.py: SyntaxError" in report.rows[0].message
+    report = grader.grade(write_student(tmp_path / "hangs", "shading", "while True:\n    pass\n"), timeout=1.0,
+                          **FAST)
+    assert {r.status for r in report.rows} == {"error"}
+    assert "importing shading.py did not finish within 1 s" in report.rows[0].message
+
+
+def test_hidden_tests_add_rows_with_points_examples_and_time_limits(tmp_path):
+    hidden = tmp_path / "hidden"
+    hidden.mkdir()
+    (hidden / "test_extra.py").write_text('''
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import optics
+
+
+@pytest.mark.points(2)
+def test_straight_down(student):
+    """reflect: straight down bounces straight up"""
+    d, n = np.array([[0.0, 0.0, -1.0]]), np.array([[0.0, 0.0, 1.0]])
+    assert student.reflect(d, n).tolist() == [[0.0, 0.0, 1.0]]
+
+
+@settings(max_examples=30, database=None, derandomize=True, deadline=None)
+@given(st.floats(0, 1))
+def test_schlick_inside_glass(c):
+    """schlick within 0.04 of exact inside glass"""
+    from rtref import optics as ref
+    assert abs(float(optics.schlick(c, 1.5, 1.0)) - float(ref.fresnel_dielectric(c, 1.5, 1.0))) <= 0.04
+
+
+def test_forever():
+    while True:
+        pass
+''')
+    (hidden / "test_broken.py").write_text("from optics import no_such_function\n")
+    report = grader.grade(buggy(tmp_path, "schlick_cos_i"), hidden=hidden, only=["reflect"], timeout=2.0,
+                          max_examples=8)
+    rows = {r.title: r for r in report.rows}
+    assert rows["reflect: straight down bounces straight up"].status == "pass"
+    assert rows["reflect: straight down bounces straight up"].max_points == 2
+    schlick = rows["schlick within 0.04 of exact inside glass"]
+    assert schlick.status == "fail" and schlick.example.startswith("test_schlick_inside_glass(c=")
+    assert rows["test_forever"].status == "timeout"
+    assert rows["collect test_broken.py"].status == "error" and "no_such_function" in rows["collect test_broken.py"].message
+    assert report.total == 2 + 2  # reflect.formula and the test worth 2
+
+
+def test_grade_command_prints_a_table_or_json(tmp_path, capsys):
+    from rtref.homework.cli import main
+
+    folder = buggy(tmp_path, "far_root")
+    assert main(["grade", str(folder), "--examples", "8", "--only", "sphere.first"]) == 1
+    table = capsys.readouterr().out
+    assert "FAIL" in table and "0/3" in table and "returned the far root" in table
+    assert "failing input: intersect_sphere(origin=[[0, 0, 5]]" in table and "total" in table
+    assert main(["grade", str(folder), "--json", "--examples", "8", "--only", "sphere.misses"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["total"] == data["max_total"] == 2 and data["checks"][0]["status"] == "pass"
+    assert main(["grade", str(tmp_path / "nothing")]) == 2
+    assert "no such folder" in capsys.readouterr().err
