@@ -194,7 +194,8 @@ def _cos_transmitted(cos_i: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, np
     """
     k = (1 - eta) * (1 + eta) + (eta * cos_i) ** 2
     tir = k < 0
-    return np.sqrt(np.where(tir, 0, k)), tir
+    # eta = 1: no interface, c2 = c1 exactly (even where (eta c1)^2 underflows to 0)
+    return np.where(eta == 1, cos_i, np.sqrt(np.where(tir, 0, k))), tir
 
 
 def _refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:

@@ -826,3 +826,11 @@ def test_demo_prints_the_table(capsys):
     assert "41.810315" in out  # where TIR begins, glass into air
     assert "No total internal reflection" in out
     assert "nan" not in out.lower()
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_no_interface_reflects_nothing_even_at_tiny_cosines(dtype):
+    # (eta c1)^2 underflows for c1 below about 1e-160 (1e-23 in float32); with n1 = n2 there
+    # is still no interface: R = 0 and T = d.
+    tiny = np.array([1e-200 if dtype == np.float64 else 1e-30, 1e-3, 1.0], dtype=dtype)
+    np.testing.assert_array_equal(optics.fresnel_dielectric(tiny, 1.3, 1.3), 0)
