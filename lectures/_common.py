@@ -6,6 +6,7 @@ Every lecture starts with::
     size = lec.pick(full=640, quick=96)
     ...
     lec.save(fig, "01_bounces.png")
+    lec.save_with("07_study.png", lambda path: plot(rows, path))  # for functions that save themselves
     lec.finish()                    # checks that every promised figure was written
 
 Options (command line first, then the environment, then the default):
@@ -94,6 +95,26 @@ class Lecture:
             import matplotlib.pyplot as plt
 
             plt.close(fig)
+        return path
+
+    def save_with(self, name: str, write) -> Path:
+        """Let ``write(path)`` write the promised figure ``name``, for functions that save their own figures.
+
+        (Such as :func:`rtref.study.plot_error_vs_time`, which writes at its own resolution.)
+        In a notebook the written file is shown inline.
+        """
+        if name not in self.figures:
+            raise ValueError(f"figure {name!r} is not in this lecture's FIGURES {self.figures}")
+        path = self.out / name
+        write(path)
+        if not path.is_file():
+            raise RuntimeError(f"{write!r} did not write {path}")
+        self.written.append(name)
+        print(f"  wrote {path.name}")
+        if _interactive():
+            from IPython.display import Image, display
+
+            display(Image(filename=str(path)))
         return path
 
     def finish(self) -> None:

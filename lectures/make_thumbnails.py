@@ -6,11 +6,15 @@ Usage (from the repository root, with the project's Python)::
     python lectures/make_thumbnails.py --quick     # quick mode (small figures; for trying it out)
     python lectures/make_thumbnails.py --no-run    # reuse the figures already in the output folder
     python lectures/make_thumbnails.py --out DIR   # output folder (default: $RTREF_LECTURE_OUT or lectures/out)
+    python lectures/make_thumbnails.py --only 07   # only the lectures numbered 07 (repeatable)
 
 Each lecture ``lectures/NN_*.py`` declares ``FIGURES`` and ``MAIN_FIGURES``; the main figures are
 shrunk to ``WIDTH`` pixels wide (a palette PNG, to keep the repository small) and listed, with
 the lecture's title and all its figure names, between the ``lectures`` markers of the README.
 A new lecture (``06_*.py``, ``07_*.py``) appears there as soon as this is run.
+
+With ``--only``, only the chosen lectures are run and their thumbnails refreshed (the other
+lectures' thumbnails are left as they are); the table always lists every lecture.
 """
 
 from __future__ import annotations
@@ -76,22 +80,38 @@ def main(argv=None) -> int:
     parser.add_argument("--out", help="output folder of the lectures (default: $RTREF_LECTURE_OUT or lectures/out)")
     parser.add_argument("--quick", action="store_true", help="run the lectures in quick mode")
     parser.add_argument("--no-run", action="store_true", help="use the figures already in the output folder")
+    parser.add_argument("--only", action="append", metavar="NN",
+                        help="only this lecture, by number (07) or file name; repeatable (default: all)")
     args = parser.parse_args(argv)
     out = Path(args.out or os.environ.get("RTREF_LECTURE_OUT") or LECTURES / "out")
     files = lecture_files()
+    chosen = files if not args.only else [p for p in files if any(_matches(p, o) for o in args.only)]
+    unknown = [o for o in args.only or [] if not any(_matches(p, o) for p in files)]
+    if unknown:
+        raise SystemExit(f"--only: no lecture {', '.join(unknown)} in {LECTURES}")
     THUMBNAILS.mkdir(exist_ok=True)
-    for path in files:
+    for path in chosen:
         if not args.no_run:
             print(f"{path.name}: {run(path, out, args.quick):.1f} s")
         for name in declared(path, "MAIN_FIGURES"):
             thumbnail(out / name, THUMBNAILS / name)
     wanted = {name for path in files for name in declared(path, "MAIN_FIGURES")}
+    prefixes = tuple(p.name[:3] for p in chosen) if args.only else ("",)
     for stale in THUMBNAILS.glob("*.png"):
-        if stale.name not in wanted:
+        if stale.name not in wanted and stale.name.startswith(prefixes):
             stale.unlink()
     update_readme(files)
-    print(f"{len(wanted)} thumbnails in {THUMBNAILS}, table updated in {README}")
+    made = sum(len(declared(p, "MAIN_FIGURES")) for p in chosen)
+    print(f"{made} thumbnails in {THUMBNAILS}, table updated in {README}")
     return 0
+
+
+def _matches(path: Path, name: str) -> bool:
+    """True if ``name`` picks the lecture ``path``: its number (``7``, ``07``), file name or stem."""
+    name = Path(name).name
+    if name.isdigit():
+        return int(name) == int(path.name[:2])
+    return name in (path.name, path.stem)
 
 
 if __name__ == "__main__":
