@@ -83,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tile-rows", type=int, metavar="R", help="rows per tile (default: one chunk)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="send the tiles to a Dask distributed scheduler (tcp://host:8786)")
+    p.add_argument("--samples-image", metavar="OUT",
+                   help="also write the samples spent per pixel as an image (white: the most)")
     p.add_argument("--use", metavar="DIR",
                    help="render with the functions of a homework folder (docs/homework.md)")
     p.set_defaults(func=cmd_render)
@@ -140,6 +142,7 @@ def cmd_render(args) -> int:
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
+    samples_image = check_image_path(args.samples_image) if args.samples_image else None
     from rtref.homework.plugin import use_student
 
     workers = args.workers if args.workers is not None else default_workers()
@@ -148,11 +151,30 @@ def cmd_render(args) -> int:
                               tile_rows=args.tile_rows, scheduler=args.scheduler,
                               **render_overrides(args))
     result.save(output)
+    if samples_image:
+        save_samples_image(samples_image, result.samples_per_pixel)
     s = result.stats
-    print(f"wrote {output} ({s['width']}x{s['height']}, {s['mean_spp']:g} spp, {s['seconds']:.2f} s)")
+    print(f"wrote {output} ({s['width']}x{s['height']}, {s['mean_spp']:.3g} spp, {s['seconds']:.2f} s)")
     if args.stats:
         print(format_stats(s))
     return 0
+
+
+def save_samples_image(path, samples_per_pixel) -> None:
+    """The samples spent on each pixel as a grey image: black none, white the most.
+
+    ``.npy`` keeps the counts themselves. Displayed images are encoded as linear grey
+    ``samples / max``, so a mid grey means about a fifth of the most (sRGB encoding).
+    """
+    import numpy as np
+
+    from rtref.film import save_image
+
+    counts = np.asarray(samples_per_pixel, dtype=float)
+    if str(path).lower().endswith(".npy"):
+        save_image(path, counts[..., None].repeat(3, axis=2))
+        return
+    save_image(path, np.repeat((counts / max(counts.max(), 1))[..., None], 3, axis=2))
 
 
 def format_stats(stats: dict) -> str:

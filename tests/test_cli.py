@@ -64,3 +64,11 @@ def test_bench_quick_runs(capsys):
     report = json.loads(capsys.readouterr().out)
     row = report["whitted-f32"]
     assert row["rays"]["eye"] == 128 * 96 and row["rays_per_second"] > 0
+
+
+def test_samples_image_shows_where_the_adaptive_sampler_spent(tmp_path):
+    out, counts = tmp_path / "w.png", tmp_path / "spp.npy"
+    assert main(["render", "whitted", "--size", "40x30", "--sampler", "adaptive", "--quiet",
+                 "-o", str(out), "--samples-image", str(counts)]) == 0
+    spp = np.load(counts)[..., 0]
+    assert spp.shape == (30, 40) and spp.min() >= 1 and spp.max() > 2 * spp.min()
