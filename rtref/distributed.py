@@ -107,13 +107,17 @@ class PixelDimensions:
         self.select = select
         self._memo = {}
 
-    def _draw(self, stream: str, draw_row):
-        """``draw_row(rng)`` for each row of the band, from ``chunk_rng(seed, row, stream)``, joined."""
-        if stream not in self._memo:
+    def _draw(self, stream: str, draw_row, size: int = 0):
+        """``draw_row(rng)`` for each row of the band, from ``chunk_rng(seed, row, stream)``, joined.
+
+        Memoized per ``(stream, size)``: the same stream asked for another count is drawn anew.
+        """
+        key = (stream, size)
+        if key not in self._memo:
             parts = [draw_row(chunk_rng(self.seed, row, stream)) for row in range(*self.rows)]
             values = np.concatenate(parts)
-            self._memo[stream] = values if self.select is None else values[self.select]
-        return self._memo[stream]
+            self._memo[key] = values if self.select is None else values[self.select]
+        return self._memo[key]
 
     def lens(self) -> np.ndarray:
         """Points of the unit disk (N, 2), stratified over the disk per pixel."""
@@ -135,7 +139,7 @@ class PixelDimensions:
             inner = u.reshape(self.width, m, self.spp, 2).transpose(0, 2, 1, 3)
             return nested_strata(inner.reshape(-1, m, 2), m)
 
-        return self._draw(f"light/{j}", draw)
+        return self._draw(f"light/{j}", draw, m)
 
     def lobe(self, kind: str, depth: int) -> np.ndarray:
         """Points of the unit square (N, 2) for the ``kind`` lobe (reflection, transmission) at ``depth``.
