@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-__all__ = ["main", "build_parser", "SCENES_DIR"]
+__all__ = ["main", "run_command", "build_parser", "SCENES_DIR"]
 
 SCENES_DIR = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -120,11 +120,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Run the command line; returns the exit status."""
+    return run_command(lambda: build_parser().parse_args(argv))
+
+
+def run_command(parse) -> int:
+    """Parse the arguments with ``parse()`` and run the command they name.
+
+    Bad input of any kind (a flag, a scene, a tile that fails) prints one line on stderr and
+    gives exit status 2; Ctrl-C gives 130.
+    """
     from rtref.errors import SceneError
     from rtref.parallel import TileError
 
     try:
-        args = build_parser().parse_args(argv)
+        args = parse()
         return args.func(args)
     except (UsageError, SceneError, ValueError, FileNotFoundError, TileError) as exc:
         message = str(exc) if isinstance(exc, UsageError) else f"rtref: error: {exc}"

@@ -15,7 +15,6 @@ floating-point exception.
 
 from __future__ import annotations
 
-import functools
 import math
 from decimal import Decimal, localcontext
 from typing import NamedTuple
@@ -28,22 +27,7 @@ from hypothesis import strategies as st
 from rtref import optics
 from rtref.vecmath import cross, dot, norm, normalize, orthonormal_basis
 
-DTYPES = [np.float64, np.float32]
-
-
-def eps(dtype) -> float:
-    return float(np.finfo(dtype).eps)
-
-
-def strict_fp(test):
-    """Run ``test`` with floating-point errors raised instead of silently giving NaN or Inf."""
-
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        with np.errstate(invalid="raise", divide="raise", over="raise"):
-            return test(*args, **kwargs)
-
-    return wrapper
+from tests.numerics import DTYPES, eps, strict_fp
 
 
 # --------------------------------------------------------------------------

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 
 import numpy as np
 import pytest
@@ -11,22 +10,7 @@ from hypothesis import strategies as st
 
 from rtref.vecmath import as_vectors, cross, dot, norm, normalize, orthonormal_basis
 
-DTYPES = [np.float64, np.float32]
-
-
-def eps(dtype) -> float:
-    return float(np.finfo(dtype).eps)
-
-
-def strict_fp(test):
-    """Run ``test`` with floating-point errors raised instead of silently giving NaN or Inf."""
-
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        with np.errstate(invalid="raise", divide="raise", over="raise"):
-            return test(*args, **kwargs)
-
-    return wrapper
+from tests.numerics import DTYPES, eps, strict_fp
 
 
 # Coordinates in [-1e3, 1e3], tiny ones flushed to 0 so that no product underflows (in float32 either).

@@ -146,25 +146,12 @@ def cmd_grade(args) -> int:
 
 def main(argv=None) -> int:
     """``python -m rtref.homework ...``: the homework commands, without rtref's other ones."""
-    from rtref.cli import UsageError, _Parser
-    from rtref.errors import SceneError
-
-    try:
-        from rtref.parallel import TileError
-    except ImportError:  # a renderer without tiles
-        TileError = SceneError
+    from rtref.cli import _Parser, run_command
 
     parser = _Parser(prog="rtref homework", description="Homework on top of rtref (see docs/homework.md).")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     add_homework_parser(sub)
     argv = list(sys.argv[1:] if argv is None else argv)
-    try:
-        args = parser.parse_args(["homework", *argv]) if argv[:1] != ["homework"] else parser.parse_args(argv)
-        return args.func(args)
-    except (UsageError, SceneError, ValueError, FileNotFoundError, TileError) as exc:
-        message = str(exc) if isinstance(exc, UsageError) else f"rtref: error: {exc}"
-        print(message.splitlines()[0] if message else "rtref: error", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("rtref: interrupted", file=sys.stderr)
-        return 130
+    if argv[:1] != ["homework"]:
+        argv = ["homework", *argv]
+    return run_command(lambda: parser.parse_args(argv))
