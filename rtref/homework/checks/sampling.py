@@ -59,16 +59,20 @@ def jittered_strata(hw, ctx):
                  (" (in float32, clamp below j + 1 with np.nextafter)" if dtype == np.float32 else ""), example)
         ny, nx = ref.grid_shape(spp)
         stratum = (np.minimum(np.floor(fy * ny), ny - 1) * nx + np.minimum(np.floor(fx * nx), nx - 1)).astype(int)
-        for p in range(width * height):
-            got = stratum[p * spp:(p + 1) * spp]
-            if sorted(got) != list(range(spp)):
-                missing = sorted(set(range(spp)) - set(got))
-                fail(f"pixel {p} has its {spp} samples in the strata {fmt(got)} of the {ny} x {nx} grid "
-                     f"(grid_shape({spp})); every stratum must hold exactly one (empty: {fmt(np.array(missing))})",
-                     example)
-            if not np.array_equal(got, np.arange(spp)):
-                fail(f"pixel {p}: sample s must lie in stratum s = a * nx + b, (a, b) = divmod(s, nx); "
-                     f"the strata of its samples are {fmt(got)}", example)
+        per_pixel = stratum.reshape(width * height, spp)
+        not_filled = np.flatnonzero((np.sort(per_pixel, axis=1) != np.arange(spp)).any(axis=1))
+        if len(not_filled):
+            p = int(not_filled[0])
+            got = per_pixel[p]
+            missing = sorted(set(range(spp)) - set(got.tolist()))
+            fail(f"pixel {p} has its {spp} samples in the strata {fmt(got)} of the {ny} x {nx} grid "
+                 f"(grid_shape({spp})); every stratum must hold exactly one (empty: {fmt(np.array(missing))})",
+                 example)
+        out_of_order = np.flatnonzero((per_pixel != np.arange(spp)).any(axis=1))
+        if len(out_of_order):
+            p = int(out_of_order[0])
+            fail(f"pixel {p}: sample s must lie in stratum s = a * nx + b, (a, b) = divmod(s, nx); "
+                 f"the strata of its samples are {fmt(per_pixel[p])}", example)
 
     prop()
 

@@ -31,8 +31,8 @@ def test_jittered_one_sample_per_stratum_inside_its_pixel(width, height, spp, dt
     assert np.all((fx >= 0) & (fx < 1) & (fy >= 0) & (fy < 1)), "a sample is outside its pixel"
     ny, nx = grid_shape(spp)
     stratum = np.floor(fy * ny).astype(int) * nx + np.floor(fx * nx).astype(int)
-    for p in range(width * height):  # each pixel's samples fill every stratum once
-        assert sorted(stratum[pixel == p]) == list(range(spp)), "not one sample per stratum"
+    per_pixel = np.sort(stratum.reshape(width * height, spp), axis=1)
+    assert np.all(per_pixel == np.arange(spp)), "not one sample per stratum in every pixel"
 
 
 def test_jittered_is_reproducible_and_independent_of_the_bands():
