@@ -3,12 +3,16 @@
 Cases: the benchmark scene ``scenes/bench_spheres.toml`` (four spheres over a checkerboard,
 three point lights, depth 4, 1024x768, 1 sample per pixel) in float64 and float32, with
 the weight cutoff off (every ray of non-zero weight is traced) and on (the default 1/256);
-the same with the weight cutoff on two worker processes (the speed-up over one worker is
-reported); the Whitted scene and a distributed-effects scene (area light, glossy surfaces)
-at their own sizes. Each case is timed ``repeat`` times and the median
-is reported; peak memory is measured in a separate run under ``tracemalloc`` (NumPy
-reports its buffers to it), so that the timed runs are not slowed down (with workers, it is
-the main process's memory only).
+the same with the weight cutoff on two worker processes; the Whitted scene and a
+distributed-effects scene (area light, glossy surfaces) at their own sizes. Each case is
+timed ``repeat`` times and the median is reported; peak memory is measured in a separate
+run under ``tracemalloc`` (NumPy reports its buffers to it), so that the timed runs are not
+slowed down (with workers, it is the main process's memory only).
+
+The speed of a shared machine drifts by tens of per cent over seconds, so a case with
+workers is timed in alternation with the same render on one worker, pair by pair: its
+speed-up is the ratio of the two medians (the pairs' own ratios are reported too). The first
+render with workers, which starts the pool, is timed apart.
 """
 
 from __future__ import annotations
@@ -56,15 +60,30 @@ def _case_scene(file: str, quick: bool):
     return scene, size
 
 
-def measure(scene, overrides: dict, repeat: int) -> dict:
-    """Median seconds over ``repeat`` renders, the rays by kind, and the peak traced memory."""
+def _timed_render(scene, overrides: dict):
     import rtref
 
-    times, result = [], None
+    t0 = time.perf_counter()
+    result = rtref.render(scene, **overrides)
+    return time.perf_counter() - t0, result
+
+
+def measure(scene, overrides: dict, repeat: int) -> dict:
+    """Median seconds over ``repeat`` renders, the rays by kind, and the peak traced memory.
+
+    With ``workers`` in ``overrides``, also the speed-up over one worker, timed in
+    alternation (see the module's docstring).
+    """
+    import rtref
+
+    workers = overrides.get("workers", 1)
+    first = _timed_render(scene, overrides)[0] if workers > 1 else None
+    times, single = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        result = rtref.render(scene, **overrides)
-        times.append(time.perf_counter() - t0)
+        if workers > 1:
+            single.append(_timed_render(scene, {**overrides, "workers": 1})[0])
+        seconds, result = _timed_render(scene, overrides)
+        times.append(seconds)
     tracemalloc.start()
     rtref.render(scene, **overrides)
     _, peak = tracemalloc.get_traced_memory()
@@ -78,7 +97,14 @@ def measure(scene, overrides: dict, repeat: int) -> dict:
         "rays_per_second_by_kind": {k: v / seconds for k, v in rays.items()},
         "peak_memory_mib": peak / 2**20,
         "size": f"{result.stats['width']}x{result.stats['height']}",
-    }
+    } | (_speedup(single, times, first) if workers > 1 else {})
+
+
+def _speedup(single: list, parallel: list, first: float) -> dict:
+    pairs = sorted(one / many for one, many in zip(single, parallel))
+    return {"seconds_1_worker": statistics.median(single), "seconds_first_render": first,
+            "speedup_over_1_worker": statistics.median(single) / statistics.median(parallel),
+            "speedup_pairs": pairs}
 
 
 def profile_stages(scene, overrides: dict) -> dict:
@@ -109,9 +135,6 @@ def run_bench(repeat: int = 3, quick: bool = False, profile: bool = False, only:
         if profile:
             row["stages"] = profile_stages(scene, {**overrides, **size})
         report[name] = row
-        single = report.get(name.replace("-2workers", ""))
-        if "-2workers" in name and single:
-            row["speedup_over_1_worker"] = single["seconds"] / row["seconds"]
         if echo:
             _print_row(name, row)
     return report
@@ -124,6 +147,9 @@ def _print_row(name: str, row: dict) -> None:
           f"peak {row['peak_memory_mib']:7.1f} MiB", flush=True)
     print(f"{'':<28} {kinds}", flush=True)
     if "speedup_over_1_worker" in row:
-        print(f"{'':<28} speed-up over 1 worker: {row['speedup_over_1_worker']:.2f}x", flush=True)
+        pairs = " ".join(f"{r:.2f}" for r in row["speedup_pairs"])
+        print(f"{'':<28} speed-up over 1 worker ({row['seconds_1_worker']:.3f} s): "
+              f"{row['speedup_over_1_worker']:.2f}x (pairs: {pairs}); first render, "
+              f"starting the pool: {row['seconds_first_render']:.3f} s", flush=True)
     for stage, seconds in row.get("stages", {}).items():
         print(f"{'':<28}   {stage:<26}{seconds:7.3f} s (under the profiler)", flush=True)

@@ -5,19 +5,19 @@ function of the seed and of the row it belongs to (:func:`rtref.sampling.chunk_r
 of the tile, the worker or the order, so the image is bit-for-bit the same for 1 worker or
 N, for any tile size, locally or on a cluster.
 
-NumPy runs one core per process, so tiles go to separate processes
-(:class:`concurrent.futures.ProcessPoolExecutor`), or, with ``scheduler``, to the workers of
-a Dask distributed cluster (``pip install 'rtref[dask]'``).
+NumPy runs one core per process, so tiles go to separate processes (the kept pool of
+:mod:`rtref.workers`), or, with ``scheduler``, to the workers of a Dask distributed cluster
+(``pip install 'rtref[dask]'``).
 """
 
 from __future__ import annotations
 
-import multiprocessing
 import os
-import sys
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 
-__all__ = ["TileError", "default_workers", "tile_bands", "run_tiles"]
+from rtref.workers import SharedFilm, local_pool, shutdown_pool, write_tile
+
+__all__ = ["TileError", "default_workers", "tile_bands", "guided_bands", "run_tiles"]
 
 
 class TileError(RuntimeError):
@@ -46,22 +46,50 @@ def _call(task, band):
         raise TileError(f"tile rows {band[0]}..{band[1] - 1}: {type(exc).__name__}: {exc}") from None
 
 
-def run_tiles(task, bands, workers: int = 1, scheduler: str | None = None, progress=None):
-    """Run ``task(band)`` for every band; yield ``(band, result)`` as they complete.
+def guided_bands(height: int, max_rows: int, workers: int) -> list[tuple[int, int]]:
+    r"""Bands for ``workers`` in parallel: ``max_rows`` rows while many remain, fewer at the end.
+
+    Each band has :math:`\lceil R / 2P \rceil` rows, ``R`` the rows remaining and ``P`` the
+    workers, clipped to ``[max_rows / 4, max_rows]`` (guided self-scheduling, Polychronopoulos
+    and Kuck 1987). The last tiles are small, so the workers finish together even where the
+    last rows cost most (on the benchmark scene a band of the floor costs 7x one of the sky).
+    """
+    if max_rows < 1 or workers < 1:
+        raise ValueError(f"guided_bands: expected max_rows and workers >= 1, got {max_rows}, {workers}")
+    min_rows = max(1, max_rows // 4)
+    bands, r0 = [], 0
+    while r0 < height:
+        rows = min(max_rows, max(min_rows, -(-(height - r0) // (2 * workers))))
+        bands.append((r0, min(height, r0 + rows)))
+        r0 += rows
+    return bands
+
+
+def run_tiles(task, bands, out, workers: int = 1, scheduler: str | None = None, progress=None):
+    """Run ``task(band)`` for every band, write its pixels into ``out``; yield what else it returns.
 
     Parameters
     ----------
     task : callable
         A picklable function of one band ``(r0, r1)`` (e.g. a :func:`functools.partial`
-        of a module-level function).
+        of a module-level function) returning ``(parts, extra)``: ``parts`` a tuple of arrays
+        of the band's rows, one for each array of ``out``.
     bands : list of (int, int)
+    out : tuple of ndarray
+        The whole film: ``parts[i]`` goes to ``out[i][r0:r1]``.
     workers : int
-        Processes of the local pool; 1 runs the tiles in this process, in order.
+        Processes of the local pool (kept for the next call, see
+        :func:`rtref.workers.shutdown_pool`); 1 runs the tiles in this process, in order.
     scheduler : str, optional
         The address of a Dask distributed scheduler (``tcp://host:8786``); the tiles go to
         its workers instead of a local pool.
     progress : callable, optional
         Called once per finished tile (e.g. a progress bar's ``update``).
+
+    Yields
+    ------
+    band, extra
+        As the tiles complete, in any order.
 
     Raises
     ------
@@ -71,34 +99,45 @@ def run_tiles(task, bands, workers: int = 1, scheduler: str | None = None, progr
         Ctrl-C stops the pool's workers before it propagates.
     """
     if scheduler:
-        yield from _run_dask(task, bands, scheduler, progress)
+        tiles = _run_dask(task, bands, scheduler)
+    elif workers <= 1 or len(bands) <= 1:
+        tiles = ((band, _call(task, band)) for band in bands)
+    else:
+        yield from _run_local(task, bands, out, workers, progress)
         return
-    if workers <= 1 or len(bands) <= 1:
-        for band in bands:
-            result = _call(task, band)
-            if progress:
-                progress()
-            yield band, result
-        return
-    context = multiprocessing.get_context("fork" if sys.platform.startswith("linux") else "spawn")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(bands)), mp_context=context)
+    for band, (parts, extra) in tiles:
+        for array, part in zip(out, parts):
+            array[band[0]:band[1]] = part
+        if progress:
+            progress()
+        yield band, extra
+
+
+def _run_local(task, bands, out, workers, progress):
+    film = SharedFilm(out)
     try:
-        futures = {pool.submit(_call, task, band): band for band in bands}
+        futures = {local_pool(workers).submit(_call_into, film.specs, task, band): band
+                   for band in bands}
         for future in as_completed(futures):
-            result = future.result()
+            extra = future.result()
             if progress:
                 progress()
-            yield futures[future], result
-    except BaseException:
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:   # stop the workers now, not after their current tile
-            process.terminate()
+            yield futures[future], extra
+        film.copy_to(out)
+    except BaseException:   # a failed tile, Ctrl-C, or the caller stopped early
+        shutdown_pool(wait=False)
         raise
-    pool.shutdown()
+    finally:
+        film.close()
 
 
-def _run_dask(task, bands, scheduler: str, progress):
+def _call_into(specs, task, band):
+    parts, extra = _call(task, band)
+    write_tile(specs, band, parts)
+    return extra
+
+
+def _run_dask(task, bands, scheduler: str):
     try:
         from distributed import Client, as_completed as dask_completed
     except ImportError:
@@ -109,10 +148,7 @@ def _run_dask(task, bands, scheduler: str, progress):
         band_of = {f.key: band for f, band in zip(futures, bands)}
         try:
             for future in dask_completed(futures):
-                result = client.gather(future)
-                if progress:
-                    progress()
-                yield band_of[future.key], result
+                yield band_of[future.key], client.gather(future)
         except BaseException:
             client.cancel(futures)
             raise

@@ -24,7 +24,7 @@ from rtref import sampling
 from rtref.camera import eye_rays
 from rtref.distributed import HashedDimensions, PixelDimensions
 from rtref.film import box_filter, save_image
-from rtref.parallel import run_tiles, tile_bands
+from rtref.parallel import guided_bands, run_tiles, tile_bands
 from rtref.plan import plan_effects
 from rtref.scene import Scene
 from rtref.tracer import Tracer
@@ -91,7 +91,8 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     workers : int
         Processes rendering tiles in parallel (1: this process alone).
     tile_rows : int, optional
-        Rows per tile; default: one chunk of about ``CHUNK_SAMPLES`` samples.
+        Rows per tile; default: one chunk of about ``CHUNK_SAMPLES`` samples (with
+        ``workers`` > 1, smaller tiles at the end: :func:`rtref.parallel.guided_bands`).
     scheduler : str, optional
         Address of a Dask distributed scheduler to send the tiles to.
 
@@ -111,7 +112,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
-    bands = tile_bands(settings.height, tile_rows or chunk_rows(settings))
+    bands = _tiles(settings, tile_rows, workers, scheduler)
     start = time.perf_counter()
     image, spp_image, totals = _render_tiles(scene, settings, effects, bands, workers, scheduler,
                                              progress)
@@ -146,7 +147,7 @@ class Tally:
 
 
 def render_band(scene, settings, effects, band):
-    """Render the rows ``band = (r0, r1)``: ``(image (r1-r0, W, 3), samples per pixel, Tally)``.
+    """Render the rows ``band = (r0, r1)``: ``((image (r1-r0, W, 3), samples per pixel), Tally)``.
 
     A module-level function of picklable arguments, so that a process pool or a Dask worker
     can run it.
@@ -157,7 +158,7 @@ def render_band(scene, settings, effects, band):
         image, spp_image = _render_adaptive(scene, settings, tracer, band)
     else:
         image, spp_image = _render_fixed(scene, settings, tracer, band)
-    return image, spp_image, Tally(Counter(tracer.rays), set(tracer.events), Counter(tracer.drawn))
+    return (image, spp_image), Tally(Counter(tracer.rays), set(tracer.events), Counter(tracer.drawn))
 
 
 def _render_tiles(scene, settings, effects, bands, workers, scheduler, progress):
@@ -166,14 +167,22 @@ def _render_tiles(scene, settings, effects, bands, workers, scheduler, progress)
     task = partial(render_band, scene, settings, effects)
     bar = _progress_bar(len(bands), progress)
     try:
-        for (r0, r1), (part, spp_part, tally) in run_tiles(task, bands, workers, scheduler,
-                                                           bar.update if bar else None):
-            image[r0:r1], spp_image[r0:r1] = part, spp_part
+        for _, tally in run_tiles(task, bands, (image, spp_image), workers, scheduler,
+                                  bar.update if bar else None):
             totals.add(tally)
     finally:
         if bar:
             bar.close()
     return image, spp_image, totals
+
+
+def _tiles(settings, tile_rows, workers, scheduler):
+    """Bands of ``tile_rows``; by default chunks, smaller at the end for a pool (guided)."""
+    if tile_rows:
+        return tile_bands(settings.height, tile_rows)
+    if workers > 1 and not scheduler:
+        return guided_bands(settings.height, chunk_rows(settings), workers)
+    return tile_bands(settings.height, chunk_rows(settings))
 
 
 def chunk_rows(settings) -> int:

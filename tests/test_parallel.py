@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import rtref
-from rtref.parallel import TileError, run_tiles, tile_bands
+from rtref.parallel import TileError, guided_bands, run_tiles, tile_bands
 from tests.scenes import plane, point_light, scene_dict, sphere
 
 MATS = {"glass": {"diffuse": 0.0, "specular": 0.5, "reflection": 0.1, "transmission": 0.85, "ior": 1.5},
@@ -24,9 +24,25 @@ def test_tile_bands_cover_the_image():
         tile_bands(10, 0)
 
 
-@pytest.mark.parametrize("workers, tile_rows", [(1, 7), (2, 7), (2, 16)])
-def test_same_image_for_any_workers_and_tiles(workers, tile_rows):
+def test_guided_bands_cover_the_image_and_shrink_at_the_end():
+    bands = guided_bands(768, 32, 2)
+    assert bands[0] == (0, 32) and bands[-1][1] == 768
+    assert all(a[1] == b[0] for a, b in zip(bands, bands[1:]))  # contiguous, in order
+    rows = [r1 - r0 for r0, r1 in bands]
+    assert max(rows) == 32 and min(rows[:-1]) == 8
+    assert rows == sorted(rows, reverse=True)  # never larger than the band before
+    assert rows[-4:] == [8, 8, 8, 6]
+    assert guided_bands(5, 32, 4) == [(0, 5)]  # one band, clipped to the image
+    with pytest.raises(ValueError, match="max_rows and workers"):
+        guided_bands(10, 0, 2)
+
+
+@pytest.mark.parametrize("workers, tile_rows", [(1, 7), (2, 7), (2, 16), (2, None)])
+def test_same_image_for_any_workers_and_tiles(workers, tile_rows, monkeypatch):
+    from rtref import renderer
+
     reference = rtref.render(scene(), workers=1, tile_rows=30).image
+    monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 4 * 40 * 4)  # chunks of 4 rows: guided tiles 4, 3, 2, 1
     image = rtref.render(scene(), workers=workers, tile_rows=tile_rows).image
     np.testing.assert_array_equal(image, reference)
 
@@ -41,13 +57,48 @@ def test_stats_add_up_over_tiles():
 def _fail_on_second_band(band):
     if band[0] > 0:
         raise ZeroDivisionError("boom")
-    return band
+    return (np.ones((band[1] - band[0], 2)),), band
 
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_failing_tile_is_named(workers):
+    out = (np.zeros((10, 2)),)
     with pytest.raises(TileError, match=r"tile rows 5\.\.9: ZeroDivisionError: boom"):
-        list(run_tiles(_fail_on_second_band, [(0, 5), (5, 10)], workers=workers))
+        list(run_tiles(_fail_on_second_band, [(0, 5), (5, 10)], out, workers=workers))
+
+
+def _films():
+    from pathlib import Path
+
+    return sorted(Path("/dev/shm").glob("rtref-film-*")) if Path("/dev/shm").is_dir() else []
+
+
+def test_the_shared_film_is_removed_after_a_render_and_after_a_failure():
+    before = _films()
+    rtref.render(scene(), workers=2, tile_rows=4)
+    with pytest.raises(TileError):
+        list(run_tiles(_fail_on_second_band, [(0, 5), (5, 10)], (np.zeros((10, 2)),), workers=2))
+    assert _films() == before
+
+
+def test_the_pool_is_kept_between_renders():
+    from rtref import workers
+
+    rtref.render(scene(), workers=2, tile_rows=4)
+    pool = workers.local_pool(2)
+    rtref.render(scene(), workers=2, tile_rows=4)
+    assert workers.local_pool(2) is pool
+    workers.shutdown_pool()
+    assert workers.local_pool(2) is not pool
+
+
+def test_workers_keep_freed_memory():
+    import platform
+
+    from rtref.heap import keep_freed_memory
+
+    glibc = platform.system() == "Linux" and platform.libc_ver()[0] == "glibc"
+    assert keep_freed_memory() is glibc
 
 
 def test_a_failing_worker_writes_no_file(tmp_path, monkeypatch):

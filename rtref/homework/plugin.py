@@ -708,12 +708,12 @@ def _render_here(patches: _Patches, tell) -> None:
         return
     told = []
 
-    def run_tiles(task, bands, workers=1, scheduler=None, progress=None):
+    def run_tiles(task, bands, out, workers=1, scheduler=None, progress=None):
         if (workers > 1 or scheduler) and not told:
             told.append(True)
             tell("homework: rendering in this process (a student's functions are not sent to other "
                  "processes or to a cluster)")
-        return original(task, bands, 1, None, progress)
+        return original(task, bands, out, 1, None, progress)
 
     patches.attr(renderer, "run_tiles", run_tiles)
 

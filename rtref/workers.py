@@ -1,0 +1,96 @@
+"""The local pool of worker processes, and the shared film its tiles are written into.
+
+The pool is kept between renders (:func:`local_pool`), so that a render pays for starting
+the workers once, not every time: a freshly forked worker also pays for the pages it writes
+to (copy-on-write), about a seventh of a render of the benchmark scene. Its workers keep the
+memory they free (:mod:`rtref.heap`), or they would fault ~30 000 pages back in every render.
+
+The workers write the pixels of their tiles into memory-mapped arrays (:class:`SharedFilm`)
+rather than sending them back through a pipe: sending 24 MB of float64 tiles cost the main
+process about 40 ms of CPU a render, a core's worth the two workers needed.
+"""
+
+from __future__ import annotations
+
+import atexit
+import multiprocessing
+import os
+import sys
+import tempfile
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from rtref.heap import keep_freed_memory
+
+__all__ = ["local_pool", "shutdown_pool", "SharedFilm"]
+
+_pool = {"workers": 0, "executor": None}
+
+
+def local_pool(workers: int) -> ProcessPoolExecutor:
+    """The kept pool of ``workers`` processes, started (forked on Linux) on first use."""
+    if _pool["workers"] != workers or _pool["executor"] is None:
+        shutdown_pool()
+        method = "fork" if sys.platform.startswith("linux") else "spawn"
+        _pool["executor"] = ProcessPoolExecutor(max_workers=workers,
+                                                mp_context=multiprocessing.get_context(method),
+                                                initializer=keep_freed_memory)
+        _pool["workers"] = workers
+    return _pool["executor"]
+
+
+def shutdown_pool(wait: bool = True) -> None:
+    """Stop the kept worker processes (they are also stopped when Python exits).
+
+    Parameters
+    ----------
+    wait : bool
+        True: let the workers finish their current tile. False: terminate them now (a failed
+        tile or Ctrl-C), cancelling the tiles not yet started.
+    """
+    executor, _pool["executor"], _pool["workers"] = _pool["executor"], None, 0
+    if executor is None:
+        return
+    processes = list((getattr(executor, "_processes", None) or {}).values())
+    executor.shutdown(wait=wait, cancel_futures=True)
+    if not wait:
+        for process in processes:   # stop the workers now, not after their current tile
+            process.terminate()
+
+
+atexit.register(shutdown_pool)
+
+
+class SharedFilm:
+    """Zero-filled arrays shaped like ``like``, in files every worker can map (``np.memmap``).
+
+    In RAM on Linux (``/dev/shm``); the files are removed by :meth:`close`.
+    """
+
+    def __init__(self, like):
+        folder = "/dev/shm" if os.path.isdir("/dev/shm") else None
+        self.specs = []
+        for array in like:
+            fd, path = tempfile.mkstemp(prefix="rtref-film-", suffix=".bin", dir=folder)
+            os.ftruncate(fd, max(1, array.nbytes))   # a sparse file of zeros
+            os.close(fd)
+            self.specs.append((path, array.shape, array.dtype.str))
+
+    def copy_to(self, out) -> None:
+        """Copy the arrays into ``out`` (arrays of the same shapes)."""
+        for (path, shape, dtype), array in zip(self.specs, out):
+            np.copyto(array, np.memmap(path, dtype=dtype, mode="r", shape=shape))
+
+    def close(self) -> None:
+        for path, _, _ in self.specs:
+            os.unlink(path)
+
+
+def write_tile(specs, band, parts) -> None:
+    """Write the arrays ``parts`` of the rows ``band`` into the shared film of ``specs``."""
+    r0, r1 = band
+    for (path, shape, dtype), part in zip(specs, parts):
+        film = np.memmap(path, dtype=dtype, mode="r+", shape=shape)
+        film[r0:r1] = part
+        del film   # unmaps; the pages stay in the file
