@@ -17,7 +17,7 @@ from concurrent.futures import as_completed
 
 from rtref.workers import SharedFilm, local_pool, shutdown_pool, write_tile
 
-__all__ = ["TileError", "default_workers", "tile_bands", "guided_bands", "run_tiles"]
+__all__ = ["TileError", "default_workers", "tile_bands", "guided_bands", "run_tiles", "connect"]
 
 
 class TileError(RuntimeError):
@@ -138,12 +138,9 @@ def _call_into(specs, task, band):
 
 
 def _run_dask(task, bands, scheduler: str):
-    try:
-        from distributed import Client, as_completed as dask_completed
-    except ImportError:
-        raise ValueError("scheduler: sending tiles to a cluster needs Dask "
-                         "(pip install 'rtref[dask]')") from None
-    with Client(scheduler) as client:
+    from distributed import as_completed as dask_completed
+
+    with connect(scheduler) as client:
         futures = client.map(_call, [task] * len(bands), bands, pure=False)
         band_of = {f.key: band for f, band in zip(futures, bands)}
         try:
@@ -152,3 +149,24 @@ def _run_dask(task, bands, scheduler: str):
         except BaseException:
             client.cancel(futures)
             raise
+
+
+def connect(scheduler: str, timeout: float = 10.0):
+    """A Dask ``distributed.Client`` of the scheduler at ``scheduler`` (``tcp://host:8786``).
+
+    Raises
+    ------
+    ValueError
+        One line, naming the address: Dask is not installed, or no scheduler answered
+        within ``timeout`` seconds.
+    """
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ValueError("scheduler: sending work to a cluster needs Dask "
+                         "(pip install 'rtref[dask]')") from None
+    try:
+        return Client(scheduler, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        raise ValueError(f"scheduler: no Dask scheduler answered at {scheduler!r} within "
+                         f"{timeout:g} s ({type(exc).__name__})") from None

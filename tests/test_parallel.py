@@ -113,9 +113,54 @@ def test_a_failing_worker_writes_no_file(tmp_path, monkeypatch):
     assert not out.exists()
 
 
-def test_dask_cluster_gives_the_same_image():
+@pytest.fixture(scope="module")
+def cluster():
+    """A Dask cluster of two worker processes on this machine."""
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
-        image = rtref.render(scene(), scheduler=cluster.scheduler_address, tile_rows=8).image
+        yield cluster
+
+
+def test_dask_cluster_gives_the_same_image(cluster):
+    image = rtref.render(scene(), scheduler=cluster.scheduler_address, tile_rows=8).image
     np.testing.assert_array_equal(image, rtref.render(scene()).image)
+
+
+def test_dask_study_gives_the_rows_of_a_local_study(cluster, tmp_path):
+    from rtref import study
+    from rtref.study.rows import TIMING_COLUMNS
+
+    kw = dict(width=16, height=12, max_spp=4, samplers=("center", "jittered"), cutoffs=(0.0, 0.1),
+              reference_spp=16, repeat=1, memory=False, plots=False)
+    here = study.scene_study(scene(), tmp_path / "here", cache_dir=tmp_path / "cache-here", **kw)
+    before = _tasks_run(cluster)
+    there = study.scene_study(scene(), tmp_path / "there", cache_dir=tmp_path / "cache-there",
+                              scheduler=cluster.scheduler_address, **kw)
+    assert there.computed == len(here.rows) > 4
+    untimed = [{k: v for k, v in r.items() if k not in TIMING_COLUMNS} for r in here.rows]
+    assert [{k: v for k, v in r.items() if k not in TIMING_COLUMNS} for r in there.rows] == untimed
+    [a], [b] = (list((tmp_path / f"cache-{w}").glob("*.npy")) for w in ("here", "there"))
+    np.testing.assert_array_equal(np.load(a), np.load(b))
+    ran = _tasks_run(cluster)
+    assert ran["measure_on_worker"] - before.get("measure_on_worker", 0) == len(here.rows)
+    assert ran["call"] > before.get("call", 0)  # the reference's tiles (parallel._call)
+
+
+def _tasks_run(cluster) -> dict:
+    """How many tasks the cluster's workers have finished, by name (tasks that reached 'memory')."""
+    import distributed
+
+    def count(dask_scheduler):
+        return {name: p.state_counts["memory"] for name, p in dask_scheduler.task_prefixes.items()}
+
+    with distributed.Client(cluster) as client:
+        return client.run_on_scheduler(count)
+
+
+def test_an_unreachable_scheduler_is_one_line():
+    pytest.importorskip("distributed")
+    from rtref.parallel import connect
+
+    with pytest.raises(ValueError, match=r"^scheduler: no Dask scheduler answered at 'tcp://127\.0\.0\.1:9'"):
+        connect("tcp://127.0.0.1:9", timeout=0.5)

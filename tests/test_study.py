@@ -168,7 +168,8 @@ def test_effect_switch_renders_the_scene_without_the_effect():
 def test_reference_is_cached_and_invalidated_by_scene_or_settings(tmp_path, monkeypatch):
     renders = []
     real = reference.render_reference_image
-    monkeypatch.setattr(reference, "render_reference_image", lambda scene: renders.append(1) or real(scene))
+    monkeypatch.setattr(reference, "render_reference_image",
+                        lambda scene, *where: renders.append(1) or real(scene, *where))
     cache = tmp_path / "cache"
     kw = dict(max_spp=4, samplers=("center", "jittered"), cutoffs=(0.0,), reference_spp=16,
               cache_dir=cache, **FAST)

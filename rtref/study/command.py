@@ -63,6 +63,12 @@ def add_study_parser(subparsers):
     p.add_argument("-o", "--out", metavar="DIR", help="output folder (default out/study/NAME)")
     p.add_argument("--cache", default=".rtref-cache/study", metavar="DIR",
                    help="where references are cached (default .rtref-cache/study)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="processes rendering the reference's tiles (default: the cores); the rows "
+                        "are measured one at a time")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="measure the rows (and render the reference) on a Dask distributed cluster "
+                        "(tcp://host:8786)")
     p.add_argument("--no-memory", action="store_true", help="skip the peak-memory runs")
     p.add_argument("--fresh", action="store_true", help="ignore the rows of an earlier run")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -78,11 +84,14 @@ def cmd_study(args) -> int:
         raise ValueError("study: give either a SCENE or --pattern NAME")
     samplers = tuple(s.strip() for s in args.samplers.split(",") if s.strip())
     for name, value in (("--max-spp", args.max_spp), ("--repeat", args.repeat),
-                        ("--reference-spp", args.reference_spp)):
+                        ("--reference-spp", args.reference_spp), ("--workers", args.workers)):
         if value is not None and value < 1:
             raise ValueError(f"study: {name}: expected a positive number, got {value}")
+    from rtref.parallel import default_workers
+
     common = dict(samplers=samplers, repeat=args.repeat, memory=not args.no_memory, budget=args.budget,
-                  clock=args.clock, progress=not args.quiet, fresh=args.fresh)
+                  clock=args.clock, progress=not args.quiet, fresh=args.fresh,
+                  workers=args.workers or default_workers(), scheduler=args.scheduler)
     if args.pattern:
         width, height = args.size or (64, 64)
         out = Path(args.out or f"out/study/pattern-{args.pattern}")

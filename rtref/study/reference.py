@@ -42,16 +42,20 @@ def scene_hash(scene) -> str:
     return digest({"scene": scene_to_dict(scene), "rtref": rtref.__version__})
 
 
-def render_reference_image(scene) -> np.ndarray:
-    """Render the reference of a scene (its own settings), with a progress bar on a terminal."""
+def render_reference_image(scene, workers: int = 1, scheduler: str | None = None) -> np.ndarray:
+    """Render the reference of a scene (its own settings), with a progress bar on a terminal.
+
+    ``workers`` and ``scheduler`` are those of :func:`rtref.render`: the image is the same.
+    """
     import numpy as np
 
     from rtref.renderer import render
 
-    return np.asarray(render(scene, progress=True).image, dtype=np.float64)
+    result = render(scene, progress=True, workers=workers, scheduler=scheduler)
+    return np.asarray(result.image, dtype=np.float64)
 
 
-def reference_image(scene, cache_dir) -> np.ndarray:
+def reference_image(scene, cache_dir, workers: int = 1, scheduler: str | None = None) -> np.ndarray:
     """The image of ``scene`` rendered with its own settings, made once and cached on disk.
 
     Parameters
@@ -59,6 +63,8 @@ def reference_image(scene, cache_dir) -> np.ndarray:
     scene : Scene
         Its render settings are those of the reference (many samples per pixel).
     cache_dir : str or Path
+    workers, scheduler
+        Where a reference not yet cached is rendered (:func:`rtref.render`).
 
     Returns
     -------
@@ -82,7 +88,7 @@ def reference_image(scene, cache_dir) -> np.ndarray:
         return np.load(path)
     cache_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    image = render_reference_image(scene)
+    image = render_reference_image(scene, workers, scheduler)
     seconds = time.perf_counter() - start
     tmp = path.with_name(f"{key}.npy.tmp")
     with open(tmp, "wb") as f:

@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from rtref.study import measure
+from rtref.study.remote import measure_rows_here, measure_rows_on_cluster
 from rtref.study.analysis import CLOCKS, best_within_budget, costs_at_least, eligible, fit_slopes, pareto_front
 from rtref.study.report import label, markdown_table, plot_costs, plot_error_vs_time, slopes_table
 from rtref.study.rows import RowLog, read_rows
@@ -65,7 +65,8 @@ def _progress(total: int, initial: int, enabled: bool):
 
 def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, memory: bool = True,
               budget: float | None = None, clock: str = "wall", progress: bool = False,
-              plots: bool = True, fresh: bool = False) -> StudyResult:
+              plots: bool = True, fresh: bool = False, workers: int = 1,
+              scheduler: str | None = None) -> StudyResult:
     """Measure every setting not already measured, then write the report.
 
     Parameters
@@ -92,6 +93,13 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
     plots : bool
     fresh : bool
         Ignore the rows of an earlier run.
+    workers : int
+        Processes rendering the tiles of the reference, if it is not cached (the rows are
+        measured one at a time, so that they do not slow each other down).
+    scheduler : str, optional
+        The address of a Dask distributed scheduler: the reference's tiles and the rows are
+        measured on its workers (:func:`rtref.study.remote.measure_rows_on_cluster`); the
+        images and errors are those of a local run, the times those of the workers.
 
     Returns
     -------
@@ -125,24 +133,25 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
     todo = [s for s in settings if s.key not in done]
     log = RowLog(csv_path, list(done.values()))
     skipped, computed = [], 0
-    measure_setting = measure.measure_setting  # looked up at each run, so that it can be replaced
+
+    def skip(setting) -> bool:   # a measured setting of its line was slower than the budget
+        slow = [s for s in settings if s.key in done and done[s.key][time] > (budget or math.inf)]
+        return budget is not None and any(costs_at_least(s, setting) for s in slow)
+
     try:
         if todo:
-            reference = target.reference()
-            target.runner(todo[0])()  # warm up: imports and first-call costs stay out of the timings
+            reference = target.reference(workers, scheduler)
         bar = _progress(len(settings), len(settings) - len(todo), progress)
         try:
-            for setting in todo:
-                slow = [s for s in settings if s.key in done and done[s.key][time] > (budget or math.inf)]
-                if budget is not None and any(costs_at_least(s, setting) for s in slow):
+            for setting, row in _rows(target, todo, reference if todo else None, skip, repeat=repeat,
+                                      memory=memory, scheduler=scheduler):
+                if row is None:
                     skipped.append(setting.key)
-                    bar.update()
-                    continue
+                else:
+                    row["groups"] = "+".join(setting.groups)
+                    done[setting.key] = log.append(row)
+                    computed += 1
                 bar.set_postfix_str(setting.key, refresh=False)
-                row = measure_setting(target, setting, reference, repeat=repeat, memory=memory)
-                row["groups"] = "+".join(setting.groups)
-                done[setting.key] = log.append(row)
-                computed += 1
                 bar.update()
         finally:
             bar.close()
@@ -155,6 +164,17 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
 
     rows = [dict(done[s.key], groups="+".join(s.groups)) for s in settings if s.key in done]
     return _report(target, rows, out_dir, budget, time, computed, skipped, plots)
+
+
+def _rows(target, todo, reference, skip, *, repeat, memory, scheduler):
+    """The rows of ``todo``: measured here one at a time, or on the cluster at ``scheduler``."""
+    if not todo:
+        return iter(())
+    if scheduler:
+        return measure_rows_on_cluster(scheduler, target, todo, reference, skip, repeat=repeat,
+                                       memory=memory)
+    target.runner(todo[0])()  # warm up: imports and first-call costs stay out of the timings
+    return measure_rows_here(target, todo, reference, skip, repeat=repeat, memory=memory)
 
 
 def _report(target, rows, out_dir: Path, budget, time, computed, skipped, plots) -> StudyResult:
@@ -204,7 +224,8 @@ def scene_study(scene, out_dir=None, *, width=None, height=None, max_spp: int = 
                 cutoffs: Sequence[float] = CUTOFFS, depths: Sequence[int] | None = None,
                 reference_spp: int | None = None, cache_dir=".rtref-cache/study", seed=None,
                 repeat: int = 3, memory: bool = True, budget: float | None = None, clock: str = "wall",
-                progress: bool = False, plots: bool = True, fresh: bool = False) -> StudyResult:
+                progress: bool = False, plots: bool = True, fresh: bool = False, workers: int = 1,
+                scheduler: str | None = None) -> StudyResult:
     """Study a scene: every sweep of :func:`scene_settings`, against a cached high-sample reference.
 
     Parameters
@@ -223,7 +244,7 @@ def scene_study(scene, out_dir=None, *, width=None, height=None, max_spp: int = 
     cache_dir : str or Path
         Where the reference is cached (:func:`reference_image`).
     seed : int, optional
-    repeat, memory, budget, clock, progress, plots, fresh
+    repeat, memory, budget, clock, progress, plots, fresh, workers, scheduler
         See :func:`run_study`.
 
     Returns
@@ -241,14 +262,14 @@ def scene_study(scene, out_dir=None, *, width=None, height=None, max_spp: int = 
     settings = scene_settings(target, max_spp, samplers, base_spp, cutoffs, depths)
     out_dir = Path("out/study") / target.name if out_dir is None else out_dir
     return run_study(target, settings, out_dir, repeat=repeat, memory=memory, budget=budget, clock=clock,
-                     progress=progress, plots=plots, fresh=fresh)
+                     progress=progress, plots=plots, fresh=fresh, workers=workers, scheduler=scheduler)
 
 
 def pattern_study(pattern: str = "edge", out_dir=None, *, width: int = 64, height: int = 64,
                   max_spp: int = 256, samplers: Sequence[str] = SAMPLERS, base_spp: int | None = None,
                   seed: int = 0, repeat: int = 3, memory: bool = True, budget: float | None = None,
                   clock: str = "wall", progress: bool = False, plots: bool = True,
-                  fresh: bool = False) -> StudyResult:
+                  fresh: bool = False, workers: int = 1, scheduler: str | None = None) -> StudyResult:
     """Study a 2D pattern of :data:`PATTERNS` against its exact pixel coverage.
 
     Each sampler renders the pattern with :func:`rtref.aliasing.render_pattern` (the
@@ -265,8 +286,8 @@ def pattern_study(pattern: str = "edge", out_dir=None, *, width: int = 64, heigh
     max_spp, samplers, base_spp
         See :func:`rtref.study.settings.pattern_settings`.
     seed : int
-    repeat, memory, budget, clock, progress, plots, fresh
-        See :func:`run_study`.
+    repeat, memory, budget, clock, progress, plots, fresh, workers, scheduler
+        See :func:`run_study` (a pattern has no reference to render: ``workers`` is unused).
 
     Returns
     -------
@@ -287,4 +308,4 @@ def pattern_study(pattern: str = "edge", out_dir=None, *, width: int = 64, heigh
     settings = pattern_settings(max_spp, samplers, base_spp)
     out_dir = Path("out/study") / target.name if out_dir is None else out_dir
     return run_study(target, settings, out_dir, repeat=repeat, memory=memory, budget=budget, clock=clock,
-                     progress=progress, plots=plots, fresh=fresh)
+                     progress=progress, plots=plots, fresh=fresh, scheduler=scheduler)

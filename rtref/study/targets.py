@@ -70,9 +70,12 @@ class SceneTarget:
 
         return plan_effects(self.scene)
 
-    def reference(self) -> np.ndarray:
-        """The reference image (H, W, 3), from the cache or rendered once (:func:`reference_image`)."""
-        return reference_image(self.reference_scene, self.cache_dir)
+    def reference(self, workers: int = 1, scheduler: str | None = None) -> np.ndarray:
+        """The reference image (H, W, 3), from the cache or rendered once (:func:`reference_image`).
+
+        ``workers`` and ``scheduler`` say where to render it (:func:`rtref.render`).
+        """
+        return reference_image(self.reference_scene, self.cache_dir, workers, scheduler)
 
     def scene_for(self, setting: Setting):
         """The scene a setting renders: the study's scene with its switch, knob and settings applied."""
@@ -172,8 +175,8 @@ class PatternTarget:
         """None: a pattern has no rays to shade."""
         return set()
 
-    def reference(self) -> np.ndarray:
-        """The exact pixel averages (H, W)."""
+    def reference(self, workers: int = 1, scheduler: str | None = None) -> np.ndarray:
+        """The exact pixel averages (H, W); nothing to render, so ``workers`` and ``scheduler`` are unused."""
         return self.exact
 
     def runner(self, setting: Setting) -> Callable[[], tuple[np.ndarray, dict, float]]:
