@@ -120,10 +120,10 @@ def _run_local(task, bands, out, workers, progress):
                    for band in bands}
         for future in as_completed(futures):
             extra = future.result()
+            film.copy_rows(out, futures[future])
             if progress:
                 progress()
             yield futures[future], extra
-        film.copy_to(out)
     except BaseException:   # a failed tile, Ctrl-C, or the caller stopped early
         shutdown_pool(wait=False)
         raise

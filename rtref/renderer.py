@@ -129,7 +129,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         "weight_cutoff": settings.weight_cutoff, "seed": settings.seed,
         "importance": settings.importance, "workers": workers, "tiles": len(bands),
     }
-    return RenderResult(image.astype(settings.dtype), stats, spp_image)
+    return RenderResult(image, stats, spp_image)
 
 
 @dataclass
@@ -163,7 +163,9 @@ def render_band(scene, settings, effects, band):
 
 def _render_tiles(scene, settings, effects, bands, workers, scheduler, progress):
     w, h = settings.width, settings.height
-    image, spp_image, totals = np.zeros((h, w, 3)), np.zeros((h, w)), Tally()
+    # the film is in the render's dtype: a tile's pixels, box-filtered in float64, are rounded
+    # to it once, as they arrive
+    image, spp_image, totals = np.zeros((h, w, 3), settings.dtype), np.zeros((h, w)), Tally()
     task = partial(render_band, scene, settings, effects)
     bar = _progress_bar(len(bands), progress)
     try:

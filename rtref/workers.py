@@ -70,19 +70,25 @@ class SharedFilm:
 
     def __init__(self, like):
         folder = "/dev/shm" if os.path.isdir("/dev/shm") else None
-        self.specs = []
+        self.specs, self._maps = [], []
         for array in like:
             fd, path = tempfile.mkstemp(prefix="rtref-film-", suffix=".bin", dir=folder)
             os.ftruncate(fd, max(1, array.nbytes))   # a sparse file of zeros
             os.close(fd)
             self.specs.append((path, array.shape, array.dtype.str))
+            self._maps.append(np.memmap(path, dtype=array.dtype, mode="r", shape=array.shape))
 
-    def copy_to(self, out) -> None:
-        """Copy the arrays into ``out`` (arrays of the same shapes)."""
-        for (path, shape, dtype), array in zip(self.specs, out):
-            np.copyto(array, np.memmap(path, dtype=dtype, mode="r", shape=shape))
+    def copy_rows(self, out, band) -> None:
+        """Copy the rows ``band = (r0, r1)`` of the arrays into ``out`` (arrays of the same shapes).
+
+        Called as each tile arrives, so that the copying overlaps the workers' rendering.
+        """
+        r0, r1 = band
+        for film, array in zip(self._maps, out):
+            array[r0:r1] = film[r0:r1]
 
     def close(self) -> None:
+        self._maps.clear()   # unmaps
         for path, _, _ in self.specs:
             os.unlink(path)
 
