@@ -47,6 +47,18 @@ def test_same_image_for_any_workers_and_tiles(workers, tile_rows, monkeypatch):
     np.testing.assert_array_equal(image, reference)
 
 
+@pytest.mark.parametrize("name", ["penumbra_glossy", "motion_blur", "depth_of_field"])
+def test_same_image_with_distributed_effects(name):
+    from rtref.cli import SCENES_DIR
+
+    bundled = rtref.load_scene(SCENES_DIR / f"{name}.toml")
+    size = dict(width=32, height=24, spp=4)
+    one = rtref.render(bundled, workers=1, **size)
+    many = rtref.render(bundled, workers=2, tile_rows=5, **size)
+    assert {"soft_shadows", "glossy_reflection", "motion_blur", "depth_of_field"} & set(one.stats["effects"])
+    np.testing.assert_array_equal(many.image, one.image)
+
+
 def test_stats_add_up_over_tiles():
     one = rtref.render(scene(), workers=1, tile_rows=30).stats
     many = rtref.render(scene(), workers=2, tile_rows=4).stats
@@ -99,6 +111,40 @@ def test_workers_keep_freed_memory():
 
     glibc = platform.system() == "Linux" and platform.libc_ver()[0] == "glibc"
     assert keep_freed_memory() is glibc
+
+
+def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "x.png"
+    films = _films()
+    argv = [sys.executable, "-m", "rtref", "render", "bench_spheres", "--workers", "2", "--spp", "64",
+            "--sampler", "jittered", "--quiet", "-o", str(out)]
+    render = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
+    workers = []
+    for _ in range(300):   # until both workers run (at most 30 s)
+        time.sleep(0.1)
+        workers = _children(render.pid)
+        if len(workers) >= 2:
+            break
+    time.sleep(0.5)
+    render.send_signal(signal.SIGINT)
+    assert render.wait(timeout=30) == 130
+    assert "interrupted" in render.stderr.read()
+    assert len(workers) >= 2 and not out.exists() and _films() == films
+    time.sleep(0.5)
+    assert not [pid for pid in workers if os.path.exists(f"/proc/{pid}")]
+
+
+def _children(pid: int) -> list:
+    from pathlib import Path
+
+    path = Path(f"/proc/{pid}/task/{pid}/children")
+    return path.read_text().split() if path.exists() else []
 
 
 def test_a_failing_worker_writes_no_file(tmp_path, monkeypatch):
