@@ -5,6 +5,7 @@ import pytest
 
 import rtref
 from rtref.parallel import TileError, guided_bands, run_tiles, tile_bands
+from rtref.renderer import render_band
 from tests.scenes import plane, point_light, scene_dict, sphere
 
 MATS = {"glass": {"diffuse": 0.0, "specular": 0.5, "reflection": 0.1, "transmission": 0.85, "ior": 1.5},
@@ -147,16 +148,36 @@ def _children(pid: int) -> list:
     return path.read_text().split() if path.exists() else []
 
 
-def test_a_failing_worker_writes_no_file(tmp_path, monkeypatch):
-    from rtref import cli, renderer
-
-    def broken(*args, **kwargs):
+def _broken_band(scene, settings, effects, band):
+    if band[0] >= 6:
         raise ZeroDivisionError("boom")
+    return _real_render_band(scene, settings, effects, band)
 
-    monkeypatch.setattr(renderer, "render_band", broken)
+
+_real_render_band = render_band
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_failing_worker_is_named_and_writes_no_file(workers, tmp_path, monkeypatch, capsys):
+    import multiprocessing
+
+    from rtref import cli, renderer
+    from rtref.workers import shutdown_pool
+
+    if workers > 1 and multiprocessing.get_start_method(allow_none=True) not in (None, "fork"):
+        pytest.skip("the workers see the broken function only when forked")
+    shutdown_pool()   # new workers, forked with the broken function
+    monkeypatch.setattr(renderer, "render_band", _broken_band)
     out = tmp_path / "x.png"
-    assert cli.main(["render", "whitted", "--size", "16x12", "--workers", "1", "-o", str(out)]) == 2
-    assert not out.exists()
+    argv = ["render", "whitted", "--size", "16x12", "--tile-rows", "3", "--workers", str(workers),
+            "-o", str(out)]
+    try:
+        assert cli.main(argv) == 2
+    finally:
+        shutdown_pool()
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("rtref: error: tile rows ") and err.endswith("ZeroDivisionError: boom")
+    assert len(err.splitlines()) == 1 and not out.exists()
 
 
 @pytest.fixture(scope="module")
