@@ -89,7 +89,8 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     progress : bool
         Show a progress bar of the tiles on stderr (if it is a terminal and the render takes > 1 s).
     workers : int
-        Processes rendering tiles in parallel (1: this process alone).
+        Processes rendering tiles in parallel (1: this process alone). The processes are
+        kept for the next render; :func:`rtref.workers.shutdown_pool` stops them.
     tile_rows : int, optional
         Rows per tile; default: one chunk of about ``CHUNK_SAMPLES`` samples (with
         ``workers`` > 1, smaller tiles at the end: :func:`rtref.parallel.guided_bands`).
