@@ -98,12 +98,23 @@ def write_atomically(path, write) -> Path:
     os.close(fd)
     try:
         write(tmp)
+        os.chmod(tmp, _file_mode(path))   # mkstemp makes it private (0600)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
     return path
+
+
+def _file_mode(path: Path) -> int:
+    """The permissions ``open(path, "w")`` would give: the old file's, or ``0o666`` less the umask."""
+    try:
+        return path.stat().st_mode & 0o777
+    except FileNotFoundError:
+        umask = os.umask(0o022)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 def _write(tmp: str, suffix: str, linear: np.ndarray) -> None:

@@ -59,3 +59,19 @@ def test_unsupported_suffix_names_it(tmp_path):
     with pytest.raises(ValueError, match=r"\.bmp"):
         film.save_image(tmp_path / "x.bmp", np.zeros((2, 2, 3)))
     assert not list(tmp_path.iterdir())
+
+
+def test_a_written_file_has_the_usual_permissions(tmp_path):
+    import os
+
+    umask = os.umask(0o027)
+    try:
+        new = film.save_image(tmp_path / "new.png", np.zeros((2, 3, 3)))
+        assert new.stat().st_mode & 0o777 == 0o640  # 0666 less the umask, not mkstemp's 0600
+        old = tmp_path / "old.png"
+        old.write_bytes(b"")
+        old.chmod(0o604)
+        film.save_image(old, np.zeros((2, 3, 3)))
+        assert old.stat().st_mode & 0o777 == 0o604  # an overwritten file keeps its permissions
+    finally:
+        os.umask(umask)
