@@ -9,8 +9,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from rtref.study.remote import measure_rows_here, measure_rows_on_cluster
 from rtref.study.analysis import CLOCKS, best_within_budget, costs_at_least, eligible, fit_slopes, pareto_front
+from rtref.study.remote import measure_rows_here, measure_rows_on_cluster
 from rtref.study.report import label, markdown_table, plot_costs, plot_error_vs_time, slopes_table
 from rtref.study.rows import RowLog, read_rows
 from rtref.study.settings import CUTOFFS, SAMPLERS, Setting, pattern_settings, scene_settings
@@ -139,12 +139,11 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
         return budget is not None and any(costs_at_least(s, setting) for s in slow)
 
     try:
-        if todo:
-            reference = target.reference(workers, scheduler)
+        reference = target.reference(workers, scheduler) if todo else None
         bar = _progress(len(settings), len(settings) - len(todo), progress)
         try:
-            for setting, row in _rows(target, todo, reference if todo else None, skip, repeat=repeat,
-                                      memory=memory, scheduler=scheduler):
+            for setting, row in _rows(target, todo, reference, skip, repeat=repeat, memory=memory,
+                                      scheduler=scheduler):
                 if row is None:
                     skipped.append(setting.key)
                 else:
