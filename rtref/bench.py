@@ -76,8 +76,13 @@ def measure(scene, overrides: dict, repeat: int) -> dict:
     """
     import rtref
 
+    from rtref.workers import shutdown_pool
+
     workers = overrides.get("workers", 1)
-    first = _timed_render(scene, overrides)[0] if workers > 1 else None
+    first = None
+    if workers > 1:
+        shutdown_pool()   # so that the first render starts the pool, as a one-off render would
+        first = _timed_render(scene, overrides)[0]
     times, single = [], []
     for _ in range(repeat):
         if workers > 1:
