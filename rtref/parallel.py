@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import as_completed
+from concurrent.futures.process import BrokenProcessPool
 
 from rtref.workers import SharedFilm, local_pool, shutdown_pool, write_tile
 
@@ -119,11 +120,16 @@ def _run_local(task, bands, out, workers, progress):
         futures = {local_pool(workers).submit(_call_into, film.specs, task, band): band
                    for band in bands}
         for future in as_completed(futures):
-            extra = future.result()
-            film.copy_rows(out, futures[future])
+            band = futures[future]
+            try:
+                extra = future.result()
+            except BrokenProcessPool:
+                raise TileError(f"tile rows {band[0]}..{band[1] - 1}: not rendered, a worker "
+                                f"process died (killed, or out of memory)") from None
+            film.copy_rows(out, band)
             if progress:
                 progress()
-            yield futures[future], extra
+            yield band, extra
     except BaseException:   # a failed tile, Ctrl-C, or the caller stopped early
         shutdown_pool(wait=False)
         raise

@@ -62,14 +62,28 @@ def shutdown_pool(wait: bool = True) -> None:
 atexit.register(shutdown_pool)
 
 
+def _film_folder(nbytes: int) -> str | None:
+    """``/dev/shm`` (memory) if it has room for twice ``nbytes``, else the temporary folder.
+
+    A full ``/dev/shm`` (64 MiB in a default container) would kill a worker with SIGBUS
+    when it writes; a file in the temporary folder is as fast while it stays in the page cache.
+    """
+    try:
+        shm = os.statvfs("/dev/shm")
+    except OSError:
+        return None
+    return "/dev/shm" if shm.f_bavail * shm.f_frsize >= 2 * nbytes else None
+
+
 class SharedFilm:
     """Zero-filled arrays shaped like ``like``, in files every worker can map (``np.memmap``).
 
-    In RAM on Linux (``/dev/shm``); the files are removed by :meth:`close`.
+    In RAM where ``/dev/shm`` has room (:func:`_film_folder`); the files are removed by
+    :meth:`close`.
     """
 
     def __init__(self, like):
-        folder = "/dev/shm" if os.path.isdir("/dev/shm") else None
+        folder = _film_folder(sum(array.nbytes for array in like))
         self.specs, self._maps = [], []
         for array in like:
             fd, path = tempfile.mkstemp(prefix="rtref-film-", suffix=".bin", dir=folder)

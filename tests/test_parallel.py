@@ -231,3 +231,29 @@ def test_an_unreachable_scheduler_is_one_line():
 
     with pytest.raises(ValueError, match=r"^scheduler: no Dask scheduler answered at 'tcp://127\.0\.0\.1:9'"):
         connect("tcp://127.0.0.1:9", timeout=0.5)
+
+
+def _die_on_second_band(band):
+    import os
+
+    if band[0] > 0:
+        os._exit(3)   # as if killed
+    return (np.ones((band[1] - band[0], 2)),), band
+
+
+def test_a_worker_that_dies_is_a_tile_error():
+    with pytest.raises(TileError, match=r"^tile rows 5\.\.9: not rendered, a worker process died"):
+        list(run_tiles(_die_on_second_band, [(0, 5), (5, 10)], (np.zeros((10, 2)),), workers=2))
+    image = rtref.render(scene(), workers=2, tile_rows=8).image   # a new pool takes over
+    np.testing.assert_array_equal(image, rtref.render(scene()).image)
+
+
+def test_the_film_is_in_memory_only_if_it_fits(monkeypatch):
+    import os
+    from types import SimpleNamespace
+
+    from rtref import workers
+
+    monkeypatch.setattr(os, "statvfs", lambda path: SimpleNamespace(f_bavail=100, f_frsize=4096))
+    assert workers._film_folder(200 * 4096) is None  # the temporary folder
+    assert workers._film_folder(50 * 4096) == "/dev/shm"
