@@ -151,7 +151,15 @@ def _run_dask(task, bands, scheduler: str):
         band_of = {f.key: band for f, band in zip(futures, bands)}
         try:
             for future in dask_completed(futures):
-                yield band_of[future.key], client.gather(future)
+                band = band_of[future.key]
+                try:
+                    result = client.gather(future)
+                except TileError:
+                    raise
+                except Exception as exc:   # the cluster lost the tile (KilledWorker, ...)
+                    raise TileError(f"tile rows {band[0]}..{band[1] - 1}: not rendered by the "
+                                    f"cluster: {type(exc).__name__}: {exc}") from None
+                yield band, result
         except BaseException:
             client.cancel(futures)
             raise

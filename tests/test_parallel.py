@@ -194,6 +194,12 @@ def test_dask_cluster_gives_the_same_image(cluster):
     np.testing.assert_array_equal(image, rtref.render(scene()).image)
 
 
+def test_a_tile_failing_on_the_cluster_is_named(cluster):
+    with pytest.raises(TileError, match=r"^tile rows 5\.\.9: ZeroDivisionError: boom"):
+        list(run_tiles(_fail_on_second_band, [(0, 5), (5, 10)], (np.zeros((10, 2)),),
+                       scheduler=cluster.scheduler_address))
+
+
 def test_dask_study_gives_the_rows_of_a_local_study(cluster, tmp_path):
     from rtref import study
     from rtref.study.rows import TIMING_COLUMNS
