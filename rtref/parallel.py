@@ -168,11 +168,14 @@ def _run_dask(task, bands, scheduler: str):
 def connect(scheduler: str, timeout: float = 10.0):
     """A Dask ``distributed.Client`` of the scheduler at ``scheduler`` (``tcp://host:8786``).
 
+    The cluster must have workers, and they must run this version of rtref: a worker with
+    another version could render another image.
+
     Raises
     ------
     ValueError
-        One line, naming the address: Dask is not installed, or no scheduler answered
-        within ``timeout`` seconds.
+        One line, naming the address: Dask is not installed, no scheduler answered within
+        ``timeout`` seconds, it has no workers, or they run another rtref (or none).
     """
     try:
         from distributed import Client
@@ -180,7 +183,36 @@ def connect(scheduler: str, timeout: float = 10.0):
         raise ValueError("scheduler: sending work to a cluster needs Dask "
                          "(pip install 'rtref[dask]')") from None
     try:
-        return Client(scheduler, timeout=timeout)
+        client = Client(scheduler, timeout=timeout)
     except (OSError, TimeoutError) as exc:
         raise ValueError(f"scheduler: no Dask scheduler answered at {scheduler!r} within "
                          f"{timeout:g} s ({type(exc).__name__})") from None
+    try:
+        _check_workers(client, scheduler)
+    except BaseException:
+        client.close()
+        raise
+    return client
+
+
+def _check_workers(client, scheduler: str) -> None:
+    from rtref import __version__
+
+    if not client.nthreads():
+        raise ValueError(f"scheduler: the Dask scheduler at {scheduler!r} has no workers")
+    try:
+        versions = client.run(rtref_version)
+    except Exception as exc:   # the workers cannot even unpickle a function of rtref
+        raise ValueError(f"scheduler: the workers of {scheduler!r} cannot run rtref "
+                         f"({type(exc).__name__}: {exc})") from None
+    other = sorted({v for v in versions.values() if v != __version__})
+    if other:
+        raise ValueError(f"scheduler: the workers of {scheduler!r} run rtref {', '.join(other)}; "
+                         f"this is rtref {__version__}")
+
+
+def rtref_version() -> str:
+    """The version of rtref in this process (what :func:`connect` asks every worker)."""
+    from rtref import __version__
+
+    return __version__

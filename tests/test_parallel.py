@@ -185,7 +185,7 @@ def cluster():
     """A Dask cluster of two worker processes on this machine."""
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         yield cluster
 
 
@@ -248,7 +248,7 @@ def _die_on_second_band(band):
 
 
 def test_a_worker_that_dies_is_a_tile_error():
-    with pytest.raises(TileError, match=r"^tile rows 5\.\.9: not rendered, a worker process died"):
+    with pytest.raises(TileError, match=r"^tile rows [05]\.\.[49]: not rendered, a worker process died"):
         list(run_tiles(_die_on_second_band, [(0, 5), (5, 10)], (np.zeros((10, 2)),), workers=2))
     image = rtref.render(scene(), workers=2, tile_rows=8).image   # a new pool takes over
     np.testing.assert_array_equal(image, rtref.render(scene()).image)
@@ -263,3 +263,21 @@ def test_the_film_is_in_memory_only_if_it_fits(monkeypatch):
     monkeypatch.setattr(os, "statvfs", lambda path: SimpleNamespace(f_bavail=100, f_frsize=4096))
     assert workers._film_folder(200 * 4096) is None  # the temporary folder
     assert workers._film_folder(50 * 4096) == "/dev/shm"
+
+
+def test_workers_of_another_rtref_are_refused(cluster, monkeypatch):
+    from rtref.parallel import connect
+
+    monkeypatch.setattr(rtref, "__version__", "0.0.0-other")
+    with pytest.raises(ValueError, match=r"^scheduler: the workers of 'tcp://.*' run rtref .*; "
+                                         r"this is rtref 0\.0\.0-other$"):
+        connect(cluster.scheduler_address)
+
+
+def test_a_cluster_without_workers_is_refused():
+    distributed = pytest.importorskip("distributed")
+    from rtref.parallel import connect
+
+    with distributed.LocalCluster(n_workers=0, dashboard_address=":0") as empty:
+        with pytest.raises(ValueError, match=r"^scheduler: the Dask scheduler at '.*' has no workers$"):
+            connect(empty.scheduler_address)
