@@ -2,12 +2,13 @@
 
 The pool is kept between renders (:func:`local_pool`), so that a render pays for starting
 the workers once, not every time: a freshly forked worker also pays for the pages it writes
-to (copy-on-write), about a seventh of a render of the benchmark scene. Its workers keep the
-memory they free (:mod:`rtref.heap`), or they would fault ~30 000 pages back in every render.
+to (copy-on-write), which made a two-worker render of the benchmark scene 6-15 % slower.
+Its workers keep the memory they free (:mod:`rtref.heap`), or they would fault ~30 000
+pages back in every render.
 
 The workers write the pixels of their tiles into memory-mapped arrays (:class:`SharedFilm`)
-rather than sending them back through a pipe: sending 24 MB of float64 tiles cost the main
-process about 40 ms of CPU a render, a core's worth the two workers needed.
+rather than sending them back through a pipe: receiving 24 MB of float64 tiles cost the main
+process about 35 ms of CPU a render, taken from the two cores the workers were using.
 """
 
 from __future__ import annotations
