@@ -74,7 +74,9 @@ def run_tiles(task, bands, out, workers: int = 1, scheduler: str | None = None, 
     task : callable
         A picklable function of one band ``(r0, r1)`` (e.g. a :func:`functools.partial`
         of a module-level function) returning ``(parts, extra)``: ``parts`` a tuple of arrays
-        of the band's rows, one for each array of ``out``.
+        of the band's rows, one for each array of ``out``. The kept pool's workers know the
+        functions of the modules they can import, and those of ``__main__`` defined before
+        the pool started.
     bands : list of (int, int)
     out : tuple of ndarray
         The whole film: ``parts[i]`` goes to ``out[i][r0:r1]``.
@@ -125,7 +127,8 @@ def _run_local(task, bands, out, workers, progress):
                 extra = future.result()
             except BrokenProcessPool:
                 raise TileError(f"tile rows {band[0]}..{band[1] - 1}: not rendered, a worker "
-                                f"process died (killed, or out of memory)") from None
+                                f"process died (killed, out of memory, or it could not load the "
+                                f"task: a function defined after the pool started)") from None
             film.copy_rows(out, band)
             if progress:
                 progress()
