@@ -281,3 +281,25 @@ def test_a_cluster_without_workers_is_refused():
     with distributed.LocalCluster(n_workers=0, dashboard_address=":0") as empty:
         with pytest.raises(ValueError, match=r"^scheduler: the Dask scheduler at '.*' has no workers$"):
             connect(empty.scheduler_address)
+
+
+def _where_i_run(_):
+    import os
+    import time
+
+    time.sleep(0.3)   # long enough for every worker to take one
+    return os.getpid(), sorted(os.sched_getaffinity(0))
+
+
+def test_each_worker_has_a_core_of_its_own():
+    import os
+
+    from rtref import workers
+
+    if not hasattr(os, "sched_getaffinity") or len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("needs two cores and Linux")
+    workers.shutdown_pool()
+    placed = dict(workers.local_pool(2).map(_where_i_run, range(2)))
+    assert len(placed) == 2   # two workers, each pinned to one core, not the same one
+    assert all(len(cores) == 1 for cores in placed.values())
+    assert len({cores[0] for cores in placed.values()}) == 2
