@@ -12,6 +12,7 @@ NumPy runs one core per process, so tiles go to separate processes (the kept poo
 
 from __future__ import annotations
 
+import math
 import os
 from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -25,12 +26,34 @@ class TileError(RuntimeError):
     """A tile failed to render; the message names the tile and the original error."""
 
 
-def default_workers() -> int:
-    """The number of cores this process may use."""
+def default_workers(cgroup: str = "/sys/fs/cgroup") -> int:
+    """The number of cores this process may use: those it may run on, within its CPU quota.
+
+    A container limited to 2 CPUs (``docker run --cpus 2``) on a 64-core host may run on
+    all 64 but gets the time of 2; its quota is read from the cgroup (v2 ``cpu.max``, or
+    v1 ``cpu/cpu.cfs_quota_us`` over ``cpu.cfs_period_us``) and rounded up.
+    """
     try:
-        return len(os.sched_getaffinity(0))
+        cores = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
+        cores = os.cpu_count() or 1
+    quota = _cpu_quota(cgroup)
+    return max(1, min(cores, math.ceil(quota))) if quota else cores
+
+
+def _cpu_quota(cgroup: str) -> float | None:
+    """CPUs' worth of time the cgroup allows, or None without a limit (or a cgroup to read)."""
+    for quota_file, period_file in (("cpu.max", None),
+                                    ("cpu/cpu.cfs_quota_us", "cpu/cpu.cfs_period_us")):
+        try:
+            fields = open(os.path.join(cgroup, quota_file)).read().split()
+            if period_file:
+                fields += open(os.path.join(cgroup, period_file)).read().split()
+            quota, period = fields[0], float(fields[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        return None if quota in ("max", "-1") else float(quota) / period
+    return None
 
 
 def tile_bands(height: int, tile_rows: int) -> list[tuple[int, int]]:

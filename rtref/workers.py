@@ -37,27 +37,28 @@ def local_pool(workers: int) -> ProcessPoolExecutor:
         context = multiprocessing.get_context(method)
         _pool["executor"] = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                                 initializer=start_worker,
-                                                initargs=(context.Value("i", 0),))
+                                                initargs=(context.Value("i", 0), workers))
         _pool["workers"] = workers
     return _pool["executor"]
 
 
-def start_worker(counter) -> None:
+def start_worker(counter, workers: int) -> None:
     """What a worker does first: keep the memory it frees, and take a core of its own.
 
-    Worker ``k`` (``counter`` hands out 0, 1, ...) is pinned to the ``k``-th core this
-    process may use (Linux), so that the two workers of a 2-core machine do not meet on one
-    core while the other idles: on the benchmark scene that made a 2-worker render 3-5 %
-    faster. A worker pinned to a core that other work keeps busy takes fewer tiles; the
-    others take the rest.
+    When the pool has one worker per core this process may use (Linux), worker ``k``
+    (``counter`` hands out 0, 1, ...) is pinned to the ``k``-th core, so that two workers do
+    not meet on one core while another idles: on the benchmark scene that made a 2-worker
+    render 3-5 % faster. With fewer workers than cores (a CPU quota) or more, the system
+    places them. A pinned worker on a core that other work keeps busy takes fewer tiles;
+    the others take the rest.
     """
     keep_freed_memory()
     with counter.get_lock():
         k = counter.value
         counter.value += 1
-    if hasattr(os, "sched_setaffinity"):
-        cores = sorted(os.sched_getaffinity(0))
-        os.sched_setaffinity(0, {cores[k % len(cores)]})
+    cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_setaffinity") else []
+    if len(cores) == workers:
+        os.sched_setaffinity(0, {cores[k % workers]})
 
 
 def shutdown_pool(wait: bool = True) -> None:

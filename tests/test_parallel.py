@@ -303,3 +303,26 @@ def test_each_worker_has_a_core_of_its_own():
     assert len(placed) == 2   # two workers, each pinned to one core, not the same one
     assert all(len(cores) == 1 for cores in placed.values())
     assert len({cores[0] for cores in placed.values()}) == 2
+
+
+def test_default_workers_keep_to_the_cpu_quota(tmp_path):
+    import os
+
+    from rtref.parallel import default_workers
+
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    v2, v1 = tmp_path / "v2", tmp_path / "v1"
+    v2.mkdir()
+    (v1 / "cpu").mkdir(parents=True)
+    (v2 / "cpu.max").write_text("max 100000\n")
+    assert default_workers(str(v2)) == cores                       # no limit
+    (v2 / "cpu.max").write_text("50000 100000\n")
+    assert default_workers(str(v2)) == 1                           # half a CPU: one worker
+    (v1 / "cpu" / "cpu.cfs_quota_us").write_text("-1\n")
+    (v1 / "cpu" / "cpu.cfs_period_us").write_text("100000\n")
+    assert default_workers(str(v1)) == cores
+    (v1 / "cpu" / "cpu.cfs_quota_us").write_text(f"{100000 * cores + 1}\n")
+    assert default_workers(str(v1)) == cores                       # a quota above the cores
+    (v1 / "cpu" / "cpu.cfs_quota_us").write_text("80000\n")
+    assert default_workers(str(v1)) == 1
+    assert default_workers(str(tmp_path / "none")) == cores         # no cgroup files
