@@ -296,13 +296,15 @@ def test_each_worker_has_a_core_of_its_own():
 
     from rtref import workers
 
-    if not hasattr(os, "sched_getaffinity") or len(os.sched_getaffinity(0)) < 2:
-        pytest.skip("needs two cores and Linux")
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
+    if not 2 <= cores <= 8:
+        pytest.skip("needs Linux and 2 to 8 cores")
     workers.shutdown_pool()
-    placed = dict(workers.local_pool(2).map(_where_i_run, range(2)))
-    assert len(placed) == 2   # two workers, each pinned to one core, not the same one
-    assert all(len(cores) == 1 for cores in placed.values())
-    assert len({cores[0] for cores in placed.values()}) == 2
+    placed = dict(workers.local_pool(cores).map(_where_i_run, range(cores)))
+    workers.shutdown_pool()
+    assert len(placed) == cores   # one worker per core, each pinned to one core, not the same one
+    assert all(len(where) == 1 for where in placed.values())
+    assert len({where[0] for where in placed.values()}) == cores
 
 
 def test_default_workers_keep_to_the_cpu_quota(tmp_path):
