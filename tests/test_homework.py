@@ -187,6 +187,34 @@ def run_here(folder: Path, only=(), max_examples: int = 30) -> dict:
     return rows
 
 
+NOT_BATCHED = {  # name: (assignment, source, appended wrapper, words of the vectorized message)
+    "sphere_shape": ("intersect", INTERSECT,
+                     "_one = intersect_sphere\n"
+                     "def intersect_sphere(*args):\n    return _one(*args)[..., None]\n",
+                     ["intersect_sphere returned shape (8, 1) for a batch of 8 rays, expected (8,)"]),
+    "refract_raises": ("optics", OPTICS,
+                       "_one = refract\n"
+                       "def refract(d, *rest):\n"
+                       "    if len(d) == 8:\n        raise TypeError('one ray at a time')\n"
+                       "    return _one(d, *rest)\n",
+                       ["refract does not work on a batch of 8 rays", "TypeError", "x[..., None]"]),
+    "phong_shape": ("shading", SHADING,
+                    "_one = phong\n"
+                    "def phong(*args):\n    return _one(*args)[:, 0]\n",
+                    ["phong returned shape (8,) for a batch of 8 points, expected (8, 3)"]),
+}
+
+
+@pytest.mark.parametrize("bug", sorted(NOT_BATCHED))
+def test_a_function_that_is_not_vectorized_fails_the_batch_check(tmp_path, bug):
+    assignment, source, wrapper, words = NOT_BATCHED[bug]
+    rows = run_here(write_student(tmp_path / bug, assignment, source + "\n" + wrapper), only=("vectorized",))
+    assert rows["vectorized"]["status"] == "fail"
+    for word in words:
+        assert word in rows["vectorized"]["message"], (word, rows["vectorized"]["message"])
+    assert "on a batch of 8 random" in rows["vectorized"]["example"]
+
+
 # --------------------------------------------------------------------------- the registry and the folders
 
 

@@ -32,7 +32,7 @@ import numpy as np
 
 __all__ = [
     "Check", "CheckList", "CheckFailed", "Unimplemented", "StudentTimeout", "StudentError",
-    "Context", "Graded", "Submission", "fmt", "call_text", "fail",
+    "Context", "Graded", "Submission", "fmt", "call_text", "fail", "check_batch",
 ]
 
 
@@ -88,6 +88,51 @@ def _remember(failure) -> None:
 def fail(message: str, example: str | None = None):
     """Raise :class:`CheckFailed`."""
     raise CheckFailed(message, example)
+
+
+def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
+    """Call student functions on a batch of 8; fail on an error or an output of the wrong shape.
+
+    Parameters
+    ----------
+    hw : the student's functions (``hw.raw(name)``)
+    ctx : Context
+    calls : list of (name, args, shapes)
+        ``shapes``: the shape of each output, e.g. ``[(8, 3), (8,)]`` for ``(t, tir)``.
+    what : str
+        What the 8 are ("rays", "points"), for the messages.
+    hint : str
+        How to work on whole arrays, the end of the message of a function that raised.
+
+    Raises
+    ------
+    CheckFailed
+        Naming the function and the batch.
+    Unimplemented
+        If none of the functions is written yet.
+    """
+    from rtref.homework.plugin import describe_exception
+
+    done = 0
+    for name, args, shapes in calls:
+        ctx.last_call = (name, args, {})
+        example = f"{name} on a batch of 8 random {what}"
+        try:
+            out = hw.raw(name)(*[a.copy() if isinstance(a, np.ndarray) else a for a in args])
+        except NotImplementedError:
+            continue
+        except Exception as exc:
+            fail(f"{name} does not work on a batch of 8 {what}: it raised "
+                 f"{describe_exception(exc, ctx.path)}. Work on whole arrays: np.sum(a * b, axis=-1) "
+                 f"is the row-wise dot product, {hint}", example)
+        parts = out if len(shapes) > 1 and isinstance(out, tuple) else (out,)
+        for part, shape in zip(parts, shapes):
+            if np.shape(part) != shape:
+                fail(f"{name} returned shape {np.shape(part)} for a batch of 8 {what}, expected {shape}",
+                     example)
+        done += 1
+    if not done:
+        raise Unimplemented(", ".join(name for name, _, _ in calls))
 
 
 # --------------------------------------------------------------------------- formatting

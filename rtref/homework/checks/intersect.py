@@ -12,9 +12,8 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from rtref.homework.checks import CheckList, Unimplemented, call_text, fail, fmt
+from rtref.homework.checks import CheckList, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
-from rtref.homework.plugin import reference_intersect_plane, reference_intersect_sphere
 from rtref.vecmath import normalize, orthonormal_basis
 
 CHECKS = CheckList()
@@ -232,30 +231,12 @@ def plane_hits(hw, ctx):
 @CHECKS.add("vectorized", "both functions work on a batch of rays at once",
             ("intersect_sphere", "intersect_plane"), 1)
 def vectorized(hw, ctx):
-    from rtref.homework.plugin import describe_exception
-
     rng = np.random.default_rng(3)
     o = rng.normal(size=(8, 3)) * 4
     d = normalize(rng.normal(size=(8, 3)))
-    cases = [("intersect_sphere", (o, d, np.array([0.5, 0.0, 0.0]), 2.0), reference_intersect_sphere),
-             ("intersect_plane", (o, d, np.zeros(3), np.array([0.0, 1.0, 0.0])), reference_intersect_plane)]
-    done = 0
-    for name, args, _ in cases:
-        ctx.last_call = (name, args, {})
-        try:
-            t = hw.raw(name)(*[a.copy() if isinstance(a, np.ndarray) else a for a in args])
-        except NotImplementedError:
-            continue
-        except Exception as exc:
-            fail(f"{name} does not work on a batch of 8 rays: it raised {describe_exception(exc, ctx.path)}. "
-                 "Work on whole arrays: np.sum(a * b, axis=-1) is the row-wise dot product, "
-                 "np.where(condition, a, b) chooses per ray.", f"{name} on a batch of 8 random rays")
-        if np.shape(t) != (8,):
-            fail(f"{name} returned shape {np.shape(t)} for a batch of 8 rays, expected (8,)",
-                 f"{name} on a batch of 8 random rays")
-        done += 1
-    if not done:
-        raise Unimplemented("intersect_sphere, intersect_plane")
+    calls = [("intersect_sphere", (o, d, np.array([0.5, 0.0, 0.0]), 2.0), [(8,)]),
+             ("intersect_plane", (o, d, np.zeros(3), np.array([0.0, 1.0, 0.0])), [(8,)])]
+    check_batch(hw, ctx, calls, "rays", "np.where(condition, a, b) chooses per ray.")
 
 
 @CHECKS.add("render.spheres", "render: spheres near and far, a mirror and a glass ball",

@@ -15,7 +15,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from rtref import optics as ref
-from rtref.homework.checks import CheckFailed, CheckList, StudentError, Unimplemented, call_text, fail, fmt
+from rtref.homework.checks import CheckFailed, CheckList, StudentError, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
 from rtref.vecmath import cross, dot, norm, normalize, orthonormal_basis
 
@@ -269,31 +269,9 @@ def vectorized(hw, ctx):
     n = normalize(rng.normal(size=(8, 3)))
     n1, n2 = np.array([1.0, 1.5] * 4), np.array([1.5, 1.0] * 4)
     c = np.abs(dot(d, n))
-    calls = [("reflect", (d, n), 0), ("refract", (d, n, n1, n2), 0), ("fresnel_dielectric", (c, n1, n2), 0),
-             ("schlick", (c, n1, n2), 0)]
-    done = 0
-    for name, args, _ in calls:
-        func = hw.raw(name)
-        ctx.last_call = (name, args, {})
-        try:
-            out = func(*[a.copy() for a in args])
-        except NotImplementedError:
-            continue
-        except Exception as exc:
-            from rtref.homework.plugin import describe_exception
-
-            fail(f"{name} does not work on a batch of 8 rays: it raised {describe_exception(exc, ctx.path)}. "
-                 "Work on whole arrays: np.sum(a * b, axis=-1) is the row-wise dot product, "
-                 "x[..., None] turns per-ray numbers into a column.", f"{name} on a batch of 8 random rays")
-        parts = out if isinstance(out, tuple) else (out,)
-        want = [(8, 3), (8,)] if name == "refract" else [(8, 3)] if name == "reflect" else [(8,)]
-        for part, shape in zip(parts, want):
-            if np.shape(part) != shape:
-                fail(f"{name} returned shape {np.shape(part)} for a batch of 8 rays, expected {shape}",
-                     f"{name} on a batch of 8 random rays")
-        done += 1
-    if not done:
-        raise Unimplemented("reflect, refract, fresnel_dielectric, schlick")
+    calls = [("reflect", (d, n), [(8, 3)]), ("refract", (d, n, n1, n2), [(8, 3), (8,)]),
+             ("fresnel_dielectric", (c, n1, n2), [(8,)]), ("schlick", (c, n1, n2), [(8,)])]
+    check_batch(hw, ctx, calls, "rays", "x[..., None] turns per-ray numbers into a column.")
 
 
 # --------------------------------------------------------------------------- Fresnel

@@ -16,7 +16,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from rtref.geometry import coordinates
-from rtref.homework.checks import CheckList, Unimplemented, call_text, fail, fmt
+from rtref.homework.checks import CheckList, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
 from rtref.homework.plugin import reference_phong
 from rtref.scene import Plane, Sphere
@@ -241,30 +241,12 @@ def shadow_offset(hw, ctx):
 
 @CHECKS.add("vectorized", "both functions work on a batch of points at once", ("phong", "shadow_origin"), 1)
 def vectorized(hw, ctx):
-    from rtref.homework.plugin import describe_exception
-
     rng = np.random.default_rng(5)
     N = normalize(rng.normal(size=(8, 3)))
-    args = {"phong": (N, normalize(rng.normal(size=(8, 3))), normalize(rng.normal(size=(8, 3))),
-                      rng.random((8, 3)), rng.random(8), np.full(8, 20.0)),
-            "shadow_origin": (rng.normal(size=(8, 3)), N)}
-    done = 0
-    for name, a in args.items():
-        ctx.last_call = (name, a, {})
-        try:
-            out = hw.raw(name)(*[x.copy() for x in a])
-        except NotImplementedError:
-            continue
-        except Exception as exc:
-            fail(f"{name} does not work on a batch of 8 points: it raised {describe_exception(exc, ctx.path)}. "
-                 "Work on whole arrays: np.sum(a * b, axis=-1) is the row-wise dot product, "
-                 "x[:, None] turns per-point numbers into a column.", f"{name} on a batch of 8 random points")
-        if np.shape(out) != (8, 3):
-            fail(f"{name} returned shape {np.shape(out)} for a batch of 8 points, expected (8, 3)",
-                 f"{name} on a batch of 8 random points")
-        done += 1
-    if not done:
-        raise Unimplemented("phong, shadow_origin")
+    calls = [("phong", (N, normalize(rng.normal(size=(8, 3))), normalize(rng.normal(size=(8, 3))),
+                        rng.random((8, 3)), rng.random(8), np.full(8, 20.0)), [(8, 3)]),
+             ("shadow_origin", (rng.normal(size=(8, 3)), N), [(8, 3)])]
+    check_batch(hw, ctx, calls, "points", "x[:, None] turns per-point numbers into a column.")
 
 
 @CHECKS.add("render.shadows", "render: matte and shiny balls on a floor, shadows, highlights",
