@@ -48,7 +48,7 @@ import numpy as np
 import rtref
 from rtref import optics
 from rtref.camera import eye_rays
-from rtref.vecmath import cross, dot
+from rtref.util.vecmath import cross, dot
 from _common import SCENES, Lecture, montage, show
 
 lec = Lecture(FIGURES)

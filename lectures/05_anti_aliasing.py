@@ -26,8 +26,8 @@
 #
 # **rtref functions introduced.** `rtref.render(..., sampler="regular" | "jittered" |
 # "adaptive", spp=...)`, `result.samples_per_pixel`, `rtref.scenefile.with_overrides` (for
-# the adaptive threshold), `rtref.sampling.pixel_samples`,
-# `rtref.sampling.adaptive_sample`, `rtref.aliasing.comb_demo`,
+# the adaptive threshold), `rtref.samplers.pixel_samples`,
+# `rtref.samplers.adaptive_sample`, `rtref.aliasing.comb_demo`,
 # `rtref.aliasing.zone_plate_demo`, `rtref.aliasing.error_measures`.
 
 # %%
@@ -51,7 +51,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 import rtref
-from rtref import aliasing, sampling
+from rtref import aliasing
+from rtref import samplers
 from rtref.camera import camera_frame
 from rtref.scenefile import with_overrides
 from _common import LECTURE_SCENES, SCENES, Lecture, show
@@ -86,8 +87,8 @@ def record(xy):
     return disk(xy)
 
 
-_, adaptive_counts = sampling.adaptive_sample(record, BW, BH, threshold=0.1, max_level=2)
-patterns = {name: sampling.pixel_samples(cfg["sampler"], BW, BH, cfg["spp"], rng=1)[0]
+_, adaptive_counts = samplers.adaptive_sample(record, BW, BH, threshold=0.1, max_level=2)
+patterns = {name: samplers.pixel_samples(cfg["sampler"], BW, BH, cfg["spp"], rng=1)[0]
             for name, cfg in SAMPLERS.items() if cfg["sampler"] != "adaptive"}
 patterns["adaptive (max_level 2)"] = np.concatenate(recorded)
 fig, axes = plt.subplots(1, len(patterns), figsize=(15, 2.9), layout="constrained")

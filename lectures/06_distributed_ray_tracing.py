@@ -54,10 +54,10 @@
 # `aperture`, `focus_distance`, `shutter`, the render setting `importance`
 # (`rtref.render(..., importance=False)`); `result.stats["lens_samples"]`,
 # `result.stats["time_samples"]` and the ray kinds `area_shadow`, `glossy_reflection`,
-# `glossy_transmission`; `rtref.distributed.PixelDimensions` (the per-pixel strata),
-# `rtref.glossy.lobe_exponent`, `rtref.glossy.lobe_density`, `rtref.glossy.sample_lobe`,
-# `rtref.camera.thin_lens`, `rtref.area_lights.AreaLight`, `rtref.area_lights.LightSampler`,
-# `rtref.importance.BlockTable`, `rtref.scene.replace`.
+# `glossy_transmission`; `rtref.samplers.dimensions.PixelDimensions` (the per-pixel strata),
+# `rtref.materials.glossy.lobe_exponent`, `rtref.materials.glossy.lobe_density`, `rtref.materials.glossy.sample_lobe`,
+# `rtref.camera.thin_lens`, `rtref.lights.area.AreaLight`, `rtref.lights.area.LightSampler`,
+# `rtref.lights.importance.BlockTable`, `rtref.scene.replace`.
 
 # %%
 FIGURES = [
@@ -82,11 +82,11 @@ import math
 import numpy as np
 
 import rtref
-from rtref import sampling
-from rtref.area_lights import AreaLight, LightSampler
+from rtref import samplers
+from rtref.lights.area import AreaLight, LightSampler
 from rtref.camera import camera_frame
-from rtref.distributed import PixelDimensions
-from rtref.glossy import lobe_density, lobe_exponent, sample_lobe
+from rtref.samplers.dimensions import PixelDimensions
+from rtref.materials.glossy import lobe_density, lobe_exponent, sample_lobe
 from rtref.scene import Light, replace
 from rtref.scenefile import with_overrides
 from _common import SCENES, Lecture, rays_text, show
@@ -117,7 +117,7 @@ def sample_counts(stats) -> str:
 #
 # Each pixel sample carries, besides its position in the pixel, a point of the lens, a time
 # in the shutter interval, a point of each area light and a point of the unit square for
-# each glossy lobe it meets (one per bounce). `rtref.distributed.PixelDimensions` draws them
+# each glossy lobe it meets (one per bounce). `rtref.samplers.dimensions.PixelDimensions` draws them
 # for a band of rows, pixel by pixel. Below are the 16 samples of one pixel, each drawn in
 # the same colour in every dimension. In every panel each stratum (the grid lines; on the
 # lens, the images of the grid lines under the area-preserving concentric map) holds
@@ -128,10 +128,10 @@ def sample_counts(stats) -> str:
 
 # %%
 N_DIM, SEED = 16, 7
-xy, _ = sampling.pixel_samples("jittered", 1, 1, N_DIM, SEED)
+xy, _ = samplers.pixel_samples("jittered", 1, 1, N_DIM, SEED)
 dims = PixelDimensions(SEED, 1, N_DIM, (0, 1), np.float64)
-lens_square = sampling.stratified_unit_square(N_DIM, 1, sampling.chunk_rng(SEED, 0, "lens"))
-assert np.allclose(sampling.concentric_disk(lens_square), dims.lens())     # the lens's own strata
+lens_square = samplers.stratified_unit_square(N_DIM, 1, samplers.chunk_rng(SEED, 0, "lens"))
+assert np.allclose(samplers.concentric_disk(lens_square), dims.lens())     # the lens's own strata
 samples = {"image plane (pixel)": xy, "lens (unit disk)": dims.lens(), "shutter (time)": dims.time(),
            "area light (unit square)": dims.light(0, 1)[:, 0], "reflection lobe (unit square)":
            dims.lobe("reflection", 1)}
@@ -163,7 +163,7 @@ for ax, (name, pts) in zip(axes, samples.items()):
         t = np.linspace(0, 1, 200)
         for g in grid:
             for line in (np.stack([np.full_like(t, g), t], 1), np.stack([t, np.full_like(t, g)], 1)):
-                d = sampling.concentric_disk(line)
+                d = samplers.concentric_disk(line)
                 ax.plot(d[:, 0], d[:, 1], color="0.75", lw=0.6)
         ax.scatter(pts[:, 0], pts[:, 1], c=colors, s=40, edgecolor="k", lw=0.4, zorder=3)
         ax.set_aspect("equal")
@@ -188,7 +188,7 @@ for name, s in strata.items():
 wide = PixelDimensions(SEED, 200, N_DIM, (0, 1), np.float64)          # 200 pixels of one row
 image_stratum = np.tile(np.arange(N_DIM), 200)
 others = [np.corrcoef(image_stratum, s)[0, 1] for s in (
-    stratum_of(sampling.stratified_unit_square(N_DIM, 200, sampling.chunk_rng(SEED, 0, "lens"))),
+    stratum_of(samplers.stratified_unit_square(N_DIM, 200, samplers.chunk_rng(SEED, 0, "lens"))),
     np.minimum((wide.time() * N_DIM).astype(int), N_DIM - 1), stratum_of(wide.light(0, 1)[:, 0]),
     stratum_of(wide.lobe("reflection", 1)))]
 print(f"over 200 pixels, correlation of the image stratum with the lens, time, light, lobe strata: "
@@ -684,7 +684,7 @@ print(f"penumbra top view {PW}x{PH}: RMS error {np.sqrt(np.mean(diff**2)):.4f}; 
 # *weight* turns them into blocks of equal weight. For the glossy lobe that map is the
 # inverse of the lobe's distribution (`cos(alpha) = (1 - u1)^(1 / (n + 1))`); for an area
 # light the weight `cos(theta_r) cos(theta_l) / r^2` is tabulated on a 6 x 6 grid of the
-# light per shading point (`rtref.importance.BlockTable`). Each patch of colour below is the
+# light per shading point (`rtref.lights.importance.BlockTable`). Each patch of colour below is the
 # image of one of the 16 strata, and the dots are the 16 samples of one pixel.
 
 # %%

@@ -25,10 +25,11 @@ _LAZY = {
     "render": "rtref.renderer",
     "RenderResult": "rtref.renderer",
     "plan_effects": "rtref.plan",
-    "trace_pixel": "rtref.raytree",
+    "trace_pixel": "rtref.integrator.raytree",
     "SceneError": "rtref.errors",
 }
-_SUBMODULES = {"optics", "vecmath", "scene", "sampling", "camera", "shapes", "tracer", "film", "plan"}
+_SUBMODULES = {"optics", "scene", "camera", "film", "plan", "util", "shapes", "lights", "materials",
+               "samplers", "integrator", "parallel"}
 
 __all__ = sorted(_LAZY) + sorted(_SUBMODULES)
 

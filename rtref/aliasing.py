@@ -6,7 +6,7 @@ limit of 1/2 cycle per pixel, and a frequency ``f`` above it shows up as
 ``|f - round(f)|``. This module holds:
 
 - the patterns, evaluated at arbitrary image-plane positions ``xy`` (the
-  convention of :mod:`rtref.sampling`: pixel units, ``y`` down), so that any
+  convention of :mod:`rtref.samplers`: pixel units, ``y`` down), so that any
   sampler can be run on them: :func:`stripes`, :func:`zone_plate`,
   :func:`halfplane`, :func:`disk`, :func:`comb`, :func:`wagon_wheel`;
 - their exact box-filtered pixel values (the reference a perfect
@@ -32,7 +32,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from rtref import sampling
+from rtref import samplers
 
 __all__ = [
     "alias_frequency",
@@ -775,7 +775,7 @@ def render_pattern(
     dtype : float32 or float64
     **adaptive
         ``threshold``, ``max_level``, ``min_level``, ``jitter`` for
-        :func:`rtref.sampling.adaptive_sample`.
+        :func:`rtref.samplers.adaptive_sample`.
 
     Returns
     -------
@@ -783,9 +783,9 @@ def render_pattern(
     samples_per_pixel : ndarray of int, shape (height, width)
     """
     if sampler == "adaptive":
-        return sampling.adaptive_sample(pattern, width, height, rng=rng, dtype=dtype, **adaptive)
-    xy, pixel = sampling.pixel_samples(sampler, width, height, spp, rng, dtype=dtype)
-    image = sampling.accumulate(pixel, pattern(xy), width, height)
+        return samplers.adaptive_sample(pattern, width, height, rng=rng, dtype=dtype, **adaptive)
+    xy, pixel = samplers.pixel_samples(sampler, width, height, spp, rng, dtype=dtype)
+    image = samplers.accumulate(pixel, pattern(xy), width, height)
     return image, np.full((height, width), spp, dtype=np.int64)
 
 
@@ -862,7 +862,7 @@ def stripes_demo(width: int = 64, height: int = 16, frequencies=(0.45, 0.55), an
         sample at each pixel centre (0.45 and 0.55 cycles per pixel give the
         same image); ``exact`` (F, H, W), the box-filtered references.
     """
-    xy, _ = sampling.pixel_samples("center", width, height, 1)
+    xy, _ = samplers.pixel_samples("center", width, height, 1)
     sampled = np.stack([stripes(xy, f, angle).reshape(height, width) for f in frequencies])
     exact = np.stack([stripes_pixel_average(width, height, f, angle) for f in frequencies])
     return {

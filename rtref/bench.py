@@ -76,7 +76,7 @@ def measure(scene, overrides: dict, repeat: int) -> dict:
     """
     import rtref
 
-    from rtref.workers import shutdown_pool
+    from rtref.parallel.workers import shutdown_pool
 
     workers = overrides.get("workers", 1)
     first = None

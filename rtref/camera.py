@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from rtref.scene import Camera
-from rtref.vecmath import cross, normalize
+from rtref.util.vecmath import cross, normalize
 
 __all__ = ["camera_frame", "image_plane_half_size", "screen_coordinates", "eye_rays", "thin_lens",
            "shutter_times"]

@@ -120,7 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Run the command line; returns the exit status."""
-    from rtref.heap import keep_freed_memory
+    from rtref.parallel.heap import keep_freed_memory
 
     keep_freed_memory()   # this process is ours: spare the tracer its page faults
     return run_command(lambda: build_parser().parse_args(argv))

@@ -4,9 +4,9 @@ The image is rendered in bands of rows ("chunks") of about ``CHUNK_SAMPLES`` pix
 each, so that memory stays bounded whatever the resolution and the samples per pixel, and
 the arrays of a chunk stay small enough to work in cache. Random sample positions
 are drawn row by row from generators derived from the seed and the row
-(:func:`rtref.sampling.chunk_rng`), so the same seed gives the same image whatever the
+(:func:`rtref.samplers.chunk_rng`), so the same seed gives the same image whatever the
 chunking; so are the distributed dimensions of the samples (lens, time, light and lobe
-samples, :mod:`rtref.distributed`), drawn only when the scene calls for them.
+samples, :mod:`rtref.samplers.dimensions`), drawn only when the scene calls for them.
 """
 
 from __future__ import annotations
@@ -20,14 +20,14 @@ from pathlib import Path
 
 import numpy as np
 
-from rtref import sampling
+from rtref import samplers
 from rtref.camera import eye_rays
-from rtref.distributed import HashedDimensions, PixelDimensions
+from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
 from rtref.film import box_filter, save_image
 from rtref.parallel import guided_bands, run_tiles, tile_bands
 from rtref.plan import plan_effects
 from rtref.scene import Scene
-from rtref.tracer import Tracer
+from rtref.integrator.whitted import Tracer
 
 __all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
 
@@ -90,7 +90,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         Show a progress bar of the tiles on stderr (if it is a terminal and the render takes > 1 s).
     workers : int
         Processes rendering tiles in parallel (1: this process alone). The processes are
-        kept for the next render; :func:`rtref.workers.shutdown_pool` stops them.
+        kept for the next render; :func:`rtref.parallel.workers.shutdown_pool` stops them.
     tile_rows : int, optional
         Rows per tile; default: one chunk of about ``CHUNK_SAMPLES`` samples (with
         ``workers`` > 1, smaller tiles at the end: :func:`rtref.parallel.guided_bands`).
@@ -209,7 +209,7 @@ def trace_positions(scene, settings, tracer, xy, rows=None, select=None, log=Non
     ----------
     rows : (int, int), optional
         The band of rows whose pixel samples ``xy`` are (in the order of
-        :func:`rtref.sampling.pixel_samples`): their distributed dimensions are stratified per
+        :func:`rtref.samplers.pixel_samples`): their distributed dimensions are stratified per
         pixel. None: positions chosen by the adaptive sampler, whose dimensions are hashed
         from the positions.
     select : ndarray of int, optional
@@ -236,7 +236,7 @@ def _render_fixed(scene, settings, tracer, band):
     image = np.zeros(((b1 - b0) * w, 3))
     for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
         r0, r1 = r0 + b0, r1 + b0
-        xy, pixel = sampling.pixel_samples(settings.sampler, w, settings.height, settings.spp,
+        xy, pixel = samplers.pixel_samples(settings.sampler, w, settings.height, settings.spp,
                                            settings.seed, rows=(r0, r1), dtype=dtype)
         radiance = trace_positions(scene, settings, tracer, xy, rows=(r0, r1))
         image[(r0 - b0) * w:(r1 - b0) * w] = box_filter(pixel - r0 * w, radiance, (r1 - r0) * w)
@@ -253,7 +253,7 @@ def _render_adaptive(scene, settings, tracer, band):
         return trace_positions(scene, settings, tracer, np.asarray(xy, dtype=dtype))
 
     for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
-        image[r0:r1], spp_image[r0:r1] = sampling.adaptive_sample(
+        image[r0:r1], spp_image[r0:r1] = samplers.adaptive_sample(
             trace, w, settings.height, settings.adaptive_threshold, settings.adaptive_max_level,
             dtype=dtype, rng=settings.seed, min_level=settings.adaptive_min_level,
             jitter=settings.adaptive_jitter, rows=(r0 + b0, r1 + b0))

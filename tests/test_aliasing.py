@@ -8,13 +8,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rtref import aliasing, sampling
+from rtref import aliasing
+from rtref import samplers
 
 
 def brute_force(pattern, width, height, n=64):
     """The box-filtered image by an ``n x n`` regular grid per pixel (midpoint rule)."""
-    xy, pixel = sampling.pixel_samples("regular", width, height, n * n)
-    return sampling.accumulate(pixel, pattern(xy), width, height)
+    xy, pixel = samplers.pixel_samples("regular", width, height, n * n)
+    return samplers.accumulate(pixel, pattern(xy), width, height)
 
 
 def edge_slope(sampler, seed, spps=(4, 16, 64, 256), size=32):

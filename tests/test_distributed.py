@@ -9,9 +9,9 @@ from scipy.integrate import quad
 
 import rtref
 from rtref import renderer
-from rtref.distributed import HashedDimensions, PixelDimensions
-from rtref.glossy import glossy_directions, lobe_density, lobe_exponent, sample_lobe
-from rtref.importance import BlockTable
+from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
+from rtref.materials.glossy import glossy_directions, lobe_density, lobe_exponent, sample_lobe
+from rtref.lights.importance import BlockTable
 from tests.scenes import plane, point_light, scene_dict, sphere
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
@@ -242,7 +242,7 @@ def test_shadow_rays_see_the_moving_object_at_their_own_time():
 
 
 def test_every_ray_of_a_sample_carries_the_eye_rays_time(monkeypatch):
-    from rtref import tracer
+    from rtref.integrator import whitted as tracer
 
     seen = []
     original = tracer.Tracer.surface
@@ -467,7 +467,7 @@ def test_trace_pixel_with_the_adaptive_sampler_traces_the_centre_sample():
 
 
 def test_float32_stays_float32_with_every_effect(monkeypatch):
-    from rtref import tracer
+    from rtref.integrator import whitted as tracer
 
     seen = []
     original = tracer.Tracer.light_term

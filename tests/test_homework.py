@@ -325,9 +325,11 @@ def test_unimplemented_functions_fall_back_to_rtrefs_with_a_notice(tmp_path):
 
 
 def test_a_wrong_function_is_a_wrong_picture_and_the_patches_are_undone(tmp_path):
-    from rtref import optics, sampling, shapes, tracer
+    from rtref import optics, shapes
+    from rtref import samplers
+    from rtref.integrator import whitted as tracer
 
-    originals = (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, sampling.concentric_disk)
+    originals = (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, samplers.concentric_disk)
     with plugin.use_student(buggy(tmp_path, "flipped_sign"), notify=None):
         assert optics.refract is not originals[0]
         wrong = render("glass_ball.toml")
@@ -337,7 +339,7 @@ def test_a_wrong_function_is_a_wrong_picture_and_the_patches_are_undone(tmp_path
     for kind in ("shading", "disk"):
         with plugin.use_student(write_student(tmp_path / kind, kind, reference_source(kind)), notify=None):
             pass
-    assert (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, sampling.concentric_disk) == originals
+    assert (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, samplers.concentric_disk) == originals
     with plugin.use_student(None) as plugged:  # what `rtref render` does without --use
         assert plugged is None
 

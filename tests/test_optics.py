@@ -25,7 +25,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from rtref import optics
-from rtref.vecmath import cross, dot, norm, normalize, orthonormal_basis
+from rtref.util.vecmath import cross, dot, norm, normalize, orthonormal_basis
 
 from tests.numerics import DTYPES, eps, strict_fp
 

@@ -95,7 +95,7 @@ def test_the_shared_film_is_removed_after_a_render_and_after_a_failure():
 
 
 def test_the_pool_is_kept_between_renders():
-    from rtref import workers
+    from rtref.parallel import workers
 
     rtref.render(scene(), workers=2, tile_rows=4)
     pool = workers.local_pool(2)
@@ -108,7 +108,7 @@ def test_the_pool_is_kept_between_renders():
 def test_workers_keep_freed_memory():
     import platform
 
-    from rtref.heap import keep_freed_memory
+    from rtref.parallel.heap import keep_freed_memory
 
     glibc = platform.system() == "Linux" and platform.libc_ver()[0] == "glibc"
     assert keep_freed_memory() is glibc
@@ -162,7 +162,7 @@ def test_a_failing_worker_is_named_and_writes_no_file(workers, tmp_path, monkeyp
     import multiprocessing
 
     from rtref import cli, renderer
-    from rtref.workers import shutdown_pool
+    from rtref.parallel.workers import shutdown_pool
 
     if workers > 1 and multiprocessing.get_start_method(allow_none=True) not in (None, "fork"):
         pytest.skip("the workers see the broken function only when forked")
@@ -258,7 +258,7 @@ def test_the_film_is_in_memory_only_if_it_fits(monkeypatch):
     import os
     from types import SimpleNamespace
 
-    from rtref import workers
+    from rtref.parallel import workers
 
     monkeypatch.setattr(os, "statvfs", lambda path: SimpleNamespace(f_bavail=100, f_frsize=4096))
     assert workers._film_folder(200 * 4096) is None  # the temporary folder
@@ -294,7 +294,7 @@ def _where_i_run(_):
 def test_each_worker_has_a_core_of_its_own():
     import os
 
-    from rtref import workers
+    from rtref.parallel import workers
 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
     if not 2 <= cores <= 8:

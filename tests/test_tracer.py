@@ -80,7 +80,7 @@ def test_float32_stays_float32_and_agrees_with_float64():
 
 
 def test_float32_tracer_arrays_stay_float32(monkeypatch):
-    from rtref import tracer
+    from rtref.integrator import whitted as tracer
 
     seen = []
     original = tracer.Tracer.shade

@@ -1,4 +1,4 @@
-"""Property tests of :mod:`rtref.vecmath`: dot, norm, normalize, cross, orthonormal_basis."""
+"""Property tests of :mod:`rtref.util.vecmath`: dot, norm, normalize, cross, orthonormal_basis."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rtref.vecmath import as_vectors, cross, dot, norm, normalize, orthonormal_basis
+from rtref.util.vecmath import as_vectors, cross, dot, norm, normalize, orthonormal_basis
 
 from tests.numerics import DTYPES, eps, strict_fp
 

@@ -14,7 +14,7 @@ import time
 import numpy as np
 import pytest
 
-from rtref.raytree import RayNode, RayTree
+from rtref.integrator.raytree import RayNode, RayTree
 from rtref.scene import Camera, Checker, Light, Material, Plane, RenderSettings, Scene, Sphere
 from viewer import panel
 from viewer.geometry import image_plane

@@ -82,7 +82,7 @@ class RayTreeViewer:
         after each call pushes the frame).
     off_screen : bool
         Render without a window (screenshots, tests, machines without a display).
-    tree : rtref.raytree.RayTree, optional
+    tree : rtref.integrator.raytree.RayTree, optional
         A ray tree to show instead of tracing ``pixel``.
     mode : {"level", "node"}
         Step by recursion level or by single ray (see :mod:`viewer.steps`).
@@ -100,7 +100,7 @@ class RayTreeViewer:
     Attributes
     ----------
     plotter : pyvista.Plotter
-    tree : rtref.raytree.RayTree or None
+    tree : rtref.integrator.raytree.RayTree or None
     step : int
         The current step, ``0 .. n_steps - 1``.
     mode : str
@@ -342,7 +342,7 @@ class RayTreeViewer:
 
         Parameters
         ----------
-        tree : rtref.raytree.RayTree
+        tree : rtref.integrator.raytree.RayTree
         step : int, optional
         """
         from viewer.ray_layers import build_layers
@@ -357,7 +357,7 @@ class RayTreeViewer:
 
         Returns
         -------
-        rtref.raytree.RayTree
+        rtref.integrator.raytree.RayTree
         """
         w, h = self.image_plane.width, self.image_plane.height
         if not (0 <= int(x) < w and 0 <= int(y) < h):

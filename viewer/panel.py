@@ -78,7 +78,7 @@ def node_text(tree, index: int, scene=None) -> str:
 
     Parameters
     ----------
-    tree : rtref.raytree.RayTree
+    tree : rtref.integrator.raytree.RayTree
     index : int
     scene : rtref.scene.Scene, optional
         Names the light of a shadow ray.

@@ -221,7 +221,7 @@ def build_layers(tree, step_of_node, lengths: Lengths) -> dict[str, Layer]:
 
     Parameters
     ----------
-    tree : rtref.raytree.RayTree
+    tree : rtref.integrator.raytree.RayTree
     step_of_node : ndarray of int, shape (N,)
         From :class:`viewer.steps.StepPlan`.
     lengths : Lengths

@@ -30,7 +30,7 @@ def generations(tree) -> np.ndarray:
 
     Parameters
     ----------
-    tree : rtref.raytree.RayTree
+    tree : rtref.integrator.raytree.RayTree
 
     Returns
     -------
@@ -93,7 +93,7 @@ def step_plan(tree, mode: str = "level") -> StepPlan:
     Examples
     --------
     >>> import numpy as np
-    >>> from rtref.raytree import RayNode, RayTree
+    >>> from rtref.integrator.raytree import RayNode, RayTree
     >>> z = np.zeros(3)
     >>> nodes = [RayNode(0, -1, "eye", 0, 0, z, z, 1.0, True),
     ...          RayNode(1, 0, "reflection", 1, 0, z, z, 1.0, True),

@@ -120,10 +120,10 @@ _register(Assignment(
     3, "shading", "Phong shading with shadow rays", "shading.py",
     (
         Function("phong", "diffuse + specular light from one light, kd C (N.L) + ks (R.V)^n",
-                 "the Phong terms of rtref.tracer.Tracer.shade", ("vec", "vec", "vec", "vec", "scalar", "scalar"),
+                 "the Phong terms of rtref.integrator.whitted.Tracer.shade", ("vec", "vec", "vec", "vec", "scalar", "scalar"),
                  "vec"),
         Function("shadow_origin", "where a shadow ray starts: off the surface, without shadow acne",
-                 "the shadow-ray origins of rtref.tracer.Tracer.shade", ("vec", "vec"), "vec"),
+                 "the shadow-ray origins of rtref.integrator.whitted.Tracer.shade", ("vec", "vec"), "vec"),
     ),
     ("shadows.toml",),
     "Local illumination: the tracer shades every hit with your phong and casts its shadow rays "
@@ -134,9 +134,9 @@ _register(Assignment(
     4, "sampling", "Jittered and adaptive pixel sampling", "sampling.py",
     (
         Function("jittered", "one random sample in each cell of a grid of strata per pixel",
-                 "rtref.sampling.pixel_samples('jittered', ...)"),
+                 "rtref.samplers.pixel_samples('jittered', ...)"),
         Function("adaptive_sample", "Whitted's adaptive supersampling: corners and centre, subdivide",
-                 "rtref.sampling.adaptive_sample"),
+                 "rtref.samplers.adaptive_sample"),
     ),
     ("jaggies.toml",),
     "Anti-aliasing: renders with --sampler jittered or --sampler adaptive use your samplers.",
@@ -146,7 +146,7 @@ _register(Assignment(
     5, "disk", "Distributed ray tracing: sampling a disk (lens, disk light)", "disk.py",
     (
         Function("concentric_disk", "Shirley and Chiu's concentric map of the square to the disk",
-                 "concentric_disk in rtref.sampling, rtref.distributed, rtref.area_lights (lens, disk lights)"),
+                 "concentric_disk in rtref.samplers, rtref.samplers.dimensions, rtref.lights.area (lens, disk lights)"),
         Function("disk_points", "stratified points on a disk in space (a disk light or a lens)"),
     ),
     ("soft_focus.toml",),

@@ -18,13 +18,13 @@ optics       ``rtref.optics.reflect``, ``refract``, ``fresnel_dielectric``, ``sc
 intersect    the ``sphere``, ``plane``, ``rect`` and ``disk`` entries of
              ``rtref.shapes.SHAPE_KINDS`` by small subclasses whose ``distances`` (spheres)
              or ``plane_t`` (planes, rects, disks) call the student's function
-shading      ``rtref.tracer.Tracer.light_term`` (the terms of one light, or of one sample
+shading      ``rtref.integrator.whitted.Tracer.light_term`` (the terms of one light, or of one sample
              of an area light, with their shadow rays) by a version whose Phong terms
              and shadow-ray origins come from the student's ``phong`` and ``shadow_origin``
-sampling     ``rtref.sampling.pixel_samples`` (its ``"jittered"`` case) and
-             ``rtref.sampling.adaptive_sample``
-disk         ``concentric_disk`` wherever rtref's modules bound it (``rtref.sampling``, and
-             the lens and disk-light sampling of ``rtref.distributed``, ``rtref.area_lights``)
+sampling     ``rtref.samplers.pixel_samples`` (its ``"jittered"`` case) and
+             ``rtref.samplers.adaptive_sample``
+disk         ``concentric_disk`` wherever rtref's modules bound it (``rtref.samplers``, and
+             the lens and disk-light sampling of ``rtref.samplers.dimensions``, ``rtref.lights.area``)
 all          ``rtref.renderer.run_tiles``, so that the tiles render in this process
 ===========  ==========================================================================
 
@@ -361,7 +361,8 @@ class StudentFunction:
 
 def reference_functions() -> dict[str, Callable]:
     """rtref's own implementation of every student function, with the student's signature."""
-    from rtref import optics, sampling
+    from rtref import optics
+    from rtref import samplers
 
     return {
         "reflect": optics.reflect,
@@ -373,8 +374,8 @@ def reference_functions() -> dict[str, Callable]:
         "phong": reference_phong,
         "shadow_origin": reference_shadow_origin,
         "jittered": reference_jittered,
-        "adaptive_sample": sampling.adaptive_sample,
-        "concentric_disk": sampling.concentric_disk,
+        "adaptive_sample": samplers.adaptive_sample,
+        "concentric_disk": samplers.concentric_disk,
         "disk_points": reference_disk_points,
     }
 
@@ -416,8 +417,8 @@ def reference_phong(normal, to_light, to_eye, diffuse_color, specular, shininess
 
     ``kd C max(0, N.L) + ks max(0, R.V)^n`` with ``R = 2 (N.L) N - L``, 0 where ``N.L <= 0``.
     """
-    from rtref.tracer import phong_power
-    from rtref.vecmath import dot
+    from rtref.integrator.whitted import phong_power
+    from rtref.util.vecmath import dot
 
     N, L, V = (np.asarray(a) for a in (normal, to_light, to_eye))
     n_dot_l = dot(N, L)
@@ -430,8 +431,8 @@ def reference_phong(normal, to_light, to_eye, diffuse_color, specular, shininess
 
 
 def reference_shadow_origin(point, normal):
-    """rtref's shadow-ray origin: ``P + 64 eps (1 + max_i |P_i|) N`` (:func:`rtref.rays.offset_scale`)."""
-    from rtref.rays import offset_scale
+    """rtref's shadow-ray origin: ``P + 64 eps (1 + max_i |P_i|) N`` (:func:`rtref.integrator.rays.offset_scale`)."""
+    from rtref.integrator.rays import offset_scale
 
     point = np.asarray(point)
     single = point.ndim == 1
@@ -442,24 +443,24 @@ def reference_shadow_origin(point, normal):
 
 def reference_jittered(width, height, spp, rng, rows=None, dtype=np.float64):
     """rtref's jittered sampler, ``pixel_samples("jittered", ...)``."""
-    from rtref import sampling
+    from rtref import samplers
 
-    return _ORIGINAL.get("pixel_samples", sampling.pixel_samples)("jittered", width, height, spp, rng,
+    return _ORIGINAL.get("pixel_samples", samplers.pixel_samples)("jittered", width, height, spp, rng,
                                                                   rows=rows, dtype=dtype)
 
 
 def reference_disk_points(center, normal, radius, u):
     """Points ``C + R (x e1 + y e2)`` on a disk, from rtref's concentric map and basis."""
-    from rtref import sampling
-    from rtref.vecmath import normalize, orthonormal_basis
+    from rtref import samplers
+    from rtref.util.vecmath import normalize, orthonormal_basis
 
     n = normalize(np.asarray(normal, dtype=np.float64))
     e1, e2 = orthonormal_basis(n)
-    xy = _ORIGINAL.get("concentric_disk", sampling.concentric_disk)(np.asarray(u))
+    xy = _ORIGINAL.get("concentric_disk", samplers.concentric_disk)(np.asarray(u))
     return np.asarray(center) + radius * (xy[:, :1] * e1 + xy[:, 1:] * e2)
 
 
-DISK_USERS = ("rtref.sampling", "rtref.distributed", "rtref.area_lights", "rtref.camera")
+DISK_USERS = ("rtref.samplers", "rtref.samplers.dimensions", "rtref.lights.area", "rtref.camera")
 """The modules whose ``concentric_disk`` is replaced by the student's (where they have one)."""
 
 _ORIGINAL: dict[str, Callable] = {}  # rtref's functions while a student's are plugged in
@@ -521,9 +522,9 @@ def _student_light_term(phong: Callable, shadow_origin: Callable, original: Call
     light, or one sample of an area light), with their shadow rays; this version computes
     the same as rtref's with the student's ``phong`` and ``shadow_origin``.
     """
-    from rtref.lights import light_color
-    from rtref.rays import take_rows
-    from rtref.vecmath import dot
+    from rtref.lights.point import light_color
+    from rtref.integrator.rays import take_rows
+    from rtref.util.vecmath import dot
 
     cache = {}  # the shadow-ray origins of the hits being shaded (the same for every light)
 
@@ -641,7 +642,9 @@ def plug_in(assignment: Assignment, module, notify: Callable[[str], None] | None
     ------
     PluggedIn
     """
-    from rtref import optics, sampling, shapes, tracer
+    from rtref import optics, shapes
+    from rtref import samplers
+    from rtref.integrator import whitted as tracer
 
     plugged = PluggedIn(assignment, {})
 
@@ -676,11 +679,11 @@ def plug_in(assignment: Assignment, module, notify: Callable[[str], None] | None
             patches.attr(tracer.Tracer, "light_term",
                          _student_light_term(funcs["phong"], funcs["shadow_origin"], tracer.Tracer.light_term))
         elif assignment.name == "sampling":
-            _ORIGINAL["pixel_samples"] = sampling.pixel_samples
-            patches.attr(sampling, "pixel_samples", _pixel_samples(funcs["jittered"], sampling.pixel_samples))
-            patches.attr(sampling, "adaptive_sample", funcs["adaptive_sample"])
+            _ORIGINAL["pixel_samples"] = samplers.pixel_samples
+            patches.attr(samplers, "pixel_samples", _pixel_samples(funcs["jittered"], samplers.pixel_samples))
+            patches.attr(samplers, "adaptive_sample", funcs["adaptive_sample"])
         elif assignment.name == "disk":
-            original = sampling.concentric_disk
+            original = samplers.concentric_disk
             _ORIGINAL["concentric_disk"] = original
             for name in DISK_USERS:  # every module that took rtref's concentric_disk by name
                 try:

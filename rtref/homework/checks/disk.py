@@ -15,10 +15,10 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from rtref import sampling as ref
+from rtref import samplers as ref
 from rtref.homework.checks import CheckList, call_text, fail, fmt
 from rtref.homework.checks.render import compare_render
-from rtref.vecmath import normalize
+from rtref.util.vecmath import normalize
 
 CHECKS = CheckList()
 

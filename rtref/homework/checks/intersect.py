@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from rtref.homework.checks import CheckList, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
-from rtref.vecmath import normalize, orthonormal_basis
+from rtref.util.vecmath import normalize, orthonormal_basis
 
 CHECKS = CheckList()
 

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from rtref import optics as ref
 from rtref.homework.checks import CheckFailed, CheckList, StudentError, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
-from rtref.vecmath import cross, dot, norm, normalize, orthonormal_basis
+from rtref.util.vecmath import cross, dot, norm, normalize, orthonormal_basis
 
 CHECKS = CheckList()
 

@@ -1,4 +1,4 @@
-"""Checks of assignment 4: jittered and adaptive_sample, against rtref.sampling and exact results.
+"""Checks of assignment 4: jittered and adaptive_sample, against rtref.samplers and exact results.
 
 Jittered samples are checked for their structure (one per stratum, inside the pixel, the
 order of the samples and pixels), their statistics (uniform within the strata) and their
@@ -14,7 +14,7 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from rtref import sampling as ref
+from rtref import samplers as ref
 from rtref.homework.checks import CheckList, fail, fmt
 from rtref.homework.checks.render import compare_render
 
@@ -105,7 +105,7 @@ def jittered_seed(hw, ctx):
     b, _ = call_jittered(hw, 6, 5, 4, 7)
     if not np.array_equal(a, b):
         fail("two calls with the seed 7 gave different samples: with an integer seed, draw from generators "
-             "made from it (rtref.sampling.chunk_rng(seed, row))", jitter_text(6, 5, 4, 7))
+             "made from it (rtref.samplers.chunk_rng(seed, row))", jitter_text(6, 5, 4, 7))
     c, _ = call_jittered(hw, 6, 5, 4, 8)
     if np.array_equal(a, c):
         fail("the seeds 7 and 8 gave the same samples", jitter_text(6, 5, 4, 8))
@@ -120,7 +120,7 @@ def jittered_seed(hw, ctx):
     if not np.array_equal(np.concatenate([top, bottom]), a):
         fail("the bands rows=(0, 2) and rows=(2, 5) together gave other samples than the whole image: the "
              "renderer works in bands, so with an integer seed draw the numbers of row i from "
-             "rtref.sampling.chunk_rng(seed, i)", jitter_text(6, 5, 4, 7, (2, 5)))
+             "rtref.samplers.chunk_rng(seed, i)", jitter_text(6, 5, 4, 7, (2, 5)))
 
 
 # --------------------------------------------------------------------------- adaptive

@@ -15,13 +15,13 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from rtref.geometry import coordinates
+from rtref.shapes.world import coordinates
 from rtref.homework.checks import CheckList, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
 from rtref.homework.plugin import reference_phong
 from rtref.scene import Plane, Sphere
 from rtref.shapes import Planes, Spheres
-from rtref.vecmath import dot, normalize, orthonormal_basis
+from rtref.util.vecmath import dot, normalize, orthonormal_basis
 
 CHECKS = CheckList()
 

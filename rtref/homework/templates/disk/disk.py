@@ -7,7 +7,7 @@ areas get equal numbers of samples), and a stratified set of points in the unit 
 should stay stratified on the disk: nearby inputs give nearby points, and each stratum
 maps to a compact, equal-area piece of the disk.
 
-Conventions (rtref's own, see ``rtref.sampling``): points of the unit square are arrays
+Conventions (rtref's own, see ``rtref.samplers``): points of the unit square are arrays
 ``u`` of shape ``(N, 2)`` in ``[0, 1]^2``; points of the unit disk ``(N, 2)``; points in
 space ``(N, 3)``. Work on whole arrays with NumPy, no Python loop over samples.
 

@@ -11,7 +11,7 @@ import numpy as np
 
 import disk as hw
 from rtref.film import save_image
-from rtref.sampling import concentric_disk as rtref_concentric_disk
+from rtref.samplers import concentric_disk as rtref_concentric_disk
 
 SIZE, CELLS, PER_CELL = 256, 8, 1000
 

@@ -5,7 +5,7 @@ each pixel centre samples the image below its highest frequencies: edges alias i
 jaggies. Jittering turns the aliasing into noise; adaptive supersampling spends rays only
 where the image changes.
 
-Conventions (rtref's own, see ``rtref.sampling``):
+Conventions (rtref's own, see ``rtref.samplers``):
 
 - Image-plane positions ``xy`` are in pixel units: ``x`` to the right from the left edge
   of the image, ``y`` *down* from the top edge. Pixel ``(row i, col j)`` covers ``x`` in
@@ -14,10 +14,10 @@ Conventions (rtref's own, see ``rtref.sampling``):
   in row-major order, the ``spp`` samples of a pixel next to each other.
 - ``rows=(r0, r1)``: only the rows ``r0 <= row < r1`` (the renderer works in bands of rows).
 - Randomness comes from ``rng``: a ``numpy.random.Generator``, or an integer seed. With a
-  seed, draw the numbers of row ``i`` from ``rtref.sampling.chunk_rng(seed, i)``, so that the
+  seed, draw the numbers of row ``i`` from ``rtref.samplers.chunk_rng(seed, i)``, so that the
   samples of a pixel do not depend on the bands the image is cut into.
 
-You may use ``rtref.sampling.grid_shape`` and ``chunk_rng`` (imported below).
+You may use ``rtref.samplers.grid_shape`` and ``chunk_rng`` (imported below).
 
 Try it:
 
@@ -31,7 +31,7 @@ Functions that still raise NotImplementedError are replaced by rtref's own when 
 
 import numpy as np
 
-from rtref.sampling import chunk_rng, grid_shape  # noqa: F401  (helpers you may use)
+from rtref.samplers import chunk_rng, grid_shape  # noqa: F401  (helpers you may use)
 
 
 def jittered(width, height, spp, rng, rows=None, dtype=np.float64):
@@ -99,7 +99,7 @@ def adaptive_sample(trace, width, height, threshold, max_level, rng=None, min_le
     min_level : int
         Subdivide every square down to this level, whatever its contrast.
     jitter : bool
-        An optional extension (see ``rtref.sampling.adaptive_sample``); raise
+        An optional extension (see ``rtref.samplers.adaptive_sample``); raise
         ``NotImplementedError`` for ``jitter=True`` if you do not do it. Not graded.
     rows : (int, int), optional
         Only the rows ``r0 <= row < r1``.

@@ -9,7 +9,7 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import sampling as hw
-from rtref.sampling import grid_shape
+from rtref.samplers import grid_shape
 
 # hypothesis: examples per test; no "explain" phase, so that a failure is reported at once
 SETTINGS = settings(max_examples=40, deadline=None, phases=[p for p in Phase if p != Phase.explain])

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.sampling import chunk_rng, concentric_disk, disk_samples, grid_shape, stratified_unit_square
+from rtref.samplers import chunk_rng, concentric_disk, disk_samples, grid_shape, stratified_unit_square
 
 __all__ = ["PixelDimensions", "HashedDimensions", "stratified_unit_interval", "nested_strata"]
 
@@ -92,7 +92,7 @@ class PixelDimensions:
         The render's seed.
     width, spp : int
         Image width and samples per pixel; the samples come pixel by pixel, the ``spp``
-        samples of a pixel next to each other (the order of :func:`rtref.sampling.pixel_samples`).
+        samples of a pixel next to each other (the order of :func:`rtref.samplers.pixel_samples`).
     rows : (int, int)
         The band ``r0 <= row < r1``.
     dtype : numpy dtype

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene import Light
-from rtref.vecmath import norm, normalize
+from rtref.util.vecmath import norm, normalize
 
 __all__ = ["light_directions", "light_color", "POINT_LIKE"]
 

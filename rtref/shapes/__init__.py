@@ -20,7 +20,7 @@ faster than ``(N, S, 3)`` arrays over all instances at once). The loop over inst
 loop over primitives, never over rays.
 
 A hit counts when ``0 < t < tmax``; secondary rays start off their surface (see
-:func:`rtref.rays.offset_origin`), so no ``t > epsilon`` is needed. A miss is ``inf``, never
+:func:`rtref.integrator.rays.offset_origin`), so no ``t > epsilon`` is needed. A miss is ``inf``, never
 NaN, so the nearest-hit choice cannot be won by a NaN.
 """
 
@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene import Disk, Plane, Rect, Sphere
-from rtref.vecmath import cross, dot, normalize
+from rtref.util.vecmath import cross, dot, normalize
 
 __all__ = ["Spheres", "Planes", "Rects", "Disks", "SHAPE_KINDS", "Motion"]
 

@@ -18,12 +18,12 @@ recursive result. Every stage works on a whole batch; rays that are done are com
 away (``flatnonzero`` once, then ``take``).
 
 Distributed ray tracing (Cook 1984) adds, only where the scene calls for it: shadow rays
-to sampled points of area lights (``area_shadow``, :mod:`rtref.area_lights`), reflection and
+to sampled points of area lights (``area_shadow``, :mod:`rtref.lights.area`), reflection and
 transmission rays perturbed in a lobe around the ideal ray (``glossy_reflection``,
-``glossy_transmission``, :mod:`rtref.glossy`), eye rays from points on a lens
+``glossy_transmission``, :mod:`rtref.materials.glossy`), eye rays from points on a lens
 (:func:`rtref.camera.thin_lens`) and at times in the shutter interval, which every ray of
 the sample keeps (its shadow and reflection rays see the scene at that same time). The
-sampled values come per pixel sample from :mod:`rtref.distributed`.
+sampled values come per pixel sample from :mod:`rtref.samplers.dimensions`.
 """
 
 from __future__ import annotations
@@ -35,14 +35,14 @@ from typing import NamedTuple
 import numpy as np
 
 from rtref import optics
-from rtref.area_lights import AREA_LIGHT_TYPES, AreaLight, LightSampler
+from rtref.lights.area import AREA_LIGHT_TYPES, AreaLight, LightSampler
 from rtref.camera import shutter_times
-from rtref.geometry import World
-from rtref.glossy import glossy_directions
-from rtref.lights import light_color, light_directions
-from rtref.materials import MaterialTable, phong_power
-from rtref.rays import RayBatch, offset_scale, take_rows
-from rtref.vecmath import dot
+from rtref.shapes.world import World
+from rtref.materials.glossy import glossy_directions
+from rtref.lights.point import light_color, light_directions
+from rtref.materials.phong import MaterialTable, phong_power
+from rtref.integrator.rays import RayBatch, offset_scale, take_rows
+from rtref.util.vecmath import dot
 from rtref.scene import Scene
 
 __all__ = ["Tracer", "Hits", "accumulate", "phong_power", "DISTRIBUTED_EFFECTS"]
@@ -71,7 +71,7 @@ class Hits:
     surface from the back (it was travelling inside the object). ``mirror`` is the mirror
     direction ``R = D - 2 (D.N) N``. ``above`` and ``below`` are the hit points moved off the
     surface to the side of ``N`` (where reflection and shadow rays leave) and to the other
-    side (where transmission rays leave), see :func:`rtref.rays.offset_scale`.
+    side (where transmission rays leave), see :func:`rtref.integrator.rays.offset_scale`.
     """
 
     point: np.ndarray
@@ -175,12 +175,12 @@ class Tracer:
     def trace(self, rays: RayBatch, n_samples: int, log=None, dims=None) -> np.ndarray:
         """Radiance of each pixel sample, (n_samples, 3) float64, from the batch of eye rays.
 
-        ``dims``: the samples' distributed dimensions (:mod:`rtref.distributed`), needed when
+        ``dims``: the samples' distributed dimensions (:mod:`rtref.samplers.dimensions`), needed when
         the effects include area lights or glossy lobes.
         """
         if dims is None and self.effects & {"soft_shadows", "glossy_reflection", "glossy_transmission"}:
             raise ValueError("dims: this scene has area lights or rough materials; pass the samples' "
-                             "distributed dimensions (rtref.distributed.PixelDimensions), got None")
+                             "distributed dimensions (rtref.samplers.dimensions.PixelDimensions), got None")
         self.dims = dims
         radiance = np.zeros((n_samples, 3))
         for depth in range(self.max_depth + 1):
@@ -279,7 +279,7 @@ class Tracer:
 
         Sample ``k`` of each shading point is a point ``Q_k`` on the light, towards which a
         shadow ray is cast; its term is :meth:`light_term` with ``f = f_k``, the estimator
-        factor of :class:`rtref.area_lights.LightSampler` (which includes the ``1/m``).
+        factor of :class:`rtref.lights.area.LightSampler` (which includes the ``1/m``).
         """
         source = self.area_lights[j]
         u = np.take(self.dims.light(j, source.samples), rays.sample, axis=0)   # (N, m, 2)
@@ -350,7 +350,7 @@ class Tracer:
         rows : ndarray of int
             The hits the rays leave from; ``direction`` (len(rows), 3) and ``weight`` are theirs.
         side : {+1, -1}
-            Which side of the shading normal the rays must leave by (see :mod:`rtref.glossy`).
+            Which side of the shading normal the rays must leave by (see :mod:`rtref.materials.glossy`).
 
         Returns
         -------

@@ -1,12 +1,12 @@
 """Tile-parallel rendering: bands of rows on a process pool, or on a Dask cluster.
 
 The image is split into tiles (bands of whole rows). Every random number a tile uses is a
-function of the seed and of the row it belongs to (:func:`rtref.sampling.chunk_rng`), never
+function of the seed and of the row it belongs to (:func:`rtref.samplers.chunk_rng`), never
 of the tile, the worker or the order, so the image is bit-for-bit the same for 1 worker or
 N, for any tile size, locally or on a cluster.
 
 NumPy runs one core per process, so tiles go to separate processes (the kept pool of
-:mod:`rtref.workers`), or, with ``scheduler``, to the workers of a Dask distributed cluster
+:mod:`rtref.parallel.workers`), or, with ``scheduler``, to the workers of a Dask distributed cluster
 (``pip install 'rtref[dask]'``).
 """
 
@@ -17,7 +17,7 @@ import os
 from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
 
-from rtref.workers import SharedFilm, local_pool, shutdown_pool, write_tile
+from rtref.parallel.workers import SharedFilm, local_pool, shutdown_pool, write_tile
 
 __all__ = ["TileError", "default_workers", "tile_bands", "guided_bands", "run_tiles", "connect"]
 
@@ -105,7 +105,7 @@ def run_tiles(task, bands, out, workers: int = 1, scheduler: str | None = None, 
         The whole film: ``parts[i]`` goes to ``out[i][r0:r1]``.
     workers : int
         Processes of the local pool (kept for the next call, see
-        :func:`rtref.workers.shutdown_pool`); 1 runs the tiles in this process, in order.
+        :func:`rtref.parallel.workers.shutdown_pool`); 1 runs the tiles in this process, in order.
     scheduler : str, optional
         The address of a Dask distributed scheduler (``tcp://host:8786``); the tiles go to
         its workers instead of a local pool.

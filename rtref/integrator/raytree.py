@@ -191,11 +191,11 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     -------
     RayTree
     """
-    from rtref import sampling
+    from rtref import samplers
     from rtref.plan import plan_effects
     from rtref.renderer import resolve_settings, trace_positions
     from rtref.scene import Scene
-    from rtref.tracer import Tracer
+    from rtref.integrator.whitted import Tracer
 
     if not isinstance(scene, Scene):
         from rtref.scenefile import load_scene
@@ -210,7 +210,7 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     if s.sampler == "adaptive":
         xy = np.array([[x + 0.5, y + 0.5]], dtype=dtype)
     else:
-        all_xy, pixel = sampling.pixel_samples(s.sampler, s.width, s.height, s.spp, s.seed,
+        all_xy, pixel = samplers.pixel_samples(s.sampler, s.width, s.height, s.spp, s.seed,
                                                rows=(y, y + 1), dtype=dtype)
         select = np.flatnonzero(pixel == y * s.width + x)
         xy = all_xy[select]

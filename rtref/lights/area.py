@@ -28,7 +28,7 @@ Each light is a map ``u -> Q(u)`` of the unit square onto its surface that is un
 
 (without ``r_k^2`` for ``falloff = "none"``): ``f_k`` takes the place of a point light's
 ``f(r)``, and the mean is an unbiased estimate of the integral. Uniform sampling has
-``p = 1``. Importance sampling (:class:`rtref.importance.BlockTable`) tabulates the weighting
+``p = 1``. Importance sampling (:class:`rtref.lights.importance.BlockTable`) tabulates the weighting
 function ``w(u) = max(0, cos theta_r) max(0, cos theta_l) / r^2`` (the unshadowed
 diffuse integrand; without ``1 / r^2`` for ``falloff = "none"``) per shading point: each
 cell of a ``TABLE_SIDE x TABLE_SIDE`` grid weighs the mean of ``w`` at its corners, plus
@@ -44,11 +44,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.importance import BlockTable
-from rtref.rays import take_rows
-from rtref.sampling import concentric_disk
+from rtref.lights.importance import BlockTable
+from rtref.integrator.rays import take_rows
+from rtref.samplers import concentric_disk
 from rtref.scene import Light
-from rtref.vecmath import cross, dot, norm, orthonormal_basis
+from rtref.util.vecmath import cross, dot, norm, orthonormal_basis
 
 __all__ = ["AREA_LIGHT_TYPES", "AreaLight", "LightSampler", "TABLE_SIDE", "FLOOR", "NEAR"]
 

@@ -32,8 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.materials import phong_power
-from rtref.vecmath import dot, orthonormal_basis
+from rtref.materials.phong import phong_power
+from rtref.util.vecmath import dot, orthonormal_basis
 
 __all__ = ["lobe_exponent", "lobe_density", "sample_lobe", "fold_to_side", "glossy_directions"]
 

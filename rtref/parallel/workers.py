@@ -3,7 +3,7 @@
 The pool is kept between renders (:func:`local_pool`), so that a render pays for starting
 the workers once, not every time: a freshly forked worker also pays for the pages it writes
 to (copy-on-write), which made a two-worker render of the benchmark scene 6-15 % slower.
-Its workers keep the memory they free (:mod:`rtref.heap`), or they would fault ~30 000
+Its workers keep the memory they free (:mod:`rtref.parallel.heap`), or they would fault ~30 000
 pages back in every render.
 
 The workers write the pixels of their tiles into memory-mapped arrays (:class:`SharedFilm`)
@@ -22,7 +22,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from rtref.heap import keep_freed_memory
+from rtref.parallel.heap import keep_freed_memory
 
 __all__ = ["local_pool", "start_worker", "shutdown_pool", "SharedFilm"]
 
