@@ -11,11 +11,12 @@ import math
 
 import numpy as np
 
+from rtref.base.camera import Camera as CameraInterface
 from rtref.scene import Camera
 from rtref.util.vecmath import cross, normalize
 
-__all__ = ["camera_frame", "image_plane_half_size", "screen_coordinates", "eye_rays", "thin_lens",
-           "shutter_times"]
+__all__ = ["CAMERAS", "PerspectiveCamera", "OrthographicCamera", "camera_frame", "image_plane_half_size",
+           "screen_coordinates", "eye_rays", "thin_lens", "shutter_times"]
 
 
 def camera_frame(camera: Camera, dtype=np.float64) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -28,15 +29,12 @@ def camera_frame(camera: Camera, dtype=np.float64) -> tuple[np.ndarray, np.ndarr
 
 
 def image_plane_half_size(camera: Camera, width: int, height: int) -> tuple[float, float]:
-    """Half width and half height of the image plane.
+    """Half width and half height of the image plane: ``half_w = half_h * width / height``.
 
     Perspective: the plane at distance 1 in front of the eye, ``half_h = tan(fov / 2)``.
-    Orthographic: ``half_h = view_height / 2``. In both, ``half_w = half_h * width / height``.
+    Orthographic: ``half_h = view_height / 2``.
     """
-    if camera.type == "orthographic":
-        half_h = camera.view_height / 2
-    else:
-        half_h = math.tan(math.radians(camera.fov) / 2)
+    half_h = CAMERAS[camera.type](camera, width, height).half_height()
     return half_h * width / height, half_h
 
 
@@ -50,8 +48,58 @@ def screen_coordinates(xy: np.ndarray, width: int, height: int, half_w: float, h
     return s, t
 
 
+class _Projection(CameraInterface):
+    """What both projections share: the frame, the image plane, the thin lens."""
+
+    def plane_offsets(self, xy):
+        """``E``, ``-w`` and the offsets ``s u + t v`` of the positions ``xy`` on the image plane."""
+        dtype = xy.dtype
+        u, v, w = camera_frame(self.camera, dtype)
+        half_h = self.half_height()
+        s, t = screen_coordinates(xy, self.width, self.height, half_h * self.width / self.height, half_h)
+        eye = np.asarray(self.camera.position, dtype=dtype)
+        return eye, w, s[:, None] * u + t[:, None] * v
+
+    def rays(self, xy, lens=None):
+        origin, direction = self.pinhole_rays(xy)
+        if lens is not None:
+            origin, direction = thin_lens(self.camera, origin, direction, lens)
+        return origin, direction
+
+
+class PerspectiveCamera(_Projection):
+    """From the eye ``E`` through ``E + s u + t v - w``: ``D = normalize(s u + t v - w)``."""
+
+    type_name = "perspective"
+
+    def half_height(self):
+        return math.tan(math.radians(self.camera.fov) / 2)
+
+    def pinhole_rays(self, xy):
+        eye, w, offset = self.plane_offsets(xy)
+        return np.broadcast_to(eye, offset.shape).copy(), normalize(offset - w)
+
+
+class OrthographicCamera(_Projection):
+    """Parallel rays along ``-w``, starting on the image plane at ``E + s u + t v``."""
+
+    type_name = "orthographic"
+
+    def half_height(self):
+        return self.camera.view_height / 2
+
+    def pinhole_rays(self, xy):
+        eye, w, offset = self.plane_offsets(xy)
+        origin = eye + offset
+        return origin, np.broadcast_to(-w, origin.shape).copy()
+
+
+CAMERAS = {"perspective": PerspectiveCamera, "orthographic": OrthographicCamera}
+"""The registry of projections: the ``[camera] type`` name -> its class."""
+
+
 def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int, lens=None):
-    """Eye rays through the image-plane positions ``xy``.
+    """Eye rays through the image-plane positions ``xy``, by the camera's projection.
 
     Perspective: from the eye ``E`` through the point ``E + s u + t v - w`` of the image plane,
     ``D = normalize(s u + t v - w)``. Orthographic: parallel rays in the direction of
@@ -71,20 +119,7 @@ def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int, lens=None)
     -------
     origin, direction : ndarray, shape (N, 3)
     """
-    dtype = xy.dtype
-    u, v, w = camera_frame(camera, dtype)
-    s, t = screen_coordinates(xy, width, height, *image_plane_half_size(camera, width, height))
-    eye = np.asarray(camera.position, dtype=dtype)
-    offset = s[:, None] * u + t[:, None] * v
-    if camera.type == "orthographic":
-        origin = eye + offset
-        direction = np.broadcast_to(-w, origin.shape).copy()
-    else:
-        origin = np.broadcast_to(eye, offset.shape).copy()
-        direction = normalize(offset - w)
-    if lens is not None:
-        origin, direction = thin_lens(camera, origin, direction, lens)
-    return origin, direction
+    return CAMERAS[camera.type](camera, width, height, xy.dtype).rays(xy, lens)
 
 
 def thin_lens(camera: Camera, origin: np.ndarray, direction: np.ndarray, lens: np.ndarray):

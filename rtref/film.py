@@ -12,10 +12,24 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["box_filter", "encode_srgb", "check_image_path", "save_image", "write_atomically", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
+from rtref.util.arguments import check_rows, check_size
+
+__all__ = ["pixel_sums", "box_filter", "accumulate", "encode_srgb", "check_image_path", "save_image", "write_atomically", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
 
 DISPLAY_SUFFIXES = (".png", ".jpg", ".jpeg")
 LINEAR_SUFFIXES = (".npy", ".tif", ".tiff")
+
+
+def pixel_sums(index: np.ndarray, values: np.ndarray, n: int, weights=None) -> np.ndarray:
+    """``sums[p] = sum_{k: index[k] = p} w_k values[k]``, (n, C) float64: one ``np.bincount`` per channel.
+
+    The one scatter-add of rtref: pixel sums of the film, and the radiance of each pixel
+    sample summed over the rays of its tree.
+    """
+    if weights is not None:
+        values = values * np.asarray(weights)[:, None]
+    return np.stack([np.bincount(index, weights=values[:, c], minlength=n)
+                     for c in range(values.shape[1])], axis=1)
 
 
 def box_filter(pixel: np.ndarray, radiance: np.ndarray, n_pixels: int) -> np.ndarray:
@@ -36,9 +50,63 @@ def box_filter(pixel: np.ndarray, radiance: np.ndarray, n_pixels: int) -> np.nda
         Pixels without samples are 0.
     """
     count = np.bincount(pixel, minlength=n_pixels)
-    sums = np.stack([np.bincount(pixel, weights=radiance[:, c], minlength=n_pixels)
-                     for c in range(3)], axis=1)
-    return sums / np.maximum(count, 1)[:, None]
+    return pixel_sums(pixel, radiance, n_pixels) / np.maximum(count, 1)[:, None]
+
+
+def accumulate(
+    pixel: np.ndarray,
+    values: np.ndarray,
+    width: int,
+    height: int,
+    weights: np.ndarray | None = None,
+    rows: tuple[int, int] | None = None,
+) -> np.ndarray:
+    """Box-filter reconstruction: the (weighted) mean of the samples of each pixel.
+
+    Parameters
+    ----------
+    pixel : ndarray of int, shape (N,)
+        Flat pixel index ``row * width + col`` of each sample.
+    values : ndarray, shape (N, C) or (N,)
+        The samples' radiance.
+    width, height : int
+        The image size.
+    weights : ndarray, shape (N,), optional
+        Sample weights. Default: all 1.
+    rows : (int, int), optional
+        The band of rows the samples belong to; the result is then that band.
+
+    Returns
+    -------
+    ndarray, shape (r1 - r0, width, C) or (r1 - r0, width)
+        ``I_p = sum_k w_k L_k / sum_k w_k`` over the samples ``k`` of pixel
+        ``p``; 0 where a pixel has no sample (or zero total weight). The dtype
+        of ``values`` (float32 stays float32).
+
+    Notes
+    -----
+    The box filter is the reference reconstruction of the lecture: each pixel
+    is the average of the samples that fall inside it. It is computed with one
+    ``np.bincount`` per channel.
+
+    Examples
+    --------
+    >>> accumulate(np.array([0, 0, 1]), np.array([1.0, 3.0, 5.0]), 2, 1).tolist()
+    [[2.0, 5.0]]
+    """
+    width = check_size(width, "width")
+    height = check_size(height, "height")
+    r0, r1 = check_rows(rows, height)
+    values = np.asarray(values)
+    dtype = values.dtype if values.dtype == np.float32 else np.float64
+    channels = values.reshape(len(values), -1)
+    index = np.asarray(pixel, dtype=np.int64) - r0 * width
+    n = (r1 - r0) * width
+    w = np.ones(len(index)) if weights is None else np.asarray(weights, dtype=np.float64)
+    total = np.bincount(index, weights=w, minlength=n)
+    mean = pixel_sums(index, channels, n, w) / np.where(total > 0, total, 1)[:, None]
+    shape = (r1 - r0, width) + values.shape[1:]
+    return mean.reshape(shape).astype(dtype, copy=False)
 
 
 def encode_srgb(linear: np.ndarray) -> np.ndarray:

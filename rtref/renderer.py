@@ -13,21 +13,21 @@ from __future__ import annotations
 
 import sys
 import time
-from collections import Counter
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 
 import numpy as np
 
-from rtref import samplers
+from rtref.base.kernels import Kernels
 from rtref.camera import eye_rays
-from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
-from rtref.film import box_filter, save_image
+from rtref.film import save_image
+from rtref.integrator.whitted import Tally, Tracer
 from rtref.parallel import guided_bands, run_tiles, tile_bands
 from rtref.plan import plan_effects
+from rtref.samplers import SAMPLERS
+from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
 from rtref.scene import Scene
-from rtref.integrator.whitted import Tracer
 
 __all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
 
@@ -77,7 +77,7 @@ def resolve_settings(scene: Scene, **overrides):
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
            dtype=None, weight_cutoff=None, importance=None, progress=False, workers=1,
-           tile_rows=None, scheduler=None) -> RenderResult:
+           tile_rows=None, scheduler=None, kernels=None) -> RenderResult:
     """Render ``scene`` to a linear image.
 
     Parameters
@@ -96,6 +96,10 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         ``workers`` > 1, smaller tiles at the end: :func:`rtref.parallel.guided_bands`).
     scheduler : str, optional
         Address of a Dask distributed scheduler to send the tiles to.
+    kernels : rtref.base.kernels.Kernels, optional
+        The formulas to render with (rtref's own by default). Kernels that are not all
+        rtref's own (a student's) render in this process: ``workers`` and ``scheduler`` are
+        then not used, as other processes could not import a student's functions.
 
     Returns
     -------
@@ -111,11 +115,16 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
                                 weight_cutoff=weight_cutoff, importance=importance)
     if not isinstance(workers, (int, np.integer)) or workers < 1:
         raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
+    kernels = Kernels() if kernels is None else kernels
+    if not isinstance(kernels, Kernels):
+        raise ValueError(f"kernels: expected an rtref.base.kernels.Kernels, got {type(kernels).__name__}")
+    if kernels.replaced():
+        workers, scheduler = 1, None
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
     bands = _tiles(settings, tile_rows, workers, scheduler)
     start = time.perf_counter()
-    image, spp_image, totals = _render_tiles(scene, settings, effects, bands, workers, scheduler,
+    image, spp_image, totals = _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler,
                                              progress)
     seconds = time.perf_counter() - start
     stats = {
@@ -129,45 +138,37 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
         "weight_cutoff": settings.weight_cutoff, "seed": settings.seed,
         "importance": settings.importance, "workers": workers, "tiles": len(bands),
+        "kernels_replaced": kernels.replaced(),
     }
     return RenderResult(image, stats, spp_image)
 
 
-@dataclass
-class Tally:
-    """What tiles report besides pixels: rays by kind, events seen, lens and time samples drawn."""
-
-    rays: Counter = field(default_factory=Counter)
-    events: set = field(default_factory=set)
-    drawn: Counter = field(default_factory=Counter)
-
-    def add(self, other: "Tally") -> None:
-        self.rays.update(other.rays)
-        self.events |= other.events
-        self.drawn.update(other.drawn)
-
-
-def render_band(scene, settings, effects, band):
+def render_band(scene, settings, effects, kernels, band):
     """Render the rows ``band = (r0, r1)``: ``((image (r1-r0, W, 3), samples per pixel), Tally)``.
 
     A module-level function of picklable arguments, so that a process pool or a Dask worker
-    can run it.
+    can run it. The band is rendered chunk by chunk, by the scene's sampler.
     """
     tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype,
-                    settings.importance)
-    if settings.sampler == "adaptive":
-        image, spp_image = _render_adaptive(scene, settings, tracer, band)
-    else:
-        image, spp_image = _render_fixed(scene, settings, tracer, band)
-    return (image, spp_image), Tally(Counter(tracer.rays), set(tracer.events), Counter(tracer.drawn))
+                    settings.importance, kernels)
+    sampler = SAMPLERS[settings.sampler](settings, kernels)
+
+    def trace(xy, rows):
+        return trace_positions(scene, settings, tracer, xy, rows=rows)
+
+    b0, b1 = band
+    image, spp_image = np.zeros((b1 - b0, settings.width, 3)), np.zeros((b1 - b0, settings.width))
+    for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
+        image[r0:r1], spp_image[r0:r1] = sampler.render_rows(trace, (r0 + b0, r1 + b0))
+    return (image, spp_image), tracer.tally
 
 
-def _render_tiles(scene, settings, effects, bands, workers, scheduler, progress):
+def _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler, progress):
     w, h = settings.width, settings.height
     # the film is in the render's dtype: a tile's pixels, box-filtered in float64, are rounded
     # to it once, as they arrive
     image, spp_image, totals = np.zeros((h, w, 3), settings.dtype), np.zeros((h, w)), Tally()
-    task = partial(render_band, scene, settings, effects)
+    task = partial(render_band, scene, settings, effects, kernels)
     bar = _progress_bar(len(bands), progress)
     try:
         for _, tally in run_tiles(task, bands, (image, spp_image), workers, scheduler,
@@ -189,8 +190,8 @@ def _tiles(settings, tile_rows, workers, scheduler):
 
 
 def chunk_rows(settings) -> int:
-    """Rows per chunk: about ``CHUNK_SAMPLES`` eye samples (the adaptive sampler: 4 a pixel)."""
-    spp = 4 if settings.sampler == "adaptive" else settings.spp
+    """Rows per chunk: about ``CHUNK_SAMPLES`` eye samples (the sampler says how many a pixel costs)."""
+    spp = SAMPLERS[settings.sampler].eye_rays_per_pixel(settings.spp)
     return max(1, CHUNK_SAMPLES // max(1, settings.width * spp))
 
 
@@ -202,7 +203,7 @@ def _progress_bar(tiles: int, enabled: bool):
     return tqdm(total=tiles, desc="render", unit="tile", delay=1.0, file=sys.stderr, leave=False)
 
 
-def trace_positions(scene, settings, tracer, xy, rows=None, select=None, log=None):
+def trace_positions(scene, settings, tracer, xy, rows=None, select=None):
     """Radiance (N, 3) of eye rays through the pixel-unit positions ``xy`` (N, 2).
 
     Parameters
@@ -214,47 +215,15 @@ def trace_positions(scene, settings, tracer, xy, rows=None, select=None, log=Non
         from the positions.
     select : ndarray of int, optional
         ``xy`` are only these samples of the band (one pixel's, for a ray tree).
-    log : TreeLog, optional
     """
     dims = None
     if tracer.distributed:
+        disk_map = tracer.kernels.concentric_disk
         if rows is None:
-            dims = HashedDimensions(settings.seed, xy, xy.dtype)
+            dims = HashedDimensions(settings.seed, xy, xy.dtype, disk_map)
         else:
-            dims = PixelDimensions(settings.seed, settings.width, settings.spp, rows, xy.dtype, select)
+            dims = PixelDimensions(settings.seed, settings.width, settings.spp, rows, xy.dtype, select, disk_map)
     origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height,
                                  tracer.lens_samples(dims))
     # the eye batch is not bound to a name here: the tracer frees it after its first compaction
-    return tracer.trace(tracer.start(origin, direction, log, time=tracer.time_samples(dims)),
-                        len(xy), log, dims)
-
-
-def _render_fixed(scene, settings, tracer, band):
-    """The rows of ``band`` with a fixed number of samples per pixel, chunk by chunk."""
-    w, dtype = settings.width, np.dtype(settings.dtype)
-    b0, b1 = band
-    image = np.zeros(((b1 - b0) * w, 3))
-    for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
-        r0, r1 = r0 + b0, r1 + b0
-        xy, pixel = samplers.pixel_samples(settings.sampler, w, settings.height, settings.spp,
-                                           settings.seed, rows=(r0, r1), dtype=dtype)
-        radiance = trace_positions(scene, settings, tracer, xy, rows=(r0, r1))
-        image[(r0 - b0) * w:(r1 - b0) * w] = box_filter(pixel - r0 * w, radiance, (r1 - r0) * w)
-    return image.reshape(b1 - b0, w, 3), np.full((b1 - b0, w), settings.spp)
-
-
-def _render_adaptive(scene, settings, tracer, band):
-    """The rows of ``band`` with the adaptive sampler, chunk by chunk."""
-    w, dtype = settings.width, np.dtype(settings.dtype)
-    b0, b1 = band
-    image, spp_image = np.zeros((b1 - b0, w, 3)), np.zeros((b1 - b0, w))
-
-    def trace(xy):
-        return trace_positions(scene, settings, tracer, np.asarray(xy, dtype=dtype))
-
-    for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
-        image[r0:r1], spp_image[r0:r1] = samplers.adaptive_sample(
-            trace, w, settings.height, settings.adaptive_threshold, settings.adaptive_max_level,
-            dtype=dtype, rng=settings.seed, min_level=settings.adaptive_min_level,
-            jitter=settings.adaptive_jitter, rows=(r0 + b0, r1 + b0))
-    return image, spp_image
+    return tracer.trace(tracer.start(origin, direction, tracer.time_samples(dims), dims), len(xy))

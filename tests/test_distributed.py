@@ -467,18 +467,19 @@ def test_trace_pixel_with_the_adaptive_sampler_traces_the_centre_sample():
 
 
 def test_float32_stays_float32_with_every_effect(monkeypatch):
-    from rtref.integrator import whitted as tracer
+    from rtref.integrator.shading import Shading
 
     seen = []
-    original = tracer.Tracer.light_term
+    original = Shading.light_term
 
-    def spy(self, rays, hits, phong, j, L, r, falloff, kind="shadow", log=None):
-        term = original(self, rays, hits, phong, j, L, r, falloff, kind, log)
-        seen.append((rays.origin.dtype, rays.direction.dtype, rays.time.dtype, L.dtype, r.dtype, term.dtype)
-                    + ((falloff.dtype,) if falloff is not None else ()))
+    def spy(self, rays, hits, origin, receives, phong, j, light, sample):
+        term = original(self, rays, hits, origin, receives, phong, j, light, sample)
+        L, r, falloff = sample
+        seen.append((rays.origin.dtype, rays.direction.dtype, rays.time.dtype, L.dtype, r.dtype, term.dtype,
+                     origin.dtype, phong.dtype) + ((falloff.dtype,) if falloff is not None else ()))
         return term
 
-    monkeypatch.setattr(tracer.Tracer, "light_term", spy)
+    monkeypatch.setattr(Shading, "light_term", spy)
     r32 = rtref.render(all_effects_scene(), dtype="float32")
     r64 = rtref.render(all_effects_scene(), dtype="float64")
     assert r32.image.dtype == np.float32

@@ -148,10 +148,10 @@ def _children(pid: int) -> list:
     return path.read_text().split() if path.exists() else []
 
 
-def _broken_band(scene, settings, effects, band):
+def _broken_band(scene, settings, effects, kernels, band):
     if band[0] >= 6:
         raise ZeroDivisionError("boom")
-    return _real_render_band(scene, settings, effects, band)
+    return _real_render_band(scene, settings, effects, kernels, band)
 
 
 _real_render_band = render_band

@@ -80,17 +80,17 @@ def test_float32_stays_float32_and_agrees_with_float64():
 
 
 def test_float32_tracer_arrays_stay_float32(monkeypatch):
-    from rtref.integrator import whitted as tracer
+    from rtref.integrator.shading import Shading
 
     seen = []
-    original = tracer.Tracer.shade
+    original = Shading.shade
 
-    def spy(self, rays, hits, log=None):
-        local = original(self, rays, hits, log)
+    def spy(self, rays, hits):
+        local = original(self, rays, hits)
         seen.append((rays.origin.dtype, rays.direction.dtype, hits.point.dtype, local.dtype))
         return local
 
-    monkeypatch.setattr(tracer.Tracer, "shade", spy)
+    monkeypatch.setattr(Shading, "shade", spy)
     rtref.render(demo_scene(), dtype="float32")
     assert seen and all(dt == np.float32 for row in seen for dt in row)
 

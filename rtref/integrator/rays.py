@@ -6,7 +6,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-__all__ = ["RayBatch", "offset_origin", "offset_scale", "take_rows"]
+__all__ = ["RayBatch", "offset_scale", "shadow_origin", "take_rows"]
 
 
 @dataclass
@@ -30,6 +30,10 @@ class RayBatch:
         Ray-tree node ids, only when a ray tree is being recorded.
     time : ndarray, shape (N,), or None
         The time each ray sees the scene at (motion blur); None when nothing moves.
+    dims : PixelDimensions, HashedDimensions or None
+        The distributed dimensions of the chunk's pixel samples (lens, time, light and lobe
+        samples, :mod:`rtref.samplers.dimensions`), indexed by ``sample``; shared by every
+        ray of the chunk. None when the scene has no distributed effect.
     """
 
     origin: np.ndarray
@@ -40,18 +44,19 @@ class RayBatch:
     top: np.ndarray | None = None
     node: np.ndarray | None = None
     time: np.ndarray | None = None
+    dims: object = None
 
     def __len__(self) -> int:
         return len(self.weight)
 
     def take(self, idx: np.ndarray) -> "RayBatch":
         """The rays at positions ``idx`` (compaction: index once, then work on the small batch)."""
-        return RayBatch(**{f.name: _take(getattr(self, f.name), idx) for f in fields(self)})
+        return RayBatch(*(_take(getattr(self, name), idx) for name in _PER_RAY), dims=self.dims)
 
     def children(self, rows: np.ndarray, origin, direction, weight) -> "RayBatch":
         """New rays spawned at ``rows``: they inherit the sample, the media, the tree node and the time."""
         return RayBatch(origin, direction, weight, self.sample[rows], _take(self.media, rows),
-                        _take(self.top, rows), _take(self.node, rows), _take(self.time, rows))
+                        _take(self.top, rows), _take(self.node, rows), _take(self.time, rows), self.dims)
 
     @staticmethod
     def concatenate(batches: list["RayBatch"]) -> "RayBatch":
@@ -59,7 +64,10 @@ class RayBatch:
         def cat(name):
             parts = [getattr(b, name) for b in batches]
             return None if parts[0] is None else np.concatenate(parts)
-        return RayBatch(**{f.name: cat(f.name) for f in fields(RayBatch)})
+        return RayBatch(*(cat(name) for name in _PER_RAY), dims=batches[0].dims)
+
+
+_PER_RAY = tuple(f.name for f in fields(RayBatch) if f.name != "dims")
 
 
 def take_rows(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
@@ -85,26 +93,13 @@ def offset_scale(point: np.ndarray) -> np.ndarray:
     return (64 * np.finfo(point.dtype).eps) * (1 + np.maximum(np.maximum(x, y), z))
 
 
-def offset_origin(point: np.ndarray, geometric_normal: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """Move a secondary ray's origin off the surface it starts on.
+def shadow_origin(point: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Where a shadow ray from a hit starts: ``P + eps_rel (1 + max_i |P_i|) N``, (N, 3).
 
-    The point is pushed along the geometric normal ``Ng`` to the side the new ray leaves by,
-    by an amount proportional to the size of its coordinates (:func:`offset_scale`)::
-
-        P' = P + sign(D . Ng) * eps_rel * (1 + max_i |P_i|) * Ng
-
-    so that the rounding error of the hit point cannot put the origin back behind the
-    surface, in float32 as in float64. A fixed offset along the ray (``P + 1e-3 D``)
-    fails both for large coordinates and for grazing rays.
-
-    Parameters
-    ----------
-    point, geometric_normal, direction : ndarray, shape (N, 3)
-
-    Returns
-    -------
-    ndarray, shape (N, 3)
+    ``N`` is the normal on the side the shadow ray leaves by (the side the light must be on).
+    The rounding error of a computed hit point grows with the size of its coordinates, so
+    the offset does too (:func:`offset_scale`); a fixed offset along the ray
+    (``P + 1e-3 L``) fails both for large coordinates and for grazing rays, and no offset at
+    all gives shadow acne (the surface shadows itself).
     """
-    cos = (direction * geometric_normal).sum(axis=1)
-    side = np.where(cos >= 0, 1, -1).astype(point.dtype)
-    return point + (side * offset_scale(point))[:, None] * geometric_normal
+    return point + offset_scale(point)[:, None] * normal

@@ -44,23 +44,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.lights.importance import BlockTable
+from rtref.base.light import Light, LightSample
 from rtref.integrator.rays import take_rows
-from rtref.samplers import concentric_disk
-from rtref.scene import Light
-from rtref.util.vecmath import cross, dot, norm, orthonormal_basis
+from rtref.lights.importance import BlockTable
+from rtref.scene import Disk, Light as LightRecord, Rect, Sphere
+from rtref.shapes import Disks, Rects, Spheres
+from rtref.util.vecmath import dot, norm
 
-__all__ = ["AREA_LIGHT_TYPES", "AreaLight", "LightSampler", "TABLE_SIDE", "FLOOR", "NEAR"]
+__all__ = ["AreaLight", "RectLight", "DiskLight", "SphereLight", "LightSampler", "TABLE_SIDE", "FLOOR",
+           "NEAR"]
 
-AREA_LIGHT_TYPES = ("rect", "disk", "sphere")
 TABLE_SIDE = 6      # cells of the importance table along each axis
 FLOOR = 0.1         # each cell keeps at least this fraction of the mean cell weight (pdf > 0)
 TABLE_BLOCK = 2048  # shading points per block when building tables (their arrays stay in cache)
 NEAR = 0.25         # tables only where the light's extent exceeds this fraction of its distance
 
 
-class AreaLight:
-    """The geometry of one area light, in the render's dtype.
+class AreaLight(Light):
+    """A light that emits from the surface of a shape (:class:`rtref.base.shape.Shape`), in the render's dtype.
+
+    Each subclass names its ``shape`` class and how the light's keys make that shape
+    (:meth:`emitter`); the shape gives the points (``sample``), the area and the extent.
 
     Attributes
     ----------
@@ -74,50 +78,37 @@ class AreaLight:
         2 for ``falloff = "inverse_square"``, 0 for ``"none"``.
     """
 
-    def __init__(self, light: Light, dtype):
-        self.type = light.type
-        self.dtype = np.dtype(dtype)
+    delta = False
+    shape: type
+
+    def __init__(self, light, dtype, kernels=None):
+        super().__init__(light, dtype)
+        record = self.emitter(light)
+        self.surface = self.shape([record], self.dtype, kernels)
+        exact = self.shape([record], np.float64)          # the constants, in float64
+        self.area = float(exact.area()[0])
+        self.kappa = self.area / float(exact.projected_area(0))
+        self.extent = exact.bounding_sphere(0)[1]
         self.center = np.asarray(light.position, dtype=self.dtype)
-        self.normal = np.asarray(light.normal, dtype=self.dtype)
         self.exponent = 2 if light.falloff == "inverse_square" else 0
-        self.samples = light.samples
         self._corners = {}
-        if self.type == "rect":
-            up = np.asarray(light.up, dtype=self.dtype)
-            w, h = light.size
-            self.axes = (cross(up, self.normal) * (w / 2), up * (h / 2))
-            self.area, self.kappa, self.extent = w * h, 1.0, float(np.hypot(w, h)) / 2
-        elif self.type == "disk":
-            self.axes = tuple(a * light.radius for a in orthonormal_basis(self.normal))
-            self.area, self.kappa, self.extent = np.pi * light.radius ** 2, 1.0, light.radius
-        else:
-            self.radius = light.radius
-            self.area, self.kappa, self.extent = 4 * np.pi * light.radius ** 2, 4.0, light.radius
+
+    @staticmethod
+    def emitter(light):
+        """The shape record of the light's surface."""
+        raise NotImplementedError
 
     def points(self, uv: np.ndarray):
         """Points ``Q(u)`` (..., 3) on the light and its unit normals there, for ``uv`` (..., 2).
 
-        Rectangle: ``Q = C + (2 u1 - 1) (w/2) x + (2 u2 - 1) (h/2) y``; disk: ``C + R (a e1 + b e2)``
-        with ``(a, b)`` the concentric map of ``u``; sphere: ``C + R n`` with
-        ``n = (sqrt(1 - z^2) cos phi, sqrt(1 - z^2) sin phi, z)``.
-
         Examples
         --------
-        >>> rect = AreaLight(Light(type="rect", position=(0, 2, 0), size=(2.0, 1.0)), np.float64)
+        >>> rect = RectLight(LightRecord(type="rect", position=(0, 2, 0), size=(2.0, 1.0)), np.float64)
         >>> q, n = rect.points(np.array([[1.0, 0.5], [0.5, 1.0]]))
         >>> q.tolist(), n[0].tolist()
         ([[1.0, 2.0, 0.0], [0.0, 2.0, 0.5]], [0.0, -1.0, 0.0])
         """
-        uv = np.asarray(uv, dtype=self.dtype)
-        if self.type == "sphere":
-            z = 1 - 2 * uv[..., 1]
-            phi = (2 * np.pi) * uv[..., 0]
-            s = np.sqrt(np.maximum(1 - z * z, 0))
-            n = np.stack([s * np.cos(phi), s * np.sin(phi), z], axis=-1)
-            return self.center + self.radius * n, n
-        ab = 2 * uv - 1 if self.type == "rect" else concentric_disk(uv)
-        q = self.center + ab[..., :1] * self.axes[0] + ab[..., 1:] * self.axes[1]
-        return q, np.broadcast_to(self.normal, q.shape)
+        return self.surface.sample(np.asarray(uv, dtype=self.dtype))
 
     def corners(self, side: int):
         """The points (relative to the centre) and normals at the ``(side + 1)^2`` corners of the table's grid."""
@@ -128,19 +119,66 @@ class AreaLight:
             self._corners[side] = (np.ascontiguousarray(q - self.center), np.ascontiguousarray(n))
         return self._corners[side]
 
+    def towards(self, point, normal, importance=True):
+        return LightSampler(self, point, normal, importance)
+
+
+class RectLight(AreaLight):
+    """A rectangle ``size = [w, h]`` about ``position``, emitting on the side of ``normal``."""
+
+    type_name = "rect"
+    record = LightRecord
+    shape = Rects
+
+    @staticmethod
+    def emitter(light):
+        return Rect(light.position, light.normal, light.up, light.size, "")
+
+
+class DiskLight(AreaLight):
+    """A disk of ``radius`` about ``position``, emitting on the side of ``normal``."""
+
+    type_name = "disk"
+    record = LightRecord
+    shape = Disks
+
+    @staticmethod
+    def emitter(light):
+        return Disk(light.position, light.normal, light.radius, "")
+
+
+class SphereLight(AreaLight):
+    """A sphere of ``radius`` about ``position``, emitting from all of its surface."""
+
+    type_name = "sphere"
+    record = LightRecord
+    shape = Spheres
+
+    @staticmethod
+    def emitter(light):
+        return Sphere(light.position, light.radius, "")
+
+
+def _outer_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a_i . b_c`` for every row ``i`` of ``a`` (N, 3) and ``c`` of ``b`` (C, 3): (N, C), row by row the same."""
+    return a[:, :1] * b[:, 0] + a[:, 1:2] * b[:, 1] + a[:, 2:] * b[:, 2]
+
 
 def _corner_table(light: AreaLight, point, normal, side: int) -> np.ndarray:
     """Cell weights (N, side, side): the mean of ``w`` at each cell's four corners, floored.
 
     The corners ``Q_c`` (and normals ``n_c``) are the same for every shading point, so with
-    ``d = Q_c - P`` the products ``N.d``, ``n_c.d`` and ``|d|^2`` are matrix products over all
-    corners at once (coordinates relative to the light's centre).
+    ``d = Q_c - P`` the products ``N.d``, ``n_c.d`` and ``|d|^2`` are outer products over all
+    corners at once (coordinates relative to the light's centre). They are written out
+    coordinate by coordinate (:func:`_outer_dot`), not as BLAS matrix products: BLAS rounds a
+    row differently depending on where it falls in the matrix, which would make the image
+    depend on how it is cut into chunks.
     """
     qc, nc = light.corners(side)
     p = point - light.center
-    n_dot_d = normal @ qc.T - dot(normal, p)[:, None]                 # N.(Q - P)
-    emit = (nc * qc).sum(axis=1) - p @ nc.T                          # n_Q.(Q - P) = -r cos(theta_l)
-    r2 = np.maximum((qc * qc).sum(axis=1) - 2 * (p @ qc.T) + dot(p, p)[:, None], 1e-30)
+    n_dot_d = _outer_dot(normal, qc) - dot(normal, p)[:, None]         # N.(Q - P)
+    emit = (nc * qc).sum(axis=1) - _outer_dot(p, nc)                  # n_Q.(Q - P) = -r cos(theta_l)
+    r2 = np.maximum((qc * qc).sum(axis=1) - 2 * _outer_dot(p, qc) + dot(p, p)[:, None], 1e-30)
     w = np.maximum(n_dot_d, 0) * np.maximum(-emit, 0) / (r2 * r2 if light.exponent else r2)
     w = w.reshape(len(point), side + 1, side + 1)
     cells = (w[:, :-1, :-1] + w[:, 1:, :-1] + w[:, :-1, 1:] + w[:, 1:, 1:]) * 0.25
@@ -208,4 +246,4 @@ class LightSampler:
         f = np.maximum(-dot(n_q, L), 0) * (light.kappa / light.samples) / pdf
         if light.exponent:
             f = f / (r * r)
-        return L, r, f.astype(light.dtype, copy=False)
+        return LightSample(L, r, f.astype(light.dtype, copy=False))

@@ -1,47 +1,65 @@
-"""Lights: the direction and distance to a light from shading points, and its intensity there."""
+"""Delta lights: the point light and the directional light.
+
+Each is seen from a shading point ``P`` along one direction ``L``, at one distance ``r``: one
+shadow ray per shading point, and the light brings ``I f(r)`` with ``I = intensity * color``.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from rtref.scene import Light
+from rtref.base.light import Light, LightSample
+from rtref.scene import Light as LightRecord
 from rtref.util.vecmath import norm, normalize
 
-__all__ = ["light_directions", "light_color", "POINT_LIKE"]
-
-POINT_LIKE = ("point", "directional")
+__all__ = ["PointLight", "DirectionalLight"]
 
 
-def light_directions(light: Light, point: np.ndarray):
-    """Unit vectors ``L`` from ``point`` towards the light, the distances ``r``, and ``f(r)``.
+class _Seen:
+    """A delta light as seen from a batch of shading points: its one sample, whatever ``u``."""
 
-    Point light at ``Q``: ``L = (Q - P) / r``, ``r = |Q - P|``. Directional light travelling
-    along ``D``: ``L = -D``, ``r = inf``. The falloff ``f(r)`` is 1, or ``1 / r^2`` with
-    ``falloff = "inverse_square"`` (point lights only). The light brings
-    ``I f(r)`` with ``I = intensity * color`` (:func:`light_color`).
+    def __init__(self, sample: LightSample):
+        self.seen = sample
 
-    Parameters
-    ----------
-    light : Light
-    point : ndarray, shape (N, 3)
+    def sample(self, u=None) -> LightSample:
+        return self.seen
 
-    Returns
-    -------
-    L : ndarray, shape (N, 3)
-    r : ndarray, shape (N,)
-    falloff : ndarray, shape (N,), or None when ``f(r) = 1``
+
+class DeltaLight(Light):
+    """A light seen from each shading point along one direction (no samples are drawn)."""
+
+    delta = True
+
+    def towards(self, point, normal=None, importance=True):
+        return _Seen(self.seen_from(point))
+
+
+class PointLight(DeltaLight):
+    """A point light at ``Q``: ``L = (Q - P) / r``, ``r = |Q - P|``.
+
+    The falloff ``f(r)`` is 1, or ``1 / r^2`` with ``falloff = "inverse_square"``.
     """
-    dtype = point.dtype
-    if light.type == "directional":
-        direction = normalize(-np.asarray(light.direction, dtype=dtype))
-        return np.broadcast_to(direction, point.shape), np.full(len(point), np.inf, dtype=dtype), None
-    to_light = np.asarray(light.position, dtype=dtype) - point
-    r = norm(to_light)
-    L = to_light / np.where(r > 0, r, 1)[:, None]
-    falloff = 1 / (r * r) if light.falloff == "inverse_square" else None
-    return L, r, falloff
+
+    type_name = "point"
+    record = LightRecord
+
+    def seen_from(self, point: np.ndarray) -> LightSample:
+        """The direction, distance and falloff from each of the shading points ``point`` (N, 3)."""
+        to_light = np.asarray(self.light.position, dtype=point.dtype) - point
+        r = norm(to_light)
+        L = to_light / np.where(r > 0, r, 1)[:, None]
+        falloff = 1 / (r * r) if self.light.falloff == "inverse_square" else None
+        return LightSample(L, r, falloff)
 
 
-def light_color(light: Light, dtype) -> np.ndarray:
-    """``I = intensity * color``, (3,)."""
-    return np.asarray(light.color, dtype=dtype) * light.intensity
+class DirectionalLight(DeltaLight):
+    """A light at infinity travelling along ``D``: ``L = -D``, ``r = inf``, no falloff."""
+
+    type_name = "directional"
+    record = LightRecord
+
+    def seen_from(self, point: np.ndarray) -> LightSample:
+        dtype = point.dtype
+        direction = normalize(-np.asarray(self.light.direction, dtype=dtype))
+        return LightSample(np.broadcast_to(direction, point.shape),
+                           np.full(len(point), np.inf, dtype=dtype), None)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene import Scene
+from rtref.util.optics import reflect
+from rtref.util.vecmath import dot
 
-__all__ = ["MaterialTable", "phong_power"]
+__all__ = ["MaterialTable", "phong", "phong_power"]
 
 
 def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -19,6 +21,46 @@ def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.exp(n * np.log(cos_alpha))
     return np.where(n == 0, 1, np.where(cos_alpha > 0, value, 0)).astype(cos_alpha.dtype)
+
+
+def phong(normal, to_light, to_eye, diffuse_color, specular, shininess) -> np.ndarray:
+    """The Phong terms of one light, per unit of its intensity, (N, 3).
+
+    ``kd C max(0, N.L) + ks max(0, R.V)^n``, 0 where ``N.L <= 0`` (the light is behind the
+    surface).
+
+    Parameters
+    ----------
+    normal, to_light, to_eye : ndarray, shape (N, 3)
+        Unit vectors ``N``, ``L`` (towards the light) and ``V`` (towards the viewer).
+    diffuse_color : ndarray, shape (N, 3)
+        ``kd C``.
+    specular, shininess : ndarray, shape (N,)
+        ``ks`` and the exponent ``n``.
+
+    Notes
+    -----
+    ``R.V`` is computed as ``R_V.L``, with ``R_V = -V - 2 (-V.N) N`` the mirror image of the
+    incoming ray: the same number as ``R.V`` for ``R = 2 (N.L) N - L``. The highlight is
+    computed only on the rows with ``ks > 0`` and ``N.L > 0``.
+
+    Examples
+    --------
+    Light and viewer both along the normal: ``kd C + ks``.
+
+    >>> z = np.array([[0.0, 0.0, 1.0]])
+    >>> phong(z, z, z, np.array([[0.5, 0.5, 0.5]]), np.array([0.25]), np.array([10.0])).tolist()
+    [[0.75, 0.75, 0.75]]
+    """
+    n_dot_l = dot(normal, to_light)
+    term = diffuse_color * np.maximum(n_dot_l, 0)[:, None]
+    glossy = np.flatnonzero(specular > 0)
+    if len(glossy):
+        n = np.take(normal, glossy, axis=0)
+        mirror = reflect(-np.take(to_eye, glossy, axis=0), n)
+        r_dot_v = np.maximum(dot(mirror, np.take(to_light, glossy, axis=0)), 0)
+        term[glossy] += (specular[glossy] * phong_power(r_dot_v, shininess[glossy]))[:, None]
+    return term
 
 
 class MaterialTable:

@@ -28,59 +28,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.samplers import chunk_rng, concentric_disk, disk_samples, grid_shape, stratified_unit_square
+from rtref.util.hashing import chunk_rng, splitmix64, to_unit
+from rtref.util.warps import (concentric_disk, nested_strata, stratified_unit_interval,
+                              stratified_unit_square)
 
-__all__ = ["PixelDimensions", "HashedDimensions", "stratified_unit_interval", "nested_strata"]
-
-
-def stratified_unit_interval(n_per_item: int, count: int, rng: np.random.Generator,
-                             dtype=np.float64) -> np.ndarray:
-    """``n_per_item`` stratified samples of ``[0, 1)`` for each of ``count`` items, in random order.
-
-    Sample ``s`` of item ``p`` is ``(perm_p[s] + xi) / n`` with ``xi`` uniform in ``[0, 1)`` and
-    ``perm_p`` an independent random permutation of ``0 .. n-1`` per item.
-
-    Returns
-    -------
-    ndarray, shape (count * n_per_item,)
-
-    Examples
-    --------
-    >>> t = stratified_unit_interval(4, 1, np.random.default_rng(0))
-    >>> sorted((t * 4).astype(int).tolist())
-    [0, 1, 2, 3]
-    """
-    strata = rng.permuted(np.tile(np.arange(n_per_item), (count, 1)), axis=1)
-    xi = rng.random((count, n_per_item), dtype=dtype)
-    return ((strata + xi) * (1 / n_per_item)).astype(dtype).ravel()
-
-
-def nested_strata(inner: np.ndarray, m: int) -> np.ndarray:
-    """Put ``m`` samples per shading point into the ``m`` cells of a grid, ``inner`` within each cell.
-
-    Parameters
-    ----------
-    inner : ndarray, shape (N, m, 2)
-        Points of the unit square; ``inner[:, k]`` goes into cell ``k``.
-    m : int
-        Samples per shading point, on the grid ``grid_shape(m) = (ny, nx)``.
-
-    Returns
-    -------
-    ndarray, shape (N, m, 2)
-        Sample ``k`` lies in cell ``(a, b) = divmod(k, nx)``: ``((b + x) / nx, (a + y) / ny)``.
-
-    Notes
-    -----
-    With ``inner[p, s, k]`` stratified over the ``spp`` samples ``s`` of pixel ``p`` (a
-    random stratum per sample), each shading point's ``m`` samples cover the ``m`` cells, and
-    the pixel's ``spp * m`` samples cover the ``spp * m`` sub-cells once each.
-    """
-    ny, nx = grid_shape(m)
-    a, b = np.divmod(np.arange(m), nx)
-    x = (b + inner[..., 0]) * (1 / nx)
-    y = (a + inner[..., 1]) * (1 / ny)
-    return np.stack([x, y], axis=-1).astype(inner.dtype, copy=False)
+__all__ = ["PixelDimensions", "HashedDimensions"]
 
 
 class PixelDimensions:
@@ -98,11 +50,14 @@ class PixelDimensions:
     dtype : numpy dtype
     select : ndarray of int, optional
         Keep only these samples of the band (one pixel's, for a ray tree).
+    disk_map : callable
+        The map of the unit square onto the disk for the lens (the ``concentric_disk`` kernel).
     """
 
     def __init__(self, seed: int, width: int, spp: int, rows: tuple[int, int], dtype,
-                 select: np.ndarray | None = None):
+                 select: np.ndarray | None = None, disk_map=concentric_disk):
         self.seed, self.width, self.spp, self.rows = seed, width, spp, rows
+        self.disk_map = disk_map
         self.dtype = np.dtype(dtype)
         self.select = select
         self._memo = {}
@@ -121,7 +76,8 @@ class PixelDimensions:
 
     def lens(self) -> np.ndarray:
         """Points of the unit disk (N, 2), stratified over the disk per pixel."""
-        return self._draw("lens", lambda rng: disk_samples(self.spp, self.width, rng, self.dtype))
+        return self._draw("lens", lambda rng: self.disk_map(stratified_unit_square(self.spp, self.width, rng,
+                                                                                  self.dtype)))
 
     def time(self) -> np.ndarray:
         """Fractions of the shutter interval (N,), stratified over ``[0, 1)`` per pixel."""
@@ -151,17 +107,6 @@ class PixelDimensions:
                           lambda rng: stratified_unit_square(self.spp, self.width, rng, self.dtype))
 
 
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-
-
-def _mix(z: np.ndarray) -> np.ndarray:
-    """The splitmix64 finalizer: a bijective scrambling of 64-bit integers."""
-    z = z + _GOLDEN
-    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-    return z ^ (z >> np.uint64(31))
-
-
 class HashedDimensions:
     """Distributed dimensions for arbitrary image positions (the adaptive sampler), by hashing.
 
@@ -178,21 +123,24 @@ class HashedDimensions:
     xy : ndarray, shape (N, 2)
         The image-plane positions of the samples.
     dtype : numpy dtype
+    disk_map : callable
+        The map of the unit square onto the disk for the lens (the ``concentric_disk`` kernel).
     """
 
-    def __init__(self, seed: int, xy: np.ndarray, dtype):
+    def __init__(self, seed: int, xy: np.ndarray, dtype, disk_map=concentric_disk):
+        self.disk_map = disk_map
         bits = np.ascontiguousarray(xy, dtype=np.float64).view(np.uint64)
-        self.key = _mix(bits[:, 0] ^ _mix(bits[:, 1] ^ np.uint64(seed)))
+        self.key = splitmix64(bits[:, 0] ^ splitmix64(bits[:, 1] ^ np.uint64(seed)))
         self.dtype = np.dtype(dtype)
 
     def _uniforms(self, stream: str, n: int) -> np.ndarray:
         """(N, n) uniform numbers in ``[0, 1)`` for ``stream``."""
         salt = np.uint64(sum(ord(c) << (8 * (i % 7)) for i, c in enumerate(stream)))
-        z = _mix(self.key[:, None] ^ _mix(salt + np.arange(n, dtype=np.uint64)))
-        return ((z >> np.uint64(11)).astype(np.float64) * 2.0**-53).astype(self.dtype)
+        z = splitmix64(self.key[:, None] ^ splitmix64(salt + np.arange(n, dtype=np.uint64)))
+        return to_unit(z).astype(self.dtype)
 
     def lens(self) -> np.ndarray:
-        return concentric_disk(self._uniforms("lens", 2))
+        return self.disk_map(self._uniforms("lens", 2))
 
     def time(self) -> np.ndarray:
         return self._uniforms("time", 1)[:, 0]

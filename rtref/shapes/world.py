@@ -1,8 +1,9 @@
-"""The scene's shapes as one object: nearest hits, normals and shadow transmittance.
+"""The scene's shapes as one object: nearest hits, surfaces and shadow transmittance.
 
-:class:`World` groups the scene's objects by kind (all spheres in one
-:class:`rtref.shapes.Spheres`, and so on) and loops over kinds and instances, never over
-rays. Objects keep their index in ``scene.objects`` ("object ids") throughout.
+:class:`World` groups the scene's objects by type (all spheres in one
+:class:`rtref.shapes.sphere.Spheres`, and so on, through the registry ``SHAPES``) and asks
+each group in turn; no loop runs over rays. Objects keep their index in ``scene.objects``
+("object ids") throughout.
 
 Motion blur: an object with velocity ``v`` is at ``x + v t`` at time ``t`` (``x`` its position in
 the scene file, where it is at ``t = 0``). The queries take the rays' times (``time``, None
@@ -14,22 +15,44 @@ from __future__ import annotations
 
 import numpy as np
 
+from rtref.base.shape import Surface
 from rtref.scene import Scene, replace
-from rtref.shapes import SHAPE_KINDS, Motion
+from rtref.shapes import SHAPES
 
-__all__ = ["World", "coordinates"]
+__all__ = ["World", "Motion"]
 
 
-def coordinates(v: np.ndarray) -> np.ndarray:
-    """``(N, 3)`` vectors as a ``(3, N)`` array: three contiguous coordinate arrays."""
-    return np.ascontiguousarray(v.T)
+class Motion:
+    """The instances of one shape group moving at constant velocity, seen by rays at their own times.
+
+    At time ``t`` instance ``i`` is its shape at rest translated by ``v_i t``, and a ray
+    ``O + s D`` meets the moved shape where the ray ``(O - v_i t) + s D`` meets the shape at
+    rest, at the same ``s``.
+
+    Parameters
+    ----------
+    velocity : ndarray, shape (S, 3)
+        Each instance's velocity ``v_i`` (world units per unit time).
+    time : ndarray, shape (N,)
+        Each ray's time ``t``.
+    """
+
+    def __init__(self, velocity: np.ndarray, time: np.ndarray):
+        self.velocity, self.time = velocity, time
+        self.moves = velocity.any(axis=1)
+
+    def origin(self, origin, i):
+        """The ray origins relative to instance ``i`` at rest: ``O - v_i t`` (``origin`` itself if it stands still)."""
+        if not self.moves[i]:
+            return origin
+        return np.subtract(origin, self.time[:, None] * self.velocity[i], order="F")
 
 
 def _moved(shape, t: float):
-    """The shape where it is at time ``t``: its ``center`` (or ``point``) moved by ``velocity * t``."""
+    """The object where it is at time ``t``: its position key moved by ``velocity * t``."""
     if not t or not any(shape.velocity):
         return shape
-    key = "point" if shape.type == "plane" else "center"
+    key = "point" if hasattr(shape, "point") else "center"
     return replace(shape, **{key: tuple(x + v * t for x, v in zip(getattr(shape, key), shape.velocity))})
 
 
@@ -43,27 +66,29 @@ class World:
     instant : float
         The time the objects are placed at (``x + v instant``); rays with times of their own
         need ``instant = 0``.
+    kernels : rtref.base.kernels.Kernels, optional
+        The intersection kernels (rtref's own by default).
     """
 
-    def __init__(self, scene: Scene, dtype=np.float64, instant: float = 0.0):
+    def __init__(self, scene: Scene, dtype=np.float64, instant: float = 0.0, kernels=None):
         self.dtype = np.dtype(dtype)
-        self.kinds = []  # (shapes of one kind, their object ids)
+        self.groups = []  # (the shapes of one type, their object ids)
         objects = [_moved(o, instant) for o in scene.objects]
         n = len(objects)
-        self.kind_of = np.zeros(n, dtype=np.intp)
+        self.group_of = np.zeros(n, dtype=np.intp)
         self.local_index = np.zeros(n, dtype=np.intp)
         self.velocity = np.asarray([o.velocity for o in objects], dtype=self.dtype).reshape(n, 3)
         self.moves = self.velocity.any(axis=1)
         self.instant = instant if self.moves.any() else 0.0
-        for kind, cls in SHAPE_KINDS.items():
-            ids = [i for i, o in enumerate(objects) if o.type == kind]
+        for name, cls in SHAPES.items():
+            ids = [i for i, o in enumerate(objects) if o.type == name]
             if ids:
-                self.kind_of[ids] = len(self.kinds)
+                self.group_of[ids] = len(self.groups)
                 self.local_index[ids] = np.arange(len(ids))
-                self.kinds.append((cls([objects[i] for i in ids], self.dtype), np.asarray(ids)))
+                self.groups.append((cls([objects[i] for i in ids], self.dtype, kernels), np.asarray(ids)))
 
     def _motion(self, ids, time):
-        """The :class:`rtref.shapes.Motion` of the objects ``ids`` at the rays' times, or None."""
+        """The :class:`Motion` of the objects ``ids`` at the rays' times, or None."""
         if time is None or not self.moves[ids].any():
             return None
         return Motion(self.velocity[ids], time)
@@ -84,39 +109,34 @@ class World:
 
         ``time`` (N,): the rays' times, for moving objects (None: the scene at ``t = 0``).
         """
-        o, d = coordinates(origin), coordinates(direction)
+        o, d = np.asfortranarray(origin), np.asfortranarray(direction)   # contiguous coordinates
         t_best = np.full(len(origin), np.inf, dtype=self.dtype)
         obj = np.full(len(origin), -1, dtype=np.intp)
-        for shapes, ids in self.kinds:
-            for object_id, t in zip(ids, shapes.distances(o, d, self._motion(ids, time))):
-                closer = t < t_best
-                t_best = np.where(closer, t, t_best)
-                obj = np.where(closer, object_id, obj)
+        for shapes, ids in self.groups:
+            t, index = shapes.nearest(o, d, self._motion(ids, time))
+            closer = t < t_best
+            t_best = np.where(closer, t, t_best)
+            obj = np.where(closer, ids[index], obj)
         return t_best, obj
 
-    def refine(self, point: np.ndarray, obj: np.ndarray, time=None):
-        """Hit points ``point[i]`` on objects ``obj[i]`` projected onto the surface, and ``Ng`` there.
+    def surface(self, point: np.ndarray, obj: np.ndarray, time=None) -> Surface:
+        """The surface at hit points ``point[i]`` on objects ``obj[i]`` (see :class:`rtref.base.shape.Surface`).
 
-        With ``time``, each object is where it is at the ray's time (projected at rest, moved back).
-
-        Returns
-        -------
-        point, geometric_normal : ndarray, shape (N, 3)
-            ``Ng`` is the outward unit normal.
+        With ``time``, each object is where it is at the ray's time (found at rest, moved back).
         """
         if time is not None:
             shift = np.take(self.velocity, obj, axis=0) * time[:, None]
-            refined, normal = self.refine(point - shift, obj)
-            return refined + shift, normal
-        if len(self.kinds) == 1:
-            return self.kinds[0][0].refine(point, self.local_index[obj])
-        refined, normal = np.empty_like(point), np.empty_like(point)
-        kind = self.kind_of[obj]
-        for k, (shapes, _) in enumerate(self.kinds):
-            rows = np.flatnonzero(kind == k)
-            refined[rows], normal[rows] = shapes.refine(np.take(point, rows, axis=0),
-                                                        self.local_index[obj[rows]])
-        return refined, normal
+            s = self.surface(point - shift, obj)
+            return Surface(s.point + shift, s.geometric_normal, s.shading_normal)
+        if len(self.groups) == 1:
+            return self.groups[0][0].surface(point, self.local_index[obj])
+        refined, ng, ns = np.empty_like(point), np.empty_like(point), np.empty_like(point)
+        group = self.group_of[obj]
+        for k, (shapes, _) in enumerate(self.groups):
+            rows = np.flatnonzero(group == k)
+            refined[rows], ng[rows], ns[rows] = shapes.surface(np.take(point, rows, axis=0),
+                                                               self.local_index[obj[rows]])
+        return Surface(refined, ng, ns)
 
     def transmittance(self, origin, direction, tmax, kt: np.ndarray, time=None) -> np.ndarray:
         """Shadow-ray transmittance: the product of ``kt`` over every object met in ``(0, tmax)``.
@@ -134,9 +154,8 @@ class World:
         time : ndarray, shape (N,), optional
             The rays' times, for moving objects.
         """
-        o, d = coordinates(origin), coordinates(direction)
+        o, d = np.asfortranarray(origin), np.asfortranarray(direction)
         s = np.ones(len(origin), dtype=self.dtype)
-        for shapes, ids in self.kinds:
-            for object_id, crossed in zip(ids, shapes.crossings(o, d, tmax, self._motion(ids, time))):
-                s = np.where(crossed, s * kt[object_id], s)
+        for shapes, ids in self.groups:
+            s = s * shapes.transmittance(o, d, tmax, kt[ids], self._motion(ids, time))
         return s

@@ -1,0 +1,92 @@
+"""Local illumination at the hits of a batch: ambient, and for each light its shadow rays and Phong terms.
+
+``I_local = ka Ia C + sum_j S_j I_j f_j (kd C max(0, N.L_j) + ks max(0, R.V)^n)``
+
+with ``C`` the surface colour, ``S_j`` the shadow ray's transmittance towards light ``j``,
+``I_j = intensity * color`` and ``f_j`` its falloff (1, ``1/r^2``, or an area light's
+estimator factor). A delta light (point, directional) is seen along one direction; an area
+light's term is the mean over its ``m`` samples per shading point of such terms
+(:mod:`rtref.lights.area`). Shadow rays are cast only where ``N.L > 0`` and the surface has a
+diffuse or specular term: elsewhere the light adds nothing, so a shadow ray could not change
+the image. A moving object's texture moves with it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtref.integrator.rays import take_rows
+from rtref.util.vecmath import dot
+
+__all__ = ["Shading"]
+
+
+class Shading:
+    """The local illumination of one scene.
+
+    Parameters
+    ----------
+    world : rtref.shapes.world.World
+    materials : rtref.materials.phong.MaterialTable
+    lights : list of rtref.base.light.Light
+    ambient : ndarray, shape (3,)
+        ``Ia``.
+    kernels : rtref.base.kernels.Kernels
+        ``phong`` and ``shadow_origin`` come from it.
+    shadows : bool
+        Whether shadow rays are traced at all (the plan's ``shadows``); False: ``S = 1``.
+    importance : bool
+        Area lights: importance sampling (True) or uniform (False).
+    tally : rtref.integrator.whitted.Tally
+        Counts the shadow rays.
+    recorder : rtref.integrator.recorder.Recorder
+    """
+
+    def __init__(self, world, materials, lights, ambient, kernels, shadows, importance, tally, recorder):
+        self.world, self.materials, self.lights, self.ambient = world, materials, lights, ambient
+        self.kernels, self.shadows, self.importance = kernels, shadows, importance
+        self.tally, self.recorder = tally, recorder
+
+    def shade(self, rays, hits) -> np.ndarray:
+        """``I_local`` (N, 3) at every hit of ``rays``."""
+        m, obj = self.materials, hits.obj
+        color = m.surface_color(self.world.at_rest(hits.point, obj, rays.time), obj, hits.geometric_normal)
+        local = m.ka[obj, None] * self.ambient * color
+        receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
+        diffuse_color = m.kd[obj, None] * color
+        to_eye, ks, shininess = -hits.direction, m.ks[obj], m.shininess[obj]
+        origin = self.kernels.shadow_origin(hits.point, hits.normal)
+        for j, light in enumerate(self.lights):
+            seen = light.towards(hits.point, hits.normal, self.importance)
+            u = None if light.delta else np.take(rays.dims.light(j, light.samples), rays.sample, axis=0)
+            for k in range(light.samples):                # a loop over light samples, not rays
+                sample = seen.sample(None if u is None else u[:, k])
+                phong = self.kernels.phong(hits.normal, sample.L, to_eye, diffuse_color, ks, shininess)
+                local += self.light_term(rays, hits, origin, receives, phong, j, light, sample)
+        return local
+
+    def light_term(self, rays, hits, origin, receives, phong, j, light, sample) -> np.ndarray:
+        """``S I f phong`` of one light sample at every hit, (N, 3), with its shadow rays.
+
+        ``phong`` (N, 3) is the light's Phong terms per unit intensity. Area-light samples
+        cast no shadow ray where ``f = 0`` (the sampled point faces away).
+        """
+        L, r, f = sample
+        lit = (dot(hits.normal, L) > 0) & receives
+        if not light.delta:
+            lit &= f > 0
+        lit = np.flatnonzero(lit)
+        S = np.zeros(len(hits.obj), dtype=phong.dtype)
+        S[lit] = self.transmittance(take_rows(origin, lit), take_rows(L, lit), r[lit],
+                                    None if rays.time is None else rays.time[lit], light.kind)
+        received = S if f is None else S * f              # S_j f_j
+        term = phong * (received[:, None] * light.color)
+        self.recorder.shadows(rays, lit, j, take_rows(origin, lit), L, r, S[lit], term, light.kind)
+        return term
+
+    def transmittance(self, origin, L, r, time, kind) -> np.ndarray:
+        """``S``: 1 unblocked, 0 behind opaque objects, the product of the occluders' kt otherwise."""
+        self.tally.rays[kind] += len(origin)
+        if not self.shadows:
+            return np.ones(len(origin), dtype=origin.dtype)
+        return self.world.transmittance(origin, L, r, self.materials.kt, time)

@@ -1,0 +1,173 @@
+"""Planar shapes: the infinite plane, the rectangle and the disk.
+
+Each is the plane ``(P - Q).n = 0`` of a point ``Q`` and a unit normal ``n``
+(:func:`intersect_plane`, a kernel a student may replace), and the bounded ones keep the
+hits that lie on them (:meth:`Planes.inside`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtref.base.shape import Shape, Surface
+from rtref.scene import Disk, Plane, Rect
+from rtref.shapes.instances import Instances, rows
+from rtref.util.vecmath import cross, dot, normalize, orthonormal_basis
+from rtref.util.warps import concentric_disk
+
+__all__ = ["Planes", "Rects", "Disks", "intersect_plane"]
+
+
+def intersect_plane(origin: np.ndarray, direction: np.ndarray, point, normal) -> np.ndarray:
+    """``t = ((Q - O).n) / (D.n)`` of each ray with one plane; ``inf`` where it is not positive or ``D.n = 0``.
+
+    Parameters
+    ----------
+    origin, direction : ndarray, shape (N, 3)
+    point, normal : ndarray, shape (3,)
+        A point ``Q`` of the plane and its unit normal ``n``.
+
+    Examples
+    --------
+    >>> intersect_plane(np.array([[0.0, 2, 0]]), np.array([[0.0, -1, 0]]), np.zeros(3), np.array([0.0, 1, 0]))
+    array([2.])
+    """
+    (ox, oy, oz), (dx, dy, dz) = origin.T, direction.T
+    nx, ny, nz = normal
+    denom = dx * nx + dy * ny + dz * nz
+    numer = (point @ normal) - (ox * nx + oy * ny + oz * nz)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = numer / denom
+    return np.where(t > 0, t, np.inf)  # NaN (0/0) and -inf fail the test
+
+
+class Planes(Instances, Shape):
+    """All infinite planes: a point ``Q`` and a unit normal ``n`` each."""
+
+    type_name = "plane"
+    record = Plane
+
+    def __init__(self, objects: list[Plane], dtype, kernels=None):
+        self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
+        self.point = rows([o.point for o in objects], dtype)
+        self.unit_normal = normalize(rows([o.normal for o in objects], dtype))
+
+    def __len__(self):
+        return len(self.point)
+
+    def inside(self, origin, direction, t, i):
+        """Whether the hit at ``t`` lies on the bounded shape ``i`` (None: always, for a plane)."""
+        return None
+
+    def distances(self, origin, direction, motion=None):
+        for i, o in enumerate(self.origins(origin, motion)):
+            t = self.intersect(o, direction, self.point[i], self.unit_normal[i])
+            inside = self.inside(o, direction, t, i)
+            yield t if inside is None else np.where(inside, t, np.inf)
+
+    def surface(self, point, index):
+        """Hit points projected back onto the planes, ``P' = P - ((P - Q).n) n``, and ``n``."""
+        n, q = np.take(self.unit_normal, index, axis=0), np.take(self.point, index, axis=0)
+        distance = dot(point - q, n)
+        return Surface(point - distance[:, None] * n, n, n)
+
+    def local_point(self, origin, direction, t, i):
+        """The hit point relative to the shape's centre, ``O + t D - Q``, as three arrays."""
+        t = np.where(np.isfinite(t), t, 0)
+        (ox, oy, oz), (dx, dy, dz), q = origin.T, direction.T, self.point[i]
+        return ox + t * dx - q[0], oy + t * dy - q[1], oz + t * dz - q[2]
+
+    def half_extents(self) -> np.ndarray:
+        """Half the size of each instance's box along x, y, z (S, 3); ``inf`` where unbounded."""
+        flat = np.abs(self.unit_normal) == 1      # a plane facing an axis is flat along it
+        return np.where(flat, 0, np.inf)
+
+    def bounds(self):
+        h = self.half_extents()
+        with np.errstate(invalid="ignore"):
+            return self.point - h, self.point + h
+
+    def area(self):
+        return np.full(len(self), np.inf)
+
+
+class Rects(Planes):
+    """Rectangles: centre, unit normal, unit ``up`` (height) and ``right`` (width) axes, size ``(w, h)``."""
+
+    type_name = "rect"
+    record = Rect
+
+    def __init__(self, objects: list[Rect], dtype, kernels=None):
+        self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
+        self.point = rows([o.center for o in objects], dtype)
+        self.unit_normal = normalize(rows([o.normal for o in objects], dtype))
+        self.up = normalize(rows([o.up for o in objects], dtype))
+        self.right = cross(self.up, self.unit_normal)
+        self.half = rows([o.size for o in objects], dtype, width=2) / 2
+
+    def inside(self, origin, direction, t, i):
+        """``|x| <= w/2`` and ``|y| <= h/2`` in the rectangle's own axes."""
+        px, py, pz = self.local_point(origin, direction, t, i)
+        (rx, ry, rz), (ux, uy, uz) = self.right[i], self.up[i]
+        x = px * rx + py * ry + pz * rz
+        y = px * ux + py * uy + pz * uz
+        return (np.abs(x) <= self.half[i, 0]) & (np.abs(y) <= self.half[i, 1])
+
+    def half_extents(self):
+        return np.abs(self.right) * self.half[:, :1] + np.abs(self.up) * self.half[:, 1:]
+
+    def area(self):
+        """``A = w h``."""
+        return 4 * self.half[:, 0] * self.half[:, 1]
+
+    def sample(self, u, index=0):
+        """``Q = C + (2 u_1 - 1) (w/2) x + (2 u_2 - 1) (h/2) y``, the normal ``n``."""
+        ab = 2 * np.asarray(u, dtype=self.point.dtype) - 1
+        x, y = self.right[index] * self.half[index, 0], self.up[index] * self.half[index, 1]
+        q = self.point[index] + ab[..., :1] * x + ab[..., 1:] * y
+        return q, np.broadcast_to(self.unit_normal[index], q.shape)
+
+    def bounding_sphere(self, index=0):
+        return self.point[index], float(np.hypot(*self.half[index]))
+
+    def projected_area(self, index=0):
+        return self.area()[index]
+
+
+class Disks(Planes):
+    """Disks: centre, unit normal, radius."""
+
+    type_name = "disk"
+    record = Disk
+
+    def __init__(self, objects: list[Disk], dtype, kernels=None):
+        self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
+        self.disk_map = concentric_disk if kernels is None else kernels.concentric_disk
+        self.point = rows([o.center for o in objects], dtype)
+        self.unit_normal = normalize(rows([o.normal for o in objects], dtype))
+        self.radius = np.asarray([o.radius for o in objects], dtype=dtype)
+
+    def inside(self, origin, direction, t, i):
+        """``|P - C| <= r``."""
+        px, py, pz = self.local_point(origin, direction, t, i)
+        return px * px + py * py + pz * pz <= self.radius[i] ** 2
+
+    def half_extents(self):
+        return self.radius[:, None] * np.sqrt(np.maximum(1 - self.unit_normal ** 2, 0))
+
+    def area(self):
+        """``A = pi r^2``."""
+        return np.pi * self.radius ** 2
+
+    def sample(self, u, index=0):
+        """``Q = C + r (a e_1 + b e_2)``, ``(a, b)`` the concentric map of ``u`` (uniform in area)."""
+        e1, e2 = (a * self.radius[index] for a in orthonormal_basis(self.unit_normal[index]))
+        ab = self.disk_map(np.asarray(u, dtype=self.point.dtype))
+        q = self.point[index] + ab[..., :1] * e1 + ab[..., 1:] * e2
+        return q, np.broadcast_to(self.unit_normal[index], q.shape)
+
+    def bounding_sphere(self, index=0):
+        return self.point[index], float(self.radius[index])
+
+    def projected_area(self, index=0):
+        return self.area()[index]

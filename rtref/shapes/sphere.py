@@ -1,0 +1,131 @@
+"""Spheres: ``|P - C| = r``.
+
+All spheres of a scene are one :class:`Spheres`. The ray-sphere test
+(:func:`intersect_sphere`) is a kernel a student may replace
+(:class:`rtref.base.kernels.Kernels`); the shape calls it once per sphere on the whole batch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtref.base.shape import Shape, Surface
+from rtref.scene import Sphere
+from rtref.shapes.instances import Instances, rows
+from rtref.util.vecmath import normalize
+
+__all__ = ["Spheres", "intersect_sphere", "sphere_roots"]
+
+
+def sphere_roots(origin: np.ndarray, direction: np.ndarray, center, radius):
+    """Both roots ``t_near <= t_far`` of rays ``O + t D`` with one sphere; ``delta < 0`` marks a miss.
+
+    Parameters
+    ----------
+    origin, direction : ndarray, shape (N, 3)
+        ``direction`` of unit length. Column-major arrays (``np.asfortranarray``) make each
+        coordinate contiguous, which the tracer uses for speed.
+    center : ndarray, shape (3,)
+    radius : float
+
+    Returns
+    -------
+    t_near, t_far, delta : ndarray, shape (N,)
+
+    Notes
+    -----
+    With ``f = O - C`` and unit ``D``, ``|f + t D|^2 = r^2`` has the roots
+    ``t = -(f.D) +- sqrt(Delta)``. The discriminant is computed geometrically,
+    ``Delta = r^2 - |f - (f.D) D|^2`` (the squared half chord), which stays accurate for
+    far and small spheres, where the textbook ``(f.D)^2 - (|f|^2 - r^2)`` cancels
+    catastrophically. The roots are the stable pair ``q = -(f.D) - sign(f.D) sqrt(Delta)``
+    and ``c / q`` with ``c = |f|^2 - r^2`` (Vieta: their product is ``c``), so no two
+    nearly equal numbers are subtracted.
+    """
+    (ox, oy, oz), (dx, dy, dz) = origin.T, direction.T
+    (cx, cy, cz), r2 = center, radius ** 2
+    fx, fy, fz = ox - cx, oy - cy, oz - cz
+    b = fx * dx + fy * dy + fz * dz
+    hx, hy, hz = fx - b * dx, fy - b * dy, fz - b * dz
+    delta = r2 - (hx * hx + hy * hy + hz * hz)
+    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
+    c = (fx * fx + fy * fy + fz * fz) - r2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        other = c / q
+    return np.fmin(q, other), np.fmax(q, other), delta  # fmin/fmax: a NaN never wins
+
+
+def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) -> np.ndarray:
+    """The nearest ``t > 0`` of each ray with a sphere, ``inf`` on a miss, (N,).
+
+    The near root where it is positive (the ray starts outside), else the far root (the
+    ray starts inside); see :func:`sphere_roots`.
+
+    Examples
+    --------
+    A ray from ``z = 5`` towards a unit sphere at the origin hits it at ``t = 4``:
+
+    >>> intersect_sphere(np.array([[0.0, 0, 5]]), np.array([[0.0, 0, -1]]), np.zeros(3), 1.0).tolist()
+    [4.0]
+    """
+    t_near, t_far, delta = sphere_roots(origin, direction, center, radius)
+    t = np.where(t_near > 0, t_near, t_far)
+    return np.where((delta >= 0) & (t > 0), t, np.inf)
+
+
+class Spheres(Instances, Shape):
+    """All spheres of a scene: centres ``C`` (S, 3), radii ``r`` (S,)."""
+
+    type_name = "sphere"
+    record = Sphere
+
+    def __init__(self, objects: list[Sphere], dtype, kernels=None):
+        """``kernels``: a :class:`rtref.base.kernels.Kernels` (None: rtref's own ``intersect_sphere``)."""
+        self.intersect = intersect_sphere if kernels is None else kernels.intersect_sphere
+        self.center = rows([o.center for o in objects], dtype)
+        self.radius = np.asarray([o.radius for o in objects], dtype=dtype)
+
+    def __len__(self):
+        return len(self.radius)
+
+    def distances(self, origin, direction, motion=None):
+        for i, o in enumerate(self.origins(origin, motion)):
+            yield self.intersect(o, direction, self.center[i], self.radius[i])
+
+    def surface(self, point, index):
+        """Hit points projected back onto the spheres ``index``, and their unit normals.
+
+        ``N = normalize(P - C)``, ``P' = C + r N``: the computed ``P`` is off the surface by its
+        rounding error; projecting it back keeps that error from growing over many bounces
+        (inside a mirror sphere it would otherwise push the next origin out of the sphere).
+        """
+        center = np.take(self.center, index, axis=0)
+        normal = normalize(point - center)
+        return Surface(center + self.radius[index][:, None] * normal, normal, normal)
+
+    def bounds(self):
+        r = self.radius[:, None]
+        return self.center - r, self.center + r
+
+    def area(self):
+        """``A = 4 pi r^2``."""
+        return 4 * np.pi * self.radius ** 2
+
+    def sample(self, u, index=0):
+        """``Q = C + r n`` with ``n = (sqrt(1 - z^2) cos phi, sqrt(1 - z^2) sin phi, z)``.
+
+        ``z = 1 - 2 u_2``, ``phi = 2 pi u_1``: uniform in area (Archimedes' hat-box theorem).
+        """
+        u = np.asarray(u, dtype=self.radius.dtype)
+        z = 1 - 2 * u[..., 1]
+        phi = (2 * np.pi) * u[..., 0]
+        s = np.sqrt(np.maximum(1 - z * z, 0))
+        n = np.stack([s * np.cos(phi), s * np.sin(phi), z], axis=-1)
+        return self.center[index] + self.radius[index] * n, n
+
+    def bounding_sphere(self, index=0):
+        return self.center[index], float(self.radius[index])
+
+    def projected_area(self, index=0):
+        """``pi r^2``: a sphere shows a disk from every direction (``kappa = A / A_proj = 4``)."""
+        return np.pi * self.radius[index] ** 2
