@@ -53,7 +53,7 @@ from scipy.optimize import brentq
 import rtref
 from rtref import aliasing, sampling
 from rtref.camera import camera_frame
-from rtref.scenefile import with_overrides
+from rtref.scene import with_overrides
 from _common import LECTURE_SCENES, SCENES, Lecture, show
 
 lec = Lecture(FIGURES)

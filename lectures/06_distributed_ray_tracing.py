@@ -88,7 +88,7 @@ from rtref.camera import camera_frame
 from rtref.distributed import PixelDimensions
 from rtref.glossy import lobe_density, lobe_exponent, sample_lobe
 from rtref.scene import Light, replace
-from rtref.scenefile import with_overrides
+from rtref.scene import with_overrides
 from _common import SCENES, Lecture, rays_text, show
 
 lec = Lecture(FIGURES)

@@ -21,12 +21,12 @@ import importlib
 __version__ = "0.1.0"
 
 _LAZY = {
-    "load_scene": "rtref.scenefile",
+    "load_scene": "rtref.scene",
     "render": "rtref.renderer",
     "RenderResult": "rtref.renderer",
     "plan_effects": "rtref.plan",
     "trace_pixel": "rtref.raytree",
-    "SceneError": "rtref.errors",
+    "SceneError": "rtref.scene",
 }
 _SUBMODULES = {"optics", "vecmath", "scene", "sampling", "camera", "shapes", "tracer", "film", "plan"}
 

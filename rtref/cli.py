@@ -132,7 +132,7 @@ def run_command(parse) -> int:
     Bad input of any kind (a flag, a scene, a tile that fails) prints one line on stderr and
     gives exit status 2; Ctrl-C gives 130.
     """
-    from rtref.errors import SceneError
+    from rtref.scene import SceneError
     from rtref.parallel import TileError
 
     try:

@@ -198,7 +198,7 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     from rtref.tracer import Tracer
 
     if not isinstance(scene, Scene):
-        from rtref.scenefile import load_scene
+        from rtref.scene import load_scene
 
         scene = load_scene(scene)
     s = resolve_settings(scene, **settings)

@@ -26,7 +26,7 @@ from rtref.distributed import HashedDimensions, PixelDimensions
 from rtref.film import box_filter, save_image
 from rtref.parallel import guided_bands, run_tiles, tile_bands
 from rtref.plan import plan_effects
-from rtref.scene import Scene
+from rtref.scene import Scene, check_film_memory
 from rtref.tracer import Tracer
 
 __all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
@@ -70,7 +70,7 @@ def resolve_settings(scene: Scene, **overrides):
     rtref.errors.SceneError
         (a ``ValueError``) naming the setting, what was expected and what was given.
     """
-    from rtref.scenefile import with_overrides
+    from rtref.scene import with_overrides
 
     return with_overrides(scene, **overrides).render
 
@@ -103,7 +103,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         The image is the same, bit for bit, for any ``workers``, ``tile_rows`` or ``scheduler``.
     """
     if not isinstance(scene, Scene):
-        from rtref.scenefile import load_scene
+        from rtref.scene import load_scene
 
         scene = load_scene(scene)
     settings = resolve_settings(scene, width=width, height=height, spp=spp, sampler=sampler,
@@ -111,6 +111,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
                                 weight_cutoff=weight_cutoff, importance=importance)
     if not isinstance(workers, (int, np.integer)) or workers < 1:
         raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
+    check_film_memory(settings, workers)
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
     bands = _tiles(settings, tile_rows, workers, scheduler)

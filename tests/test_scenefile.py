@@ -1,4 +1,4 @@
-"""Scene loading: validation messages, defaults, round trips (``rtref.scenefile``)."""
+"""Scene loading: validation messages, defaults, round trips (``rtref.scene``)."""
 
 from __future__ import annotations
 
@@ -15,11 +15,12 @@ from hypothesis import strategies as st
 
 import rtref
 from rtref import scene as sc
-from rtref.errors import SceneError
-from rtref.scenefile import (
-    CAMERA_KEYS, CHECKER_KEYS, LIGHT_KEYS, LIGHT_TYPE_KEYS, MATERIAL_KEYS, OBJECT_KEYS,
-    OBJECT_TYPE_KEYS, OBJECT_TYPES, RENDER_KEYS, load_scene, scene_to_dict, with_overrides,
-)
+from rtref.scene.schema import key_of, keys_of
+from rtref.scene import SceneError, load_scene, record_types, scene_to_dict, with_overrides
+from rtref.scene.load import type_keys
+
+LIGHT_TYPE_KEYS = type_keys("lights")
+OBJECT_TYPES = record_types("objects")
 
 NAME = "scenes/x.toml"
 ROOT = Path(__file__).resolve().parents[1]
@@ -390,7 +391,7 @@ def test_defaults_come_from_the_dataclasses():
                         "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0],
                                      "material": "m"}]})
     assert scene.materials["m"] == sc.Material(name="m")
-    assert scene.lights == (sc.Light(),)
+    assert scene.lights == (sc.PointLight(),)
     assert scene.objects == (sc.Plane((0.0, 0.0, 0.0), (0.0, 1.0, 0.0), "m"),)
     checker = load_scene({"materials": {"m": {"checker": {}}}}).materials["m"].checker
     assert checker == sc.Checker()
@@ -470,20 +471,29 @@ def test_with_overrides_errors(settings, expected):
 # ------------------------------------------------------------------ the schema and its document
 
 
-def init_fields(cls) -> set[str]:
-    return {f.name for f in dataclasses.fields(cls) if f.init}
+def test_every_key_has_a_checker_and_a_meaning():
+    classes = [sc.RenderSettings, sc.Camera, sc.Material, sc.Checker,
+               *record_types("lights").values(), *OBJECT_TYPES.values()]
+    for cls in classes:
+        fields = {f.name for f in dataclasses.fields(cls) if f.init}
+        assert set(keys_of(cls)) == fields - ({"name"} if cls is sc.Material else set())
+        for f in keys_of(cls).values():
+            assert key_of(f).doc and hasattr(key_of(f).checker, "check")
 
 
-def test_the_schema_covers_every_dataclass_field():
-    assert set(RENDER_KEYS) == init_fields(sc.RenderSettings)
-    assert set(CAMERA_KEYS) == init_fields(sc.Camera)
-    assert set(MATERIAL_KEYS) == init_fields(sc.Material) - {"name"}
-    assert set(CHECKER_KEYS) == init_fields(sc.Checker)
-    assert set(LIGHT_KEYS) == init_fields(sc.Light)
-    assert set().union(*LIGHT_TYPE_KEYS.values()) == set(LIGHT_KEYS)
-    assert set().union(*OBJECT_TYPE_KEYS.values()) == set(OBJECT_KEYS)
-    for object_type, cls in OBJECT_TYPES.items():
-        assert cls.__dataclass_fields__["type"].default == object_type
+def test_each_type_record_holds_its_type_name():
+    for kind in ("lights", "objects"):
+        for type_name, cls in record_types(kind).items():
+            assert cls.type == type_name and cls.__dataclass_fields__["type"].init is False
+    assert sc.Light(type="rect", size=(2.0, 1.0)) == sc.RectLight(size=(2.0, 1.0))
+
+
+def test_a_light_takes_only_the_keys_of_its_type():
+    assert set(LIGHT_TYPE_KEYS["point"]) == {"type", "position", "color", "intensity", "falloff"}
+    assert set(LIGHT_TYPE_KEYS["directional"]) == {"type", "direction", "color", "intensity"}
+    assert set(LIGHT_TYPE_KEYS["sphere"]) == {"type", "position", "color", "intensity", "falloff",
+                                              "radius", "samples"}
+    assert not hasattr(sc.PointLight(), "radius") and not hasattr(sc.DiskLight(), "up")
 
 
 def test_the_document_is_current():

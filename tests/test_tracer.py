@@ -102,7 +102,7 @@ def test_same_seed_same_image_and_chunking_does_not_matter(monkeypatch):
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, rtref.render(scene, seed=4).image)
     monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 64)   # many small chunks
-    c = rtref.render(rtref.load_scene(rtref.scenefile.scene_to_dict(scene)), seed=3).image
+    c = rtref.render(rtref.load_scene(rtref.scene.scene_to_dict(scene)), seed=3).image
     np.testing.assert_allclose(c, a, rtol=1e-12)
 
 

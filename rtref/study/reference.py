@@ -37,7 +37,7 @@ def scene_hash(scene) -> str:
     version is part of it, so that a new tracer does not reuse old references.
     """
     import rtref
-    from rtref.scenefile import scene_to_dict
+    from rtref.scene import scene_to_dict
 
     return digest({"scene": scene_to_dict(scene), "rtref": rtref.__version__})
 
@@ -79,7 +79,7 @@ def reference_image(scene, cache_dir, workers: int = 1, scheduler: str | None = 
     """
     import numpy as np
 
-    from rtref.scenefile import scene_to_dict
+    from rtref.scene import scene_to_dict
 
     cache_dir = Path(cache_dir)
     key = scene_hash(scene)

@@ -266,7 +266,7 @@ def _render_setting(name: str, convert=int):
         return None if value is None else int(value)
 
     def set(scene, n):
-        from rtref.scenefile import with_overrides
+        from rtref.scene import with_overrides
 
         return with_overrides(scene, origin="study", **{name: convert(n)})
     return get, set
@@ -351,9 +351,9 @@ def _set_camera(key: str, value) -> Callable[[dict], dict]:
 
 
 def _area_lights_to_points(d: dict) -> dict:
-    from rtref.scenefile import LIGHT_TYPE_KEYS
+    from rtref.scene.load import type_keys
 
-    point_keys = LIGHT_TYPE_KEYS["point"]
+    point_keys = type_keys("lights")["point"]
     d["lights"] = [{k: v for k, v in light.items() if k in point_keys} | {"type": "point"}
                    if light["type"] in AREA_LIGHTS else light for light in d["lights"]]
     return d

@@ -47,7 +47,7 @@ class SceneTarget:
     def __init__(self, scene, width=None, height=None, seed=None, reference_spp: int = 1024,
                  cache_dir=".rtref-cache/study", name=None):
         import rtref
-        from rtref.scenefile import with_overrides
+        from rtref.scene import with_overrides
 
         if not hasattr(scene, "render"):
             if name is None and isinstance(scene, (str, os.PathLike)):
@@ -79,7 +79,7 @@ class SceneTarget:
 
     def scene_for(self, setting: Setting):
         """The scene a setting renders: the study's scene with its switch, knob and settings applied."""
-        from rtref.scenefile import load_scene, scene_to_dict, with_overrides
+        from rtref.scene import load_scene, scene_to_dict, with_overrides
 
         scene = self.scene
         if setting.off:
