@@ -30,8 +30,9 @@ FILES = sorted([*ROOT.glob("scenes/*.toml"), *ROOT.glob("lectures/scenes/*.toml"
                 *ROOT.glob("rtref/homework/templates/**/scenes/*.toml")])
 SCENES = [tomllib.loads(path.read_text(encoding="utf-8")) for path in FILES]
 
-# a fraction of the profile's examples: each one renders (about 0.1 s), the others are cheap
-EXAMPLES = max(10, settings().max_examples // 5)
+# Most examples fail to load (in well under a millisecond) and about one in five renders
+# (6 x 4 pixels: about 10 ms), so this test can afford several times the profile's examples.
+EXAMPLES = 3 * settings().max_examples
 
 HOSTILE = st.one_of(
     st.sampled_from([1e300, -1e300, 1e39, 1e7, -1e7, 2.7e154, 1e-300, -1e-300, 5e-324, 1e-9,
@@ -39,6 +40,10 @@ HOSTILE = st.one_of(
     st.sampled_from([0, -1, 10 ** 7, 2 ** 63, 10 ** 30, -(2 ** 64)]),
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from(["", "x", True, False, [], {}, [0.0], [1e300, 1e300, 1e300], [[]], {"a": 1}]),
+    # the edges of the documented ranges: these load, and must render finite
+    st.sampled_from([1e6, -1e6, 1e-6, 1e3, -1e3, 1.0, 0.999, 179.999, 1e-3, 1, 2, 8, 64, 4096,
+                     [1e6, 1e6, 1e6], [-1e6, 1e6, -1e6], [1e-6, 1e-6, 1e-6], [1e6, 0.0, 1e-6],
+                     [1e-6, 1e-6], [1e6, 1e6], [1e6, 1e-6], [-1e3, 1e3], [1e3, 1e3]]),
 )
 
 

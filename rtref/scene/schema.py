@@ -325,8 +325,6 @@ class Table:
         return "table {" + ", ".join(keys_of(self.cls)) + "}"
 
 
-NON_NEGATIVE = Number(lo=0)
-POSITIVE = Number(lo=0, lo_open=True)
 FRACTION = Number(lo=0, hi=1)
 COEFFICIENT = Number(lo=0, finite=(0, 1e3))
 LENGTH = Number(lo=0, lo_open=True, finite=(SMALL, COORDINATE))
