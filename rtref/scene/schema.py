@@ -220,7 +220,10 @@ class Number:
     def describe(self) -> str:
         bounds = self.bounds()
         if self.nonzero_from:
-            bounds = f"0 or {_interval(self.nonzero_from, None)}, {bounds}"
+            low = self.nonzero_from
+            rest = dataclasses.replace(self, lo=low, lo_open=False, nonzero_from=None,
+                                       finite=self.finite and (max(self.finite[0], low), self.finite[1]))
+            bounds = f"0 or {rest.bounds()}"
         return " ".join(filter(None, ["integer" if self.integer else "float", bounds]))
 
 
