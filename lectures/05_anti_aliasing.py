@@ -25,7 +25,7 @@
 #   (101 pixels for `w = 1.01`).
 #
 # **rtref functions introduced.** `rtref.render(..., sampler="regular" | "jittered" |
-# "adaptive", spp=...)`, `result.samples_per_pixel`, `rtref.scenefile.with_overrides` (for
+# "adaptive", spp=...)`, `result.samples_per_pixel`, `rtref.scene.with_overrides` (for
 # the adaptive threshold), `rtref.samplers.pixel_samples`,
 # `rtref.samplers.adaptive_sample`, `rtref.aliasing.comb_demo`,
 # `rtref.aliasing.zone_plate_demo`, `rtref.aliasing.error_measures`.
@@ -54,7 +54,7 @@ import rtref
 from rtref import aliasing
 from rtref import samplers
 from rtref.camera import camera_frame
-from rtref.scenefile import with_overrides
+from rtref.scene import with_overrides
 from _common import LECTURE_SCENES, SCENES, Lecture, show
 
 lec = Lecture(FIGURES)

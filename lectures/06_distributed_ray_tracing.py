@@ -87,8 +87,9 @@ from rtref.lights.area import LightSampler, RectLight
 from rtref.camera import camera_frame
 from rtref.samplers.dimensions import PixelDimensions
 from rtref.materials.glossy import lobe_density, lobe_exponent, sample_lobe
-from rtref.scene import Light, replace
-from rtref.scenefile import with_overrides
+import rtref.scene.model as scene_model
+from rtref.scene import PointLight, replace
+from rtref.scene import with_overrides
 from _common import SCENES, Lecture, rays_text, show
 
 lec = Lecture(FIGURES)
@@ -545,7 +546,7 @@ for z in DEPTHS:
 # %%
 cook = rtref.load_scene(SCENES / "penumbra_glossy.toml")
 lamp = cook.lights[0]
-point_lamp = Light(type="point", position=lamp.position, intensity=lamp.intensity, color=lamp.color)
+point_lamp = PointLight(position=lamp.position, intensity=lamp.intensity, color=lamp.color)
 mirrors = {**cook.materials, "table": replace(cook.materials["table"], roughness=0.0),
            "chrome": replace(cook.materials["chrome"], roughness=0.0)}
 variants = [("point light, mirror table and ball (Whitted)", replace(cook, lights=(point_lamp,), materials=mirrors)),
@@ -727,8 +728,8 @@ def draw_blocks(ax, block, extent):
     ax.set_yticks([])
 
 
-big = RectLight(Light(type="rect", position=(0, 0.5, 0), normal=(0, -1, 0), up=(0, 0, 1), size=(3.0, 3.0),
-                      falloff="inverse_square"), np.float64)
+big = RectLight(scene_model.RectLight(position=(0, 0.5, 0), normal=(0, -1, 0), up=(0, 0, 1), size=(3.0, 3.0),
+                                   falloff="inverse_square"), np.float64)
 where = np.array([[0.6, 0.0, 0.3]])                       # a floor point 0.5 below the 3 x 3 light
 pixel_light_u = dims.light(0, 1)[:, 0]                    # the 16 light samples of the pixel above
 light_sampler = LightSampler(big, np.repeat(where, N_DIM, 0), np.tile([0.0, 1.0, 0.0], (N_DIM, 1)), True)

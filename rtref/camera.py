@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from rtref.base.camera import Camera as CameraInterface
-from rtref.scene import Camera
+from rtref.scene.model import Camera
 from rtref.util.vecmath import cross, normalize
 
 __all__ = ["CAMERAS", "PerspectiveCamera", "OrthographicCamera", "camera_frame", "image_plane_half_size",

@@ -11,11 +11,12 @@ The rules, effect by effect (the names are those of ``result.stats["effects"]``)
 - ``transmission``: ``max_depth > 0`` and some material has ``transmission > 0``;
 - ``attenuation``: some light has ``falloff = "inverse_square"``;
 - ``supersampling``: more than one sample per pixel with the regular, random or jittered
-  sampler; ``adaptive_sampling``: the adaptive sampler;
+  sampler; ``adaptive_sampling``: the adaptive sampler (each sampler names its effect);
 - ``glossy_reflection``: reflection, and some material with ``roughness > 0`` reflects
   (``reflection > 0``, or it transmits and reflection rays carry a part of that);
 - ``glossy_transmission``: transmission, and some material with ``roughness > 0`` transmits;
-- ``soft_shadows``: there is an object and an area light (``rect``, ``disk``, ``sphere``);
+- ``soft_shadows``: there is an object and an area light (a light that is not a delta light:
+  ``rect``, ``disk``, ``sphere``);
 - ``depth_of_field``: the camera's ``aperture > 0`` (with 0 it is exactly the pinhole camera,
   and no lens samples are drawn);
 - ``motion_blur``: the shutter is open (``close > open``) and some object has a non-zero
@@ -26,15 +27,11 @@ The rules, effect by effect (the names are those of ``result.stats["effects"]``)
 
 from __future__ import annotations
 
-from rtref.scene import Scene
+from rtref.lights import LIGHTS
+from rtref.samplers import SAMPLERS
+from rtref.scene.model import Scene
 
-__all__ = ["plan_effects", "EFFECT_NAMES"]
-
-EFFECT_NAMES = (
-    "shadows", "transparent_shadows", "reflection", "transmission", "total_internal_reflection",
-    "attenuation", "supersampling", "adaptive_sampling",
-    "glossy_reflection", "glossy_transmission", "soft_shadows", "depth_of_field", "motion_blur",
-)
+__all__ = ["plan_effects"]
 
 
 def plan_effects(scene: Scene, *, max_depth: int | None = None, spp: int | None = None,
@@ -77,12 +74,10 @@ def plan_effects(scene: Scene, *, max_depth: int | None = None, spp: int | None 
         if any(m.transmission > 0 for m in mats):
             effects.add("transmission")
     effects |= _distributed_effects(scene, mats, effects)
-    if any(light.falloff == "inverse_square" for light in scene.lights):
+    if any(getattr(light, "falloff", "none") == "inverse_square" for light in scene.lights):
         effects.add("attenuation")
-    if sampler == "adaptive":
-        effects.add("adaptive_sampling")
-    elif spp > 1:
-        effects.add("supersampling")
+    if SAMPLERS[sampler].effect(spp):
+        effects.add(SAMPLERS[sampler].effect(spp))
     return effects
 
 
@@ -94,7 +89,7 @@ def _distributed_effects(scene: Scene, mats, effects: set[str]) -> set[str]:
         out.add("glossy_reflection")
     if "transmission" in effects and any(m.transmission > 0 for m in rough):
         out.add("glossy_transmission")
-    if scene.objects and any(light.type in ("rect", "disk", "sphere") for light in scene.lights):
+    if scene.objects and any(not LIGHTS[light.type].delta for light in scene.lights):
         out.add("soft_shadows")
     if scene.camera.aperture > 0:
         out.add("depth_of_field")

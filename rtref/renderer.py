@@ -27,7 +27,7 @@ from rtref.parallel import guided_bands, run_tiles, tile_bands
 from rtref.plan import plan_effects
 from rtref.samplers import SAMPLERS
 from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
-from rtref.scene import Scene
+from rtref.scene import Scene, check_film_memory
 
 __all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
 
@@ -67,10 +67,10 @@ def resolve_settings(scene: Scene, **overrides):
 
     Raises
     ------
-    rtref.errors.SceneError
+    rtref.SceneError
         (a ``ValueError``) naming the setting, what was expected and what was given.
     """
-    from rtref.scenefile import with_overrides
+    from rtref.scene import with_overrides
 
     return with_overrides(scene, **overrides).render
 
@@ -107,7 +107,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         The image is the same, bit for bit, for any ``workers``, ``tile_rows`` or ``scheduler``.
     """
     if not isinstance(scene, Scene):
-        from rtref.scenefile import load_scene
+        from rtref.scene import load_scene
 
         scene = load_scene(scene)
     settings = resolve_settings(scene, width=width, height=height, spp=spp, sampler=sampler,
@@ -120,6 +120,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         raise ValueError(f"kernels: expected an rtref.base.kernels.Kernels, got {type(kernels).__name__}")
     if kernels.replaced():
         workers, scheduler = 1, None
+    check_film_memory(settings, workers)
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
     bands = _tiles(settings, tile_rows, workers, scheduler)

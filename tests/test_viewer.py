@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from rtref.integrator.raytree import RayNode, RayTree
-from rtref.scene import Camera, Checker, Light, Material, Plane, RenderSettings, Scene, Sphere
+from rtref.scene import (Camera, Checker, DirectionalLight, Material, Plane, PointLight, RenderSettings, Scene,
+                         Sphere)
 from viewer import panel
 from viewer.geometry import image_plane
 from viewer.ray_layers import HIGHLIGHT, NORMALS, STYLES, Lengths, build_layers
@@ -63,8 +64,8 @@ def whitted_scene(width=32, height=24, camera=None) -> Scene:
                               transmission=0.9, ior=1.5),
             "mirror": Material("mirror", color=(0.7, 0.7, 0.7), reflection=0.8),
         },
-        lights=(Light(type="point", position=(3.0, 6.0, 4.0)),
-                Light(type="directional", direction=(-0.3, -1.0, -0.2))),
+        lights=(PointLight(position=(3.0, 6.0, 4.0)),
+                DirectionalLight(direction=(-0.3, -1.0, -0.2))),
         objects=(Sphere((0.0, 1.0, 0.0), 1.0, "glass"),
                  Sphere((1.8, 0.7, -1.5), 0.7, "mirror"),
                  Plane((0.0, 0.0, 0.0), (0.0, 1.0, 0.0), "floor")),

@@ -45,7 +45,7 @@ from rtref.integrator.secondary import SecondaryRays
 from rtref.integrator.shading import Shading
 from rtref.lights import LIGHTS
 from rtref.materials.phong import MaterialTable
-from rtref.scene import Scene
+from rtref.scene.model import Scene
 from rtref.shapes.world import World
 from rtref.util.vecmath import dot
 

@@ -47,7 +47,7 @@ import numpy as np
 from rtref.base.light import Light, LightSample
 from rtref.integrator.rays import take_rows
 from rtref.lights.importance import BlockTable
-from rtref.scene import Disk, Light as LightRecord, Rect, Sphere
+import rtref.scene.model as model
 from rtref.shapes import Disks, Rects, Spheres
 from rtref.util.vecmath import dot, norm
 
@@ -103,7 +103,7 @@ class AreaLight(Light):
 
         Examples
         --------
-        >>> rect = RectLight(LightRecord(type="rect", position=(0, 2, 0), size=(2.0, 1.0)), np.float64)
+        >>> rect = RectLight(model.RectLight(position=(0, 2, 0), size=(2.0, 1.0)), np.float64)
         >>> q, n = rect.points(np.array([[1.0, 0.5], [0.5, 1.0]]))
         >>> q.tolist(), n[0].tolist()
         ([[1.0, 2.0, 0.0], [0.0, 2.0, 0.5]], [0.0, -1.0, 0.0])
@@ -127,36 +127,36 @@ class RectLight(AreaLight):
     """A rectangle ``size = [w, h]`` about ``position``, emitting on the side of ``normal``."""
 
     type_name = "rect"
-    record = LightRecord
+    record = model.RectLight
     shape = Rects
 
     @staticmethod
     def emitter(light):
-        return Rect(light.position, light.normal, light.up, light.size, "")
+        return model.Rect(light.position, light.normal, light.up, light.size, "")
 
 
 class DiskLight(AreaLight):
     """A disk of ``radius`` about ``position``, emitting on the side of ``normal``."""
 
     type_name = "disk"
-    record = LightRecord
+    record = model.DiskLight
     shape = Disks
 
     @staticmethod
     def emitter(light):
-        return Disk(light.position, light.normal, light.radius, "")
+        return model.Disk(light.position, light.normal, light.radius, "")
 
 
 class SphereLight(AreaLight):
     """A sphere of ``radius`` about ``position``, emitting from all of its surface."""
 
     type_name = "sphere"
-    record = LightRecord
+    record = model.SphereLight
     shape = Spheres
 
     @staticmethod
     def emitter(light):
-        return Sphere(light.position, light.radius, "")
+        return model.Sphere(light.position, light.radius, "")
 
 
 def _outer_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.base.light import Light, LightSample
-from rtref.scene import Light as LightRecord
+import rtref.scene.model as model
 from rtref.util.vecmath import norm, normalize
 
 __all__ = ["PointLight", "DirectionalLight"]
@@ -41,7 +41,7 @@ class PointLight(DeltaLight):
     """
 
     type_name = "point"
-    record = LightRecord
+    record = model.PointLight
 
     def seen_from(self, point: np.ndarray) -> LightSample:
         """The direction, distance and falloff from each of the shading points ``point`` (N, 3)."""
@@ -56,7 +56,7 @@ class DirectionalLight(DeltaLight):
     """A light at infinity travelling along ``D``: ``L = -D``, ``r = inf``, no falloff."""
 
     type_name = "directional"
-    record = LightRecord
+    record = model.DirectionalLight
 
     def seen_from(self, point: np.ndarray) -> LightSample:
         dtype = point.dtype

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.scene import Scene
+from rtref.scene.model import Scene
 from rtref.util.optics import reflect
 from rtref.util.vecmath import dot
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.base.shape import Shape, Surface
-from rtref.scene import Disk, Plane, Rect
+from rtref.scene.model import Disk, Plane, Rect
 from rtref.shapes.instances import Instances, rows
 from rtref.util.vecmath import cross, dot, normalize, orthonormal_basis
 from rtref.util.warps import concentric_disk

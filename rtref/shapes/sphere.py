@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.base.shape import Shape, Surface
-from rtref.scene import Sphere
+from rtref.scene.model import Sphere
 from rtref.shapes.instances import Instances, rows
 from rtref.util.vecmath import normalize
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.base.shape import Surface
-from rtref.scene import Scene, replace
+from rtref.scene.model import Scene, replace
 from rtref.shapes import SHAPES
 
 __all__ = ["World", "Motion"]

@@ -1,7 +1,7 @@
 """The reference of a scene: a high-sample render, made once and cached on disk.
 
 The cache key is a hash of the whole scene with the reference's render settings
-(:func:`scene_hash`, over :func:`rtref.scenefile.scene_to_dict`): change the scene, the
+(:func:`scene_hash`, over :func:`rtref.scene.scene_to_dict`): change the scene, the
 study's size or seed, or the reference's samples, and the key changes, so a stale
 reference is never read.
 """
@@ -31,13 +31,13 @@ def digest(data) -> str:
 
 
 def scene_hash(scene) -> str:
-    """A short hash of the whole scene, its render settings included (:func:`rtref.scenefile.scene_to_dict`).
+    """A short hash of the whole scene, its render settings included (:func:`rtref.scene.scene_to_dict`).
 
     Two scenes have the same hash exactly when they render the same image; the package
     version is part of it, so that a new tracer does not reuse old references.
     """
     import rtref
-    from rtref.scenefile import scene_to_dict
+    from rtref.scene import scene_to_dict
 
     return digest({"scene": scene_to_dict(scene), "rtref": rtref.__version__})
 
@@ -79,7 +79,7 @@ def reference_image(scene, cache_dir, workers: int = 1, scheduler: str | None = 
     """
     import numpy as np
 
-    from rtref.scenefile import scene_to_dict
+    from rtref.scene import scene_to_dict
 
     cache_dir = Path(cache_dir)
     key = scene_hash(scene)
