@@ -28,9 +28,10 @@
 #   `z = h / tan(beta)`; down the centre column the checks' frequency is
 #   `f(row) = h p / (2 s sin^2(beta) (1 + t^2))` cycles per pixel.
 #
-# **rtref functions introduced.** `rtref.aliasing`: `nyquist_demo`, `stripes_demo`,
-# `zone_plate_demo`, `jaggies_demo`, `wagon_wheel_demo`, `wagon_wheel_frames`,
-# `error_measures`, `alias_frequency`; `rtref.camera.eye_rays` for the derivation.
+# **rtref functions introduced.** `rtref.signals.demos`: `nyquist_demo`, `stripes_demo`,
+# `zone_plate_demo`, `jaggies_demo`, `wagon_wheel_demo`; `rtref.signals.patterns.wagon_wheel_frames`,
+# `rtref.signals.metrics.error_measures`, `rtref.signals.predictions.alias_frequency`;
+# `rtref.camera.eye_rays` for the derivation.
 
 # %%
 FIGURES = [
@@ -50,7 +51,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 import rtref
-from rtref import aliasing
+from rtref.signals import demos, patterns, predictions
 from rtref.camera import camera_frame, eye_rays
 from _common import LECTURE_SCENES, SCENES, Lecture, show
 
@@ -72,7 +73,7 @@ def measures_text(m):
 # are 0.9 and 0.1. No reconstruction can tell which one was there.
 
 # %%
-demo = aliasing.nyquist_demo(frequencies=(0.1, 0.4, 0.6, 0.9), n_samples=lec.pick(24, 16))
+demo = demos.nyquist_demo(frequencies=(0.1, 0.4, 0.6, 0.9), n_samples=lec.pick(24, 16))
 fig, axes = plt.subplots(4, 1, figsize=(9, 7), sharex=True, layout="constrained")
 for k, ax in enumerate(axes):
     f, fa = demo["frequencies"][k], demo["alias_frequencies"][k]
@@ -94,7 +95,7 @@ lec.save(fig, "04_nyquist.png")
 # each pixel would show if it averaged the pattern over its area) are not.
 
 # %%
-stripes = aliasing.stripes_demo(width=lec.pick(64, 32), height=12)
+stripes = demos.stripes_demo(width=lec.pick(64, 32), height=12)
 fig, axes = plt.subplots(2, 2, figsize=(10, 2.8), layout="constrained")
 for k, f in enumerate(stripes["frequencies"]):
     show(axes[0, k], stripes["sampled"][k], f"{f:.2f} cycles/pixel, one sample per pixel centre",
@@ -116,7 +117,7 @@ print(f"stripes 0.45 and 0.55: max difference of the sampled images "
 # ray per pixel).
 
 # %%
-jag = aliasing.jaggies_demo(size=lec.pick(48, 32))
+jag = demos.jaggies_demo(size=lec.pick(48, 32))
 centre = jag["results"]["center"]
 whitted = rtref.render(SCENES / "whitted.toml", width=lec.pick(160, 80), height=lec.pick(120, 60), max_depth=2)
 H, W = whitted.image.shape[:2]
@@ -141,7 +142,7 @@ print(f"edge at one sample per pixel: {measures_text(centre)}")
 # spectrum has a strong peak, far above what noise would give.
 
 # %%
-zp = aliasing.zone_plate_demo(size=lec.pick(256, 96), spp=1)
+zp = demos.zone_plate_demo(size=lec.pick(256, 96), spp=1)
 regular = zp["results"]["regular"]
 size = zp["exact"].shape[0]
 nyquist_radius = math.pi * 0.5 / zp["k"]  # local frequency k r / pi = 1/2
@@ -173,7 +174,7 @@ print(f"  one sample per pixel: {measures_text(regular)}")
 # whole spacing while the shutter is open (the numbers are printed below the figure).
 
 # %%
-wheel = aliasing.wagon_wheel_demo(n_spokes=8, fps=24.0, shutter=0.5,
+wheel = demos.wagon_wheel_demo(n_spokes=8, fps=24.0, shutter=0.5,
                                   revolutions_per_second=np.linspace(0.05, 6.0, lec.pick(120, 40)))
 spacing = 2 * np.pi / 8
 rps = wheel["omega"] / (2 * np.pi)
@@ -190,8 +191,8 @@ ax.set_ylim(-0.7, 2.1)
 ax.legend(fontsize=7)
 omega = 2 * np.pi * 2.9
 n_frames, n_close = 24, 6
-film = aliasing.wagon_wheel_frames(omega, 24.0, 8, n_frames)
-fast = aliasing.wagon_wheel_frames(omega, 24.0 * 16, 8, n_close * 16)
+film = patterns.wagon_wheel_frames(omega, 24.0, 8, n_frames)
+fast = patterns.wagon_wheel_frames(omega, 24.0 * 16, 8, n_close * 16)
 ax = axes[1]
 ax.imshow(fast, aspect="auto", cmap="gray", extent=[0, 360, n_close / 24, 0], interpolation="nearest")
 for k in range(n_close):
@@ -207,7 +208,7 @@ for ax in axes[1:]:
 lec.save(fig, "04_wagon_wheel.png")
 still = [k * 24 / 8 for k in (1, 2)]
 print(f"the wheel looks still at {still} rev/s; at 2.9 rev/s it seems to turn "
-      f"{aliasing.wheel_apparent_rotation(omega, 24.0, 8) / spacing:+.4f} spoke spacings per frame "
+      f"{predictions.wheel_apparent_rotation(omega, 24.0, 8) / spacing:+.4f} spoke spacings per frame "
       f"(truly {omega / 24 / spacing:.4f})")
 clear = np.abs(wheel["predicted"]) < 0.45 * spacing  # at half a spacing per frame the direction is ambiguous
 print(f"max |measured - predicted| apparent rotation, away from half a spacing per frame: "
@@ -318,7 +319,7 @@ ax.set_title("f(row), the checks' frequency\ndown the image", fontsize=9)
 ax = axes[1, 2]
 row_f4 = brentq(lambda r: frequency(r) - 4.0, horizon_row + 1e-9, H)  # nearer the horizon it only gets denser
 rr = np.linspace(row_f4, bottom, 4000)
-ax.plot(aliasing.alias_frequency(frequency(rr)), rr, color="k", lw=1)
+ax.plot(predictions.alias_frequency(frequency(rr)), rr, color="k", lw=1)
 for m in range(1, 4):  # where the checks alias to frequency 0: wide blotches instead of checks
     r_m = brentq(lambda r: frequency(r) - m, horizon_row + 1e-9, H)
     ax.axhline(r_m, color="0.5", lw=0.6, ls="--")

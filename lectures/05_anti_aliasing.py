@@ -27,8 +27,8 @@
 # **rtref functions introduced.** `rtref.render(..., sampler="regular" | "jittered" |
 # "adaptive", spp=...)`, `result.samples_per_pixel`, `rtref.scenefile.with_overrides` (for
 # the adaptive threshold), `rtref.sampling.pixel_samples`,
-# `rtref.sampling.adaptive_sample`, `rtref.aliasing.comb_demo`,
-# `rtref.aliasing.zone_plate_demo`, `rtref.aliasing.error_measures`.
+# `rtref.sampling.adaptive_sample`, `rtref.signals.demos.comb_demo`,
+# `rtref.signals.demos.zone_plate_demo`, `rtref.signals.metrics.error_measures`.
 
 # %%
 FIGURES = [
@@ -51,7 +51,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 import rtref
-from rtref import aliasing, sampling
+from rtref import sampling
+from rtref.signals import demos, metrics, patterns, predictions
 from rtref.camera import camera_frame
 from rtref.scenefile import with_overrides
 from _common import LECTURE_SCENES, SCENES, Lecture, show
@@ -77,7 +78,7 @@ SAMPLERS = {  # name -> render settings
 
 # %%
 BW, BH = 4, 3
-disk = functools.partial(aliasing.disk, center=(-1.2, 5.2), radius=5.0)
+disk = functools.partial(patterns.disk, center=(-1.2, 5.2), radius=5.0)
 recorded = []
 
 
@@ -87,12 +88,12 @@ def record(xy):
 
 
 _, adaptive_counts = sampling.adaptive_sample(record, BW, BH, threshold=0.1, max_level=2)
-patterns = {name: sampling.pixel_samples(cfg["sampler"], BW, BH, cfg["spp"], rng=1)[0]
+point_sets = {name: sampling.pixel_samples(cfg["sampler"], BW, BH, cfg["spp"], rng=1)[0]
             for name, cfg in SAMPLERS.items() if cfg["sampler"] != "adaptive"}
-patterns["adaptive (max_level 2)"] = np.concatenate(recorded)
-fig, axes = plt.subplots(1, len(patterns), figsize=(15, 2.9), layout="constrained")
+point_sets["adaptive (max_level 2)"] = np.concatenate(recorded)
+fig, axes = plt.subplots(1, len(point_sets), figsize=(15, 2.9), layout="constrained")
 theta = np.linspace(0, np.pi / 2, 100)
-for ax, (name, xy) in zip(axes, patterns.items()):
+for ax, (name, xy) in zip(axes, point_sets.items()):
     inside = disk(xy) > 0
     ax.plot(-1.2 + 5 * np.cos(theta), 5.2 - 5 * np.sin(theta), color="0.5", lw=1)
     ax.scatter(xy[inside, 0], xy[inside, 1], s=9, color="tab:red", zorder=3)
@@ -231,13 +232,13 @@ for name, sampler in [("regular grid", "regular"), ("jittered", "jittered")]:
     for m in range(1, lec.pick(7, 4)):
         name_m = "center" if m == 1 and sampler == "regular" else sampler  # a 1x1 grid is the centre sample
         img = rtref.render(horizon, width=SW, height=SH, sampler=name_m, spp=m * m).image.mean(-1)
-        points.append((m * m, aliasing.error_measures(img, reference)))
+        points.append((m * m, metrics.error_measures(img, reference)))
     curves[name] = points
 points = []
 for level in range(1, lec.pick(5, 3)):  # the checks are black or white: any threshold below their contrast
     scene = with_overrides(horizon, adaptive_threshold=0.1, adaptive_max_level=level)  # acts the same
     r = rtref.render(scene, width=SW, height=SH, sampler="adaptive")
-    points.append((r.stats["mean_spp"], aliasing.error_measures(r.image.mean(-1), reference)))
+    points.append((r.stats["mean_spp"], metrics.error_measures(r.image.mean(-1), reference)))
 curves["adaptive (max_level 1, 2, ...)"] = points
 fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), layout="constrained")
 for name, pts in curves.items():
@@ -276,7 +277,7 @@ cases = [("1 sample per pixel", 1, math.pi / (3 * zsize / 8)), ("4x4 samples, 4x
                                                                  4 * math.pi / (3 * zsize / 8))]
 fig, axes = plt.subplots(2, 3, figsize=(12, 8.4), layout="constrained")
 for row, (label, spp, k) in enumerate(cases):
-    zp = aliasing.zone_plate_demo(size=zsize, spp=spp, k=k)
+    zp = demos.zone_plate_demo(size=zsize, spp=spp, k=k)
     show(axes[row, 0], zp["exact"], f"exact ({label})", linear=False, cmap="gray", vmin=0, vmax=1)
     for col, name in enumerate(["regular", "jittered"], start=1):
         res = zp["results"][name]
@@ -302,7 +303,7 @@ lec.save(fig, "05_jitter_zone_plate.png")
 # - (e) 16 jittered samples per pixel: a little noise, no pattern.
 
 # %%
-comb = aliasing.comb_demo()
+comb = demos.comb_demo()
 labels = {
     "a": "(a) teeth 2.5 px wide, 1 sample/pixel",
     "b": "(b) teeth 1.01 px wide, 1 regular sample/pixel",
@@ -316,7 +317,7 @@ widths = {"a": 2.5, "b": 1.01, "c": 1.01, "d": 1.01, "e": 1.01}
 def harmonic_periods(w, count=5):
     """Alias period (pixels) of the harmonics m = 1..count of teeth w pixels wide, one sample per pixel."""
     f = np.arange(1, count + 1) / w
-    a = aliasing.alias_frequency(f)
+    a = predictions.alias_frequency(f)
     return np.where(a > 1e-9, 1 / np.where(a > 1e-9, a, 1), np.inf)
 
 

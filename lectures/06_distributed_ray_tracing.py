@@ -57,7 +57,9 @@
 # `glossy_transmission`; `rtref.distributed.PixelDimensions` (the per-pixel strata),
 # `rtref.glossy.lobe_exponent`, `rtref.glossy.lobe_density`, `rtref.glossy.sample_lobe`,
 # `rtref.camera.thin_lens`, `rtref.area_lights.AreaLight`, `rtref.area_lights.LightSampler`,
-# `rtref.importance.BlockTable`, `rtref.scene.replace`.
+# `rtref.importance.BlockTable`, `rtref.scene.replace`; the exact references of
+# `rtref.signals.references`: `penumbra_irradiance` (Lambert's polygon formula,
+# `lambert_polygon`), `moving_disk_coverage`, `circle_of_confusion`, `measured_blur_radius`.
 
 # %%
 FIGURES = [
@@ -89,6 +91,8 @@ from rtref.distributed import PixelDimensions
 from rtref.glossy import lobe_density, lobe_exponent, sample_lobe
 from rtref.scene import Light, replace
 from rtref.scenefile import with_overrides
+from rtref.signals.references import (circle_of_confusion, measured_blur_radius, moving_disk_coverage,
+                                      penumbra_irradiance)
 from _common import SCENES, Lecture, rays_text, show
 
 lec = Lecture(FIGURES)
@@ -378,20 +382,9 @@ def moving_disk_scene(shutter, spp):
                                        spp=spp, sampler="jittered", max_depth=0, ambient=[1, 1, 1]))
 
 
-def moving_disk_exact(shutter, rows_per_pixel=64):
+def moving_disk_exact(shutter):
     """Each pixel's time-averaged coverage: closed form in x and t, midpoint rule in y."""
-    t0, t1 = shutter
-    T = t1 - t0
-    x0 = -MB_W * MB_PX / 2 + np.arange(MB_W) * MB_PX                    # left edges of the columns
-    y = MB_VH / 2 - (np.arange(MB_H * rows_per_pixel) + 0.5) * MB_PX / rows_per_pixel
-    h = np.sqrt(np.maximum(DISK_R**2 - (y - DISK_C[1]) ** 2, 0))[:, None]
-
-    def Q(s):                                 # the antiderivative of clip(s, t0, t1) - t0
-        return np.where(s < t0, 0.0, np.where(s <= t1, (s - t0) ** 2 / 2, T**2 / 2 + T * (s - t1)))
-
-    s0, s1, w = (x0 - DISK_C[0] + h) / SPEED, (x0 + MB_PX - DISK_C[0] + h) / SPEED, 2 * h / SPEED
-    cover = SPEED * (Q(s1) - Q(s0) - Q(s1 - w) + Q(s0 - w)) / (T * MB_PX)
-    return cover.reshape(MB_H, rows_per_pixel, MB_W).mean(axis=1)
+    return moving_disk_coverage(-MB_W * MB_PX / 2, MB_VH / 2, MB_PX, MB_W, MB_H, DISK_C, DISK_R, SPEED, shutter)
 
 
 MB_SPP = lec.pick(64, 16)
@@ -461,7 +454,7 @@ pixel = 2 * z_f * math.tan(math.radians(dof.camera.fov) / 2) / DOF_SIZE["height"
 for o in dof.objects:
     if o.type == "sphere":
         z = float(np.dot(np.subtract(o.center, dof.camera.position), -w))
-        d = 2 * dof.camera.aperture * abs(z - z_f) / z
+        d = circle_of_confusion(dof.camera.aperture, z_f, z)
         print(f"  ball {o.material:6s} at depth {z:5.2f}: blur disk 2 A |z - z_f| / z = {d:.4f} on the plane in "
               f"focus, {d / pixel:5.1f} pixels at {DOF_SIZE['height']} rows (aperture {dof.camera.aperture})")
 
@@ -489,13 +482,8 @@ def blur_spot(z, spp):
                                         "aperture": COC_A, "focus_distance": COC_F},
                    width=COC_N, height=COC_N, spp=spp, sampler="jittered", max_depth=0, ambient=[1, 1, 1])
     image = rtref.render(rtref.load_scene(d)).image[..., 0]
-    yy, xx = np.mgrid[0:COC_N, 0:COC_N] + 0.5
-    total = image.sum()
-    cx, cy = (image * xx).sum() / total, (image * yy).sum() / total
-    second = (image * ((xx - cx) ** 2 + (yy - cy) ** 2)).sum() / total
     sphere_px = COC_F * math.tan(math.asin(radius / z)) / COC_PX           # its pinhole image's radius
-    blur = math.sqrt(max(2 * (second - sphere_px**2 / 2 - 1 / 6), 0))
-    return image, 2 * blur * COC_PX
+    return image, 2 * measured_blur_radius(image, sphere_px) * COC_PX
 
 
 spots = {z: blur_spot(z, lec.pick(256, 32)) for z in DEPTHS}
@@ -505,11 +493,11 @@ shown = [z for z in DEPTHS if z in (2.5, 3.5, 5.0, 10.0, 12.0, 40.0)]
 for ax, z in zip(top.subplots(1, len(shown)), shown):
     image, measured = spots[z]
     show(ax, image / image.max(), f"z = {z}: measured {measured:.3f}", linear=False, cmap="magma", vmin=0, vmax=1)
-    predicted = 2 * COC_A * abs(z - COC_F) / z / COC_PX
+    predicted = circle_of_confusion(COC_A, COC_F, z) / COC_PX
     ax.add_patch(plt.Circle((COC_N / 2 - 0.5, COC_N / 2 - 0.5), predicted / 2, fill=False, ec="cyan", lw=0.8))
 ax = bottom.subplots()
 zz = np.linspace(1.8, 45, 500)
-ax.plot(zz, 2 * COC_A * np.abs(zz - COC_F) / zz, color="0.3", label="predicted 2 A |z - z_f| / z")
+ax.plot(zz, circle_of_confusion(COC_A, COC_F, zz), color="0.3", label="predicted 2 A |z - z_f| / z")
 ax.plot(DEPTHS, [spots[z][1] for z in DEPTHS], "o", color="tab:red", label="measured (second moment of the render)")
 ax.axhline(2 * COC_A, color="0.6", ls=":", lw=0.8, label="lens diameter 2 A")
 ax.axvline(COC_F, color="tab:green", ls="--", lw=0.8, label="plane in focus z_f")
@@ -523,7 +511,7 @@ ax.set_title(f"circle of confusion, lens radius A = {COC_A}, focus z_f = {COC_F}
 ax.legend(fontsize=8)
 lec.save(fig, "06_circle_of_confusion.png")
 for z in DEPTHS:
-    predicted = 2 * COC_A * abs(z - COC_F) / z
+    predicted = circle_of_confusion(COC_A, COC_F, z)
     print(f"circle of confusion at z = {z:5.1f}: predicted {predicted:.4f}, measured {spots[z][1]:.4f}")
 
 # %% [markdown]
@@ -568,7 +556,8 @@ lec.save(fig, "06_penumbra.png")
 # light `(q, 2, z)` is seen from the floor point `(x, 0, z')` when the segment between them
 # passes height 1 at `(x + q) / 2 >= 0`, so the visible part of the light is the rectangle
 # `q >= max(-1, -x)`: all of it for `x >= 1`, none for `x <= -1` (the umbra), a growing
-# strip in between (the penumbra). Its irradiance is exact by Lambert's formula. The light
+# strip in between (the penumbra). Its irradiance is exact by Lambert's formula
+# (`rtref.signals.references.penumbra_irradiance`). The light
 # emits unit radiance (`intensity` 4 over its area 4, `falloff = "inverse_square"`), so a
 # pixel of the white floor (`kd = 1`) shows the irradiance in units of the radiance: the
 # reference numbers 0.1164, 0.3761, 0.5841 at `x = -0.5, 0, 0.5`. The irradiance with the
@@ -578,35 +567,6 @@ lec.save(fig, "06_penumbra.png")
 
 
 # %%
-def lambert_polygon(p, normal, vertices):
-    """Irradiance at points ``p`` (..., 3) from polygons ``vertices`` (..., k, 3) of unit radiance."""
-    v = vertices - p[..., None, :]
-    v = v / np.linalg.norm(v, axis=-1, keepdims=True)
-    w = np.roll(v, -1, axis=-2)
-    theta = np.arccos(np.clip((v * w).sum(-1), -1, 1))
-    g = np.cross(v, w)
-    g = g / np.linalg.norm(g, axis=-1, keepdims=True)
-    return np.abs(0.5 * (theta * (g @ normal)).sum(-1))
-
-
-def light_quad(lo):
-    """The rectangle q in [lo, 1], z in [-1, 1] of the light, at height 2, for each ``lo`` (...)."""
-    lo = np.asarray(lo, dtype=float)
-    one, two = np.ones_like(lo), np.full_like(lo, 2.0)
-    return np.stack([np.stack([lo, two, -one], -1), np.stack([one, two, -one], -1),
-                     np.stack([one, two, one], -1), np.stack([lo, two, one], -1)], -2)
-
-
-def penumbra_exact(x, z=0.0):
-    """Irradiance at the floor points (x, 0, z) from the part of the light seen past the edge, and unoccluded."""
-    x, z = np.broadcast_arrays(np.asarray(x, float), np.asarray(z, float))
-    p = np.stack([x, np.zeros_like(x), z], -1)
-    up = np.array([0.0, 1.0, 0.0])
-    lo = np.maximum(-1.0, -x)
-    seen = np.where(lo < 1, lambert_polygon(p, up, light_quad(np.minimum(lo, 1 - 1e-12))), 0.0)
-    return seen, lambert_polygon(p, up, light_quad(np.full_like(x, -1.0)))
-
-
 def penumbra_scene(width, height, view_height, samples, spp=1, sampler="center"):
     light = {"type": "rect", "position": [0, 2, 0], "normal": [0, -1, 0], "up": [0, 0, 1], "size": [2, 2],
              "intensity": 4.0, "falloff": "inverse_square", "samples": samples}
@@ -620,17 +580,17 @@ def penumbra_scene(width, height, view_height, samples, spp=1, sampler="center")
 
 
 print(f"Lambert reference at x = -1, -0.5, 0, 0.5, 1: "
-      f"{np.round(penumbra_exact([-1, -0.5, 0, 0.5, 1])[0], 4).tolist()} (unit: the light's radiance)")
+      f"{np.round(penumbra_irradiance([-1, -0.5, 0, 0.5, 1])[0], 4).tolist()} (unit: the light's radiance)")
 PW, PH = lec.pick(200, 80), lec.pick(100, 40)
 top_view = rtref.render(penumbra_scene(PW, PH, 3.0, lec.pick(16, 4), spp=lec.pick(4, 1),
                                        sampler="jittered" if not lec.quick else "center"))
 gx = -3 + 6 * (np.arange(PW) + 0.5) / PW
 gz = -(1.5 - 3 * (np.arange(PH) + 0.5) / PH)             # image up is -z
-exact_2d = penumbra_exact(gx[None, :], gz[:, None])[0]
+exact_2d = penumbra_irradiance(gx[None, :], gz[:, None])[0]
 LINE_W, LINE_M = lec.pick(161, 81), lec.pick(256, 64)
 line = rtref.render(penumbra_scene(LINE_W, 1, 4 / LINE_W, LINE_M))
 lx = -2 + 4 * (np.arange(LINE_W) + 0.5) / LINE_W
-seen, full = penumbra_exact(lx)
+seen, full = penumbra_irradiance(lx)
 rendered = line.image[0, :, 0]
 
 fig = plt.figure(figsize=(14, 7.4), layout="constrained")

@@ -61,7 +61,8 @@ import time
 import numpy as np
 
 import rtref
-from rtref import aliasing
+from rtref.signals import demos, metrics
+from rtref.bench.timing import repeat_timed
 from rtref.camera import camera_frame
 from rtref.study import (PatternTarget, SceneTarget, best_within_budget, fit_slopes, markdown_table,
                          pareto_front, pattern_settings, pattern_study, plot_costs, plot_error_vs_time,
@@ -169,8 +170,8 @@ exact_vertical[:, :PSIZE // 2] = 1.0
 exact_vertical[:, PSIZE // 2] = offsets
 vertical = []
 for spp in [4, 16, 64, 256][:lec.pick(4, 3)]:
-    image, _ = aliasing.render_pattern(vertical_edges, PSIZE, PSIZE, "regular", spp)
-    vertical.append((spp, aliasing.rmse(image, exact_vertical)))
+    image, _ = demos.render_pattern(vertical_edges, PSIZE, PSIZE, "regular", spp)
+    vertical.append((spp, metrics.rmse(image, exact_vertical)))
 vertical_slope = np.polyfit(np.log([n for n, _ in vertical]), np.log([e for _, e in vertical]), 1)[0]
 print(f"regular grid on edges parallel to it: RMSE " + ", ".join(f"{e:.2g} at {n}" for n, e in vertical)
       + f" spp; slope {vertical_slope:+.2f} (slanted edge: {edge.slopes['mean_spp']['regular']:+.2f}); "
@@ -498,12 +499,9 @@ ax.set_title("every row of the three studies", fontsize=9)
 ax.grid(True, which="both", alpha=0.3)
 ax.legend(fontsize=8)
 scene = rtref.load_scene(SCENES / "whitted.toml")
-wall, cpu = [], []
-for _ in range(lec.pick(12, 4)):
-    start, start_cpu = time.perf_counter(), time.process_time()
-    rtref.render(scene, width=WW, height=WH, sampler="regular", spp=base["spp"])
-    wall.append(time.perf_counter() - start)
-    cpu.append(time.process_time() - start_cpu)
+runs = repeat_timed(lambda: rtref.render(scene, width=WW, height=WH, sampler="regular", spp=base["spp"]),
+                    lec.pick(12, 4))
+wall, cpu = runs.wall, runs.cpu
 ax = axes[1]
 ax.plot(range(1, len(wall) + 1), wall, "o-", label="wall time")
 ax.plot(range(1, len(cpu) + 1), cpu, "s-", label="CPU time")

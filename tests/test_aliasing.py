@@ -1,4 +1,4 @@
-"""Tests of rtref.aliasing: exact references, predictions, measures and the demos."""
+"""Tests of rtref.signals: exact references, predictions, measures and the demos."""
 
 import functools
 import math
@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rtref import aliasing, sampling
+from rtref import sampling
+from rtref.signals import demos, metrics, patterns, predictions, references
 
 
 def brute_force(pattern, width, height, n=64):
@@ -20,10 +21,10 @@ def brute_force(pattern, width, height, n=64):
 def edge_slope(sampler, seed, spps=(4, 16, 64, 256), size=32):
     normal = (1.0, -0.37)
     offset = normal[0] * size / 2 + normal[1] * size / 2 + 0.123
-    exact = aliasing.halfplane_coverage(size, size, normal, offset)
+    exact = references.halfplane_coverage(size, size, normal, offset)
     edge = (exact > 0) & (exact < 1)
-    pattern = functools.partial(aliasing.halfplane, normal=normal, offset=offset)
-    errors = [aliasing.rmse(aliasing.render_pattern(pattern, size, size, sampler, spp, rng=seed)[0][edge], exact[edge])
+    pattern = functools.partial(patterns.halfplane, normal=normal, offset=offset)
+    errors = [metrics.rmse(demos.render_pattern(pattern, size, size, sampler, spp, rng=seed)[0][edge], exact[edge])
               for spp in spps]
     return np.polyfit(np.log(spps), np.log(errors), 1)[0]
 
@@ -33,11 +34,11 @@ def edge_slope(sampler, seed, spps=(4, 16, 64, 256), size=32):
 
 def test_alias_frequency_formula():
     f = np.array([0.1, 0.3, 0.5, 0.7, 0.9, 1.01, 1.6, 2.0])
-    assert np.allclose(aliasing.alias_frequency(f), [0.1, 0.3, 0.5, 0.3, 0.1, 0.01, 0.4, 0.0])
+    assert np.allclose(predictions.alias_frequency(f), [0.1, 0.3, 0.5, 0.3, 0.1, 0.01, 0.4, 0.0])
 
 
 def test_nyquist_demo_alias_passes_through_the_samples():
-    demo = aliasing.nyquist_demo(frequencies=(0.2, 0.8, 1.3), n_samples=20, oversample=8, phase=0.4)
+    demo = demos.nyquist_demo(frequencies=(0.2, 0.8, 1.3), n_samples=20, oversample=8, phase=0.4)
     on_samples = demo["alias"][:, ::8]
     assert np.allclose(on_samples, demo["samples"], atol=1e-12)
     assert np.allclose(demo["alias_frequencies"], [0.2, 0.2, 0.3])
@@ -45,7 +46,7 @@ def test_nyquist_demo_alias_passes_through_the_samples():
 
 
 def test_stripes_045_and_055_look_the_same_at_one_sample_per_pixel():
-    demo = aliasing.stripes_demo(width=48, height=8)
+    demo = demos.stripes_demo(width=48, height=8)
     assert np.allclose(demo["sampled"][0], demo["sampled"][1], atol=1e-12)
     assert np.ptp(demo["sampled"][0]) > 0.9  # a strong pattern, not a flat grey
     assert not np.allclose(demo["exact"][0], demo["exact"][1], atol=0.05)  # the true images differ
@@ -53,8 +54,8 @@ def test_stripes_045_and_055_look_the_same_at_one_sample_per_pixel():
 
 @pytest.mark.parametrize("f, angle", [(0.3, 0.0), (0.45, 0.7), (0.8, 2.0)])
 def test_stripes_exact_average_matches_brute_force(f, angle):
-    exact = aliasing.stripes_pixel_average(9, 7, f, angle, phase=0.3)
-    brute = brute_force(functools.partial(aliasing.stripes, f=f, angle=angle, phase=0.3), 9, 7)
+    exact = references.stripes_pixel_average(9, 7, f, angle, phase=0.3)
+    brute = brute_force(functools.partial(patterns.stripes, f=f, angle=angle, phase=0.3), 9, 7)
     assert np.abs(exact - brute).max() < 1e-3
 
 
@@ -63,8 +64,8 @@ def test_stripes_exact_average_matches_brute_force(f, angle):
 
 @pytest.mark.parametrize("k, center", [(0.2, (7.3, 5.9)), (0.05, (0.0, 0.0)), (0.6, (8.0, 6.0))])
 def test_zone_plate_exact_average_matches_a_fine_grid(k, center):
-    exact = aliasing.zone_plate_pixel_average(16, 12, k, center)
-    brute = brute_force(functools.partial(aliasing.zone_plate, k=k, center=center), 16, 12)
+    exact = references.zone_plate_pixel_average(16, 12, k, center)
+    brute = brute_force(functools.partial(patterns.zone_plate, k=k, center=center), 16, 12)
     assert exact.shape == (12, 16)
     assert np.abs(exact - brute).max() < 2e-3 * max(1.0, k / 0.2) ** 2
 
@@ -72,7 +73,7 @@ def test_zone_plate_exact_average_matches_a_fine_grid(k, center):
 def test_zone_plate_phantoms_appear_with_regular_sampling_not_with_jittered():
     from scipy.ndimage import gaussian_filter
 
-    demo = aliasing.zone_plate_demo(size=128, seed=0)
+    demo = demos.zone_plate_demo(size=128, seed=0)
     yy, xx = np.mgrid[:128, :128] + 0.5
     predicted = demo["phantoms"]
     assert any(np.allclose(p, [112, 64]) for p in predicted)  # 3/8 of the size right of the centre
@@ -95,30 +96,30 @@ def test_zone_plate_phantoms_appear_with_regular_sampling_not_with_jittered():
 
 def test_halfplane_coverage_matches_brute_force():
     for normal, offset in [((0.3, -1.0), -3.0), ((-1.0, 0.4), -5.0), ((1.0, 1.0), 9.1)]:
-        exact = aliasing.halfplane_coverage(12, 9, normal, offset)
-        brute = brute_force(functools.partial(aliasing.halfplane, normal=normal, offset=offset), 12, 9)
+        exact = references.halfplane_coverage(12, 9, normal, offset)
+        brute = brute_force(functools.partial(patterns.halfplane, normal=normal, offset=offset), 12, 9)
         assert np.abs(exact - brute).max() < 2e-3
 
 
 def test_halfplane_coverage_axis_aligned_is_exact():
-    cover = aliasing.halfplane_coverage(4, 2, (1.0, 0.0), 2.25)
+    cover = references.halfplane_coverage(4, 2, (1.0, 0.0), 2.25)
     assert np.array_equal(cover, [[1, 1, 0.25, 0], [1, 1, 0.25, 0]])
-    cover = aliasing.halfplane_coverage(1, 3, (0.0, -2.0), -2.0)  # y >= 1
+    cover = references.halfplane_coverage(1, 3, (0.0, -2.0), -2.0)  # y >= 1
     assert np.array_equal(cover[:, 0], [0, 1, 1])
 
 
 @given(angle=st.floats(0, 2 * np.pi), offset=st.floats(-10, 10))
 def test_complementary_halfplanes_cover_each_pixel_once(angle, offset):
     n = (math.cos(angle), math.sin(angle))
-    a = aliasing.halfplane_coverage(6, 5, n, offset)
-    b = aliasing.halfplane_coverage(6, 5, (-n[0], -n[1]), -offset)
+    a = references.halfplane_coverage(6, 5, n, offset)
+    b = references.halfplane_coverage(6, 5, (-n[0], -n[1]), -offset)
     assert np.all((a >= 0) & (a <= 1))
     assert np.allclose(a + b, 1, atol=1e-12)
 
 
 def test_disk_coverage_matches_brute_force_and_sums_to_the_area():
-    exact = aliasing.disk_coverage(12, 9, (5.3, 4.1), 3.7)
-    brute = brute_force(functools.partial(aliasing.disk, center=(5.3, 4.1), radius=3.7), 12, 9)
+    exact = references.disk_coverage(12, 9, (5.3, 4.1), 3.7)
+    brute = brute_force(functools.partial(patterns.disk, center=(5.3, 4.1), radius=3.7), 12, 9)
     assert np.abs(exact - brute).max() < 3e-3
     assert math.isclose(exact.sum(), math.pi * 3.7**2, rel_tol=1e-12)
 
@@ -132,21 +133,21 @@ def test_polygon_coverage_matches_brute_force_and_sums_to_the_area():
         return np.all(np.array(sides) >= 0, axis=0).astype(float)
 
     for vertices in (tri, tri[::-1]):  # either orientation
-        exact = aliasing.polygon_coverage(vertices, 12, 9)
+        exact = references.polygon_coverage(vertices, 12, 9)
         assert math.isclose(exact.sum(), 34.415, rel_tol=1e-12)  # the shoelace area
     assert np.abs(exact - brute_force(inside, 12, 9)).max() < 2e-3
 
 
 def test_polygon_coverage_of_a_concave_polygon_clipped_by_the_image():
     l_shape = [(-1, -1), (3, -1), (3, 1), (1, 1), (1, 3), (-1, 3)]  # an L, partly outside
-    cover = aliasing.polygon_coverage(l_shape, 3, 3)
+    cover = references.polygon_coverage(l_shape, 3, 3)
     assert np.array_equal(cover, [[1, 1, 1], [1, 0, 0], [1, 0, 0]])
 
 
 def test_comb_coverage_is_the_teeth_area():
-    cover = aliasing.comb_coverage(21, 10, 20, 1.01, 10)
+    cover = references.comb_coverage(21, 10, 20, 1.01, 10)
     assert math.isclose(cover.sum(), 20 * 1.01 * 10 / 2, rel_tol=1e-12)
-    brute = brute_force(functools.partial(aliasing.comb, n_teeth=20, tooth_width=1.01, tooth_height=10), 21, 10, n=32)
+    brute = brute_force(functools.partial(patterns.comb, n_teeth=20, tooth_width=1.01, tooth_height=10), 21, 10, n=32)
     assert np.abs(cover - brute).max() < 0.02
 
 
@@ -160,10 +161,10 @@ def test_edge_error_falls_like_n_to_minus_one_half_for_random_and_faster_for_jit
 
 def test_smooth_error_falls_like_n_to_minus_one_for_regular_and_jittered():
     k, c, spps = 0.004, (16.3, 15.7), (4, 16, 64, 256)
-    exact = aliasing.zone_plate_pixel_average(32, 32, k, c)
-    pattern = functools.partial(aliasing.zone_plate, k=k, center=c)
+    exact = references.zone_plate_pixel_average(32, 32, k, c)
+    pattern = functools.partial(patterns.zone_plate, k=k, center=c)
     for sampler in ("regular", "jittered"):
-        errors = [aliasing.rmse(aliasing.render_pattern(pattern, 32, 32, sampler, n, rng=0)[0], exact) for n in spps]
+        errors = [metrics.rmse(demos.render_pattern(pattern, 32, 32, sampler, n, rng=0)[0], exact) for n in spps]
         assert -1.2 < np.polyfit(np.log(spps), np.log(errors), 1)[0] < -0.85
 
 
@@ -171,7 +172,7 @@ def test_smooth_error_falls_like_n_to_minus_one_for_regular_and_jittered():
 
 
 def test_comb_aliases_with_period_101_and_jittering_removes_the_peak():
-    demo = aliasing.comb_demo("bcd", seed=0)
+    demo = demos.comb_demo("bcd", seed=0)
     b, c = demo["b"], demo["c"]
     assert b["predicted_period"] == pytest.approx(101.0)
     assert abs(b["period"] - 101) < 2
@@ -182,9 +183,9 @@ def test_comb_aliases_with_period_101_and_jittering_removes_the_peak():
 
 
 def test_comb_alias_period_prediction():
-    assert aliasing.comb_alias_period(1.01) == pytest.approx(101.0)
-    assert aliasing.comb_alias_period(2.5, harmonics=3) == pytest.approx(5.0)
-    assert aliasing.comb_alias_period(1.0) == math.inf
+    assert predictions.comb_alias_period(1.01) == pytest.approx(101.0)
+    assert predictions.comb_alias_period(2.5, harmonics=3) == pytest.approx(5.0)
+    assert predictions.comb_alias_period(1.0) == math.inf
 
 
 # --------------------------------------------------------------------------- wagon wheel
@@ -194,15 +195,22 @@ def test_wagon_wheel_apparent_rotation_matches_the_prediction():
     n, fps = 8, 24.0
     rps = np.array([0.5, 1.0, 2.9, 3.1, 4.4, 5.5])  # away from half a spoke per frame
     omega = 2 * np.pi * rps
-    predicted = aliasing.wheel_apparent_rotation(omega, fps, n)
-    measured = [aliasing.measured_rotation(aliasing.wagon_wheel_frames(w, fps, n, 5), n) for w in omega]
+    predicted = predictions.wheel_apparent_rotation(omega, fps, n)
+    measured = [predictions.measured_rotation(patterns.wagon_wheel_frames(w, fps, n, 5), n) for w in omega]
     assert np.allclose(np.array(measured), predicted[:, None], atol=1e-9)
     assert predicted[2] < 0 < predicted[3]  # 2.9 rev/s turns backwards on film, 3.1 forwards
-    assert aliasing.wheel_apparent_rotation(2 * np.pi * 3.0, fps, n) == pytest.approx(0.0)  # stands still
+    assert predictions.wheel_apparent_rotation(2 * np.pi * 3.0, fps, n) == pytest.approx(0.0)  # stands still
+
+
+def test_wagon_wheel_turns_at_omega_and_repeats_every_spoke_spacing():
+    theta = np.linspace(0, 2 * np.pi, 50)
+    assert np.allclose(patterns.wagon_wheel(theta, 0.3, 2.0, 8), patterns.wagon_wheel(theta - 0.6, 0.0, 2.0, 8))
+    assert np.allclose(patterns.wagon_wheel(theta + 2 * np.pi / 8, 0.0, 2.0, 8), patterns.wagon_wheel(theta, 0.0, 2.0, 8))
+    assert patterns.wagon_wheel(0.0, 0.0, 2.0, 8) == 1.0 and patterns.wagon_wheel(np.pi / 8, 0.0, 2.0, 8) < 1e-15
 
 
 def test_open_shutter_attenuates_the_spokes_as_predicted():
-    demo = aliasing.wagon_wheel_demo(revolutions_per_second=[0.5, 1.2, 4.1, 6.0], shutter=0.5, time_samples=64)
+    demo = demos.wagon_wheel_demo(revolutions_per_second=[0.5, 1.2, 4.1, 6.0], shutter=0.5, time_samples=64)
     assert np.allclose(demo["measured"], demo["predicted"], atol=1e-9)
     assert np.allclose(demo["attenuation"], demo["predicted_attenuation"], atol=2e-3)
     assert demo["predicted_attenuation"][3] < 1e-12  # a whole spoke spacing while the shutter is open
@@ -218,17 +226,17 @@ def test_aliasing_measure_tells_structure_from_noise():
     noise = rng.normal(0, 0.1, (64, 64))
     x = np.arange(64)
     pattern = 0.1 * np.sqrt(2) * np.cos(2 * np.pi * 3 * x / 64)[None, :] * np.ones((64, 1))
-    baseline = aliasing.noise_peak_to_mean((64, 64))
-    assert aliasing.aliasing_measure(noise, reference) < 2 * baseline
-    assert aliasing.aliasing_measure(pattern, reference) > 100 * baseline
-    assert math.isclose(aliasing.rmse(noise, reference), aliasing.rmse(pattern, reference), rel_tol=0.05)
-    m_noise, m_pattern = aliasing.error_measures(noise, reference), aliasing.error_measures(pattern, reference)
+    baseline = metrics.noise_peak_to_mean((64, 64))
+    assert metrics.aliasing_measure(noise, reference) < 2 * baseline
+    assert metrics.aliasing_measure(pattern, reference) > 100 * baseline
+    assert math.isclose(metrics.rmse(noise, reference), metrics.rmse(pattern, reference), rel_tol=0.05)
+    m_noise, m_pattern = metrics.error_measures(noise, reference), metrics.error_measures(pattern, reference)
     assert m_noise["structured"] < 0.25 * m_noise["noise"]
     assert m_pattern["structured"] > 2 * m_pattern["noise"]
 
 
 def test_jaggies_demo_reports_every_sampler():
-    demo = aliasing.jaggies_demo(size=32)
+    demo = demos.jaggies_demo(size=32)
     results = demo["results"]
     assert set(results) == {"center", "regular", "jittered", "adaptive"}
     assert results["regular"]["rmse"] < results["center"]["rmse"] / 3

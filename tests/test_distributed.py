@@ -5,13 +5,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
 
 import rtref
 from rtref import renderer
 from rtref.distributed import HashedDimensions, PixelDimensions
 from rtref.glossy import glossy_directions, lobe_density, lobe_exponent, sample_lobe
 from rtref.importance import BlockTable
+from rtref.signals.references import (circle_of_confusion, measured_blur_radius, moving_disk_coverage,
+                                      penumbra_irradiance)
 from tests.scenes import plane, point_light, scene_dict, sphere
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
@@ -27,34 +28,6 @@ def looking_down(height, view_height, **extra):
 
 
 # --------------------------------------------------------------------------- soft shadows
-
-
-def lambert_polygon(p, normal, vertices):
-    """Irradiance from a polygon of unit radiance (Lambert): ``E = 1/2 sum_i theta_i (n . g_i)``.
-
-    ``theta_i`` is the angle between the unit vectors from ``p`` to vertices ``i`` and ``i+1``,
-    ``g_i`` the unit normal of the plane through ``p`` and that edge.
-    """
-    v = vertices - p
-    v = v / np.linalg.norm(v, axis=1, keepdims=True)
-    w = np.roll(v, -1, axis=0)
-    theta = np.arccos(np.clip((v * w).sum(axis=1), -1, 1))
-    g = np.cross(v, w)
-    g /= np.linalg.norm(g, axis=1, keepdims=True)
-    return abs(0.5 * (theta * (g @ normal)).sum())
-
-
-def visible_light_irradiance(x):
-    """The square light [-1, 1]^2 at height 2 over (x, 0, 0), behind the half-plane x < 0 at height 1.
-
-    A light point ``(q, 2, z)`` is seen past the edge when the segment crosses height 1 at
-    ``(x + q) / 2 >= 0``: the visible part is the rectangle ``q in [max(-1, -x), 1]``.
-    """
-    lo = max(-1.0, -x)
-    if lo >= 1:
-        return 0.0
-    quad_ = np.array([[lo, 2, -1], [1, 2, -1], [1, 2, 1], [lo, 2, 1]], dtype=float)
-    return lambert_polygon(np.array([x, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), quad_)
 
 
 def penumbra_scene(samples, importance=True):
@@ -73,14 +46,14 @@ def penumbra_scene(samples, importance=True):
 
 
 def test_lambert_reference_numbers():
-    values = [visible_light_irradiance(x) for x in (-1.0, -0.5, 0.0, 0.5)]
+    values = penumbra_irradiance([-1.0, -0.5, 0.0, 0.5])[0]
     np.testing.assert_allclose(values, [0.0, 0.1164, 0.3761, 0.5841], atol=5e-5)
 
 
 @pytest.mark.parametrize("importance", [True, False])
 def test_penumbra_follows_lambert_polygon_formula(importance):
     x = -2 + 0.1 * np.arange(41)
-    exact = np.array([visible_light_irradiance(v) for v in x])
+    exact = penumbra_irradiance(x)[0]
     image = rtref.render(penumbra_scene(256, importance)).image[0, :, 0]
     assert np.all(image[x <= -1.0 + 1e-9] == 0)                   # the umbra
     assert np.all(np.diff(image[(x > -1) & (x <= 0.5)]) > 0)        # rising through the penumbra
@@ -136,9 +109,7 @@ def test_sphere_light_on_axis_irradiance(importance):
 def blur_radius_px(z, aperture=0.25, focus=5.0, radius=0.1, spp=256):
     """The measured radius (pixels of the plane in focus) of a small bright sphere at depth ``z``.
 
-    The image of a sphere through lens point ``l`` is its pinhole image shifted in proportion to
-    ``l``; the blur is their convolution over the lens disk, so second moments add:
-    ``<r^2> = R_blur^2 / 2 + R_sphere^2 / 2 + 1/6`` (uniform disks, and the pixel's box).
+    From the render's second moment (:func:`rtref.signals.references.measured_blur_radius`).
     """
     px = 0.02                                              # one pixel on the plane in focus
     fov = float(np.degrees(2 * np.arctan(41 / 2 * px / focus)))
@@ -147,18 +118,13 @@ def blur_radius_px(z, aperture=0.25, focus=5.0, radius=0.1, spp=256):
                     "aperture": aperture, "focus_distance": focus},
                    width=41, height=41, spp=spp, sampler="jittered", max_depth=0, ambient=[1, 1, 1])
     image = rtref.render(rtref.load_scene(d)).image[..., 0]
-    yy, xx = np.mgrid[0:41, 0:41] + 0.5
-    total = image.sum()
-    cx, cy = (image * xx).sum() / total, (image * yy).sum() / total
-    second = (image * ((xx - cx) ** 2 + (yy - cy) ** 2)).sum() / total
-    sphere_px = radius * focus / z / px
-    return np.sqrt(2 * (second - sphere_px**2 / 2 - 1 / 6)), total
+    return measured_blur_radius(image, radius * focus / z / px), image.sum()
 
 
 @pytest.mark.parametrize("z", [10.0, 2.5])
 def test_depth_of_field_circle_of_confusion(z):
     aperture, focus = 0.25, 5.0
-    expected = aperture * abs(z - focus) / z / 0.02       # the radius: half of 2 A |z - z_f| / z
+    expected = circle_of_confusion(aperture, focus, z) / 2 / 0.02       # the radius, pixels
     measured, _ = blur_radius_px(z, aperture, focus, radius=0.1 if z > focus else 0.05)
     assert measured == pytest.approx(expected, rel=0.05)
 
@@ -177,32 +143,6 @@ def test_in_focus_sphere_is_sharp_and_aperture_zero_is_the_pinhole():
 # --------------------------------------------------------------------------- motion blur
 
 
-def moving_disk_coverage(rect, center, radius, speed, shutter):
-    """Time-averaged fraction of ``rect = (x0, x1, y0, y1)`` covered by a disk moving along +x.
-
-    At time ``t`` the disk is centred at ``(cx + speed t, cy)``. A point ``(X, Y)`` is inside for
-    the times ``t`` with ``|X - cx - speed t| <= h(Y)``, ``h = sqrt(r^2 - (Y - cy)^2)``: an interval,
-    clipped to the shutter. Its length integrates in ``X`` in closed form (the antiderivative
-    ``Q`` of the clipped ramp); the integral over ``Y`` is done by adaptive quadrature.
-    """
-    x0, x1, y0, y1 = rect
-    (cx, cy), (t0, t1) = center, shutter
-    T = t1 - t0
-
-    def Q(s):                         # antiderivative of clip(s, t0, t1) - t0
-        return np.where(s < t0, 0.0, np.where(s <= t1, (s - t0) ** 2 / 2, T**2 / 2 + T * (s - t1)))
-
-    def row(Y):
-        h = np.sqrt(max(radius**2 - (Y - cy) ** 2, 0.0))
-        s0, s1, w = (x0 - cx + h) / speed, (x1 - cx + h) / speed, 2 * h / speed
-        return speed * (Q(s1) - Q(s0) - Q(s1 - w) + Q(s0 - w))
-
-    lo, hi = max(y0, cy - radius), min(y1, cy + radius)
-    if lo >= hi:
-        return 0.0
-    return quad(row, lo, hi, limit=200, epsabs=1e-12)[0] / (T * (x1 - x0) * (y1 - y0))
-
-
 def test_motion_blur_of_a_moving_disk_is_its_time_averaged_coverage():
     W, H, px = 24, 12, 1 / 12
     disk = {"type": "disk", "center": [-0.5, 0.1, 0], "normal": [0, 0, 1], "radius": 0.3,
@@ -213,9 +153,7 @@ def test_motion_blur_of_a_moving_disk_is_its_time_averaged_coverage():
                    sampler="jittered", max_depth=0, ambient=[1, 1, 1])
     result = rtref.render(rtref.load_scene(d))
     image = result.image[..., 0]
-    exact = np.array([[moving_disk_coverage((-1 + j * px, -1 + (j + 1) * px, 0.5 - (i + 1) * px, 0.5 - i * px),
-                                            (-0.5, 0.1), 0.3, 1.0, (0.0, 1.0))
-                       for j in range(W)] for i in range(H)])
+    exact = moving_disk_coverage(-1.0, 0.5, px, W, H, (-0.5, 0.1), 0.3, 1.0, (0.0, 1.0))
     assert result.stats["time_samples"] == W * H * 64
     # 64 samples per pixel in (x, y, t): over seeds the mean error is 0.007-0.009, the largest 0.05-0.09
     assert np.abs(image - exact).mean() < 0.011

@@ -5,7 +5,8 @@ import functools
 import numpy as np
 import pytest
 
-from rtref import aliasing, sampling
+from rtref import sampling
+from rtref.signals import demos, metrics, patterns, references
 
 W, H = 7, 5
 
@@ -186,7 +187,7 @@ def flat(xy):
 
 
 EDGE_NORMAL, EDGE_OFFSET = (1.0, -0.37), 1.0 * 8 - 0.37 * 6 + 0.123  # through about the image centre
-edge_pattern = functools.partial(aliasing.halfplane, normal=EDGE_NORMAL, offset=EDGE_OFFSET)
+edge_pattern = functools.partial(patterns.halfplane, normal=EDGE_NORMAL, offset=EDGE_OFFSET)
 
 
 def test_adaptive_flat_image_costs_corners_plus_centres_in_one_call():
@@ -228,13 +229,13 @@ def test_adaptive_subdivides_only_near_the_edge():
     refined = np.concatenate(trace.calls[1:])
     distance = (refined @ np.array(EDGE_NORMAL) - EDGE_OFFSET) / np.hypot(*EDGE_NORMAL)
     assert len(refined) > 0 and np.all(np.abs(distance) <= np.sqrt(2))
-    coverage = aliasing.halfplane_coverage(16, 12, EDGE_NORMAL, EDGE_OFFSET)
+    coverage = references.halfplane_coverage(16, 12, EDGE_NORMAL, EDGE_OFFSET)
     crossed = (coverage > 0) & (coverage < 1)
     assert spp[crossed].min() > 5 and spp[~crossed].max() <= 5 + 4  # a neighbour may own shared edge points
 
 
 def test_adaptive_converges_to_the_exact_coverage():
-    exact = aliasing.halfplane_coverage(16, 12, EDGE_NORMAL, EDGE_OFFSET)
+    exact = references.halfplane_coverage(16, 12, EDGE_NORMAL, EDGE_OFFSET)
     errors = []
     for level in (0, 1, 2, 3, 4, 5):
         image, _ = sampling.adaptive_sample(edge_pattern, 16, 12, threshold=0.1, max_level=level)
@@ -244,10 +245,10 @@ def test_adaptive_converges_to_the_exact_coverage():
 
 
 def test_adaptive_beats_a_4x4_grid_with_fewer_samples():
-    exact = aliasing.halfplane_coverage(32, 32, EDGE_NORMAL, EDGE_OFFSET)
-    regular, _ = aliasing.render_pattern(edge_pattern, 32, 32, "regular", 16)
-    adaptive, spp = aliasing.render_pattern(edge_pattern, 32, 32, "adaptive", threshold=0.1, max_level=2)
-    assert aliasing.rmse(adaptive, exact) <= aliasing.rmse(regular, exact)
+    exact = references.halfplane_coverage(32, 32, EDGE_NORMAL, EDGE_OFFSET)
+    regular, _ = demos.render_pattern(edge_pattern, 32, 32, "regular", 16)
+    adaptive, spp = demos.render_pattern(edge_pattern, 32, 32, "adaptive", threshold=0.1, max_level=2)
+    assert metrics.rmse(adaptive, exact) <= metrics.rmse(regular, exact)
     assert spp.sum() < 0.25 * 16 * 32 * 32
 
 

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import rtref
-from rtref import aliasing, sampling, study
+from rtref import sampling, study
+from rtref.signals import metrics, patterns, references
 from rtref.study import measure, reference, settings
 from rtref.study.rows import TIMING_COLUMNS
 
@@ -50,10 +51,10 @@ def edge_study(tmp_path_factory):
 def test_pattern_study_measures_against_the_exact_coverage(edge_study):
     rows = {r["key"]: r for r in edge_study.rows}
     center = rows["sampler=center spp=1 dtype=float64"]
-    exact = aliasing.halfplane_coverage(32, 24, (1.0, -0.37), 16 - 0.37 * 12)
+    exact = references.halfplane_coverage(32, 24, (1.0, -0.37), 16 - 0.37 * 12)
     xy, _ = sampling.pixel_samples("center", 32, 24, 1)
-    image = aliasing.halfplane(xy, (1.0, -0.37), 16 - 0.37 * 12).reshape(24, 32)
-    assert center["rmse"] == pytest.approx(aliasing.rmse(image, exact))
+    image = patterns.halfplane(xy, (1.0, -0.37), 16 - 0.37 * 12).reshape(24, 32)
+    assert center["rmse"] == pytest.approx(metrics.rmse(image, exact))
     assert center["rays_total"] == 32 * 24 and center["mean_spp"] == 1
 
 

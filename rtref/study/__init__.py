@@ -18,8 +18,8 @@ time of ``repeat`` renders (and their median CPU time, which a busy machine dist
 the rays by kind, the peak memory (``tracemalloc``, in a run of its own so that the timed
 runs are not slowed down), and the error against a reference
 (:func:`image_errors`: RMSE, PSNR, SSIM and the aliasing measure of
-:mod:`rtref.aliasing`). The reference is exact where the target has one: the 2D coverage
-patterns of :mod:`rtref.aliasing` (:func:`pattern_study`). For a scene
+:mod:`rtref.signals.metrics`). The reference is exact where the target has one: the 2D coverage
+patterns of :mod:`rtref.signals.patterns` (:func:`pattern_study`). For a scene
 (:func:`scene_study`) it is a high-sample render, made once and cached on disk under a hash
 of the scene and its settings (:func:`reference_image`).
 
@@ -81,7 +81,7 @@ _LAZY = {
     "COLUMNS": "rows", "read_rows": "rows",
     "fit_slopes": "analysis", "pareto_front": "analysis", "best_within_budget": "analysis",
     "markdown_table": "report", "plot_error_vs_time": "report", "plot_costs": "report",
-    "add_study_parser": "command", "cmd_study": "command",
+    "add_study_parser": "command",
 }
 
 __all__ = sorted(_LAZY)

@@ -13,7 +13,7 @@ from rtref.study.analysis import CLOCKS
 from rtref.study.settings import SAMPLERS
 from rtref.study.targets import PATTERNS
 
-__all__ = ["add_study_parser", "cmd_study"]
+__all__ = ["add_study_parser"]
 
 
 def _size(text: str) -> tuple[int, int]:

@@ -4,27 +4,19 @@ from __future__ import annotations
 
 import json
 import math
-import statistics
-import time
-import tracemalloc
 
 import numpy as np
 
+from rtref.bench.timing import peak_memory_mib, repeat_timed
 from rtref.study.settings import Setting
 
-__all__ = ["DATA_RANGE", "LUMINANCE", "image_errors", "measure_setting"]
+__all__ = ["image_errors", "measure_setting"]
 
 DATA_RANGE = 1.0
 """The white of the linear images: PSNR and SSIM are computed for values in ``[0, 1]``."""
 
 LUMINANCE = (0.2126, 0.7152, 0.0722)
 """Rec. 709 weights of linear RGB: the aliasing measure is taken on the luminance."""
-
-
-def _ssim_window(shape) -> int | None:
-    side = min(shape[0], shape[1])
-    win = min(7, side if side % 2 else side - 1)
-    return win if win >= 3 else None
 
 
 def image_errors(image, reference, sigma: float = 2.0) -> dict:
@@ -35,62 +27,43 @@ def image_errors(image, reference, sigma: float = 2.0) -> dict:
     image, reference : ndarray, shape (H, W) or (H, W, 3)
         Linear values, white = 1.
     sigma : float
-        The low-pass of :func:`rtref.aliasing.error_measures`, pixels.
+        The low-pass of :func:`rtref.signals.metrics.error_measures`, pixels.
 
     Returns
     -------
     dict
-        ``rmse``; ``psnr`` ``= 20 log10(1 / rmse)`` dB (inf for a perfect image);
-        ``ssim`` (:func:`skimage.metrics.structural_similarity`, data range 1, colour
-        channels averaged); ``aliasing``, the peak-to-mean ratio of the error's power
-        spectrum (:func:`rtref.aliasing.aliasing_measure`) and ``aliasing_noise`` its value
-        for white noise; ``structured`` and ``noise``, the RMS of the error's low-passed
-        part and of the rest. The aliasing measures are taken on the luminance.
+        ``rmse``; ``psnr`` ``= 20 log10(1 / rmse)`` dB (inf for a perfect image,
+        :func:`rtref.signals.metrics.psnr`); ``ssim`` (:func:`rtref.signals.metrics.ssim`,
+        data range 1, colour channels averaged); ``aliasing``, the peak-to-mean ratio of the
+        error's power spectrum (:func:`rtref.signals.metrics.aliasing_measure`) and
+        ``aliasing_noise`` its value for white noise; ``structured`` and ``noise``, the RMS
+        of the error's low-passed part and of the rest. The aliasing measures are taken on the luminance.
 
     Notes
     -----
     A high ``aliasing`` with respect to ``aliasing_noise`` means that the error is
     periodic (aliasing), a value near it that the error is noise.
     """
-    from skimage.metrics import structural_similarity
-
-    from rtref import aliasing
+    from rtref.signals import metrics
 
     img = np.asarray(image, dtype=np.float64)
     ref = np.asarray(reference, dtype=np.float64)
     if img.shape != ref.shape:
         raise ValueError(f"image: expected the reference's shape {ref.shape}, got {img.shape}")
-    rmse = aliasing.rmse(img, ref)
-    win = _ssim_window(img.shape)
-    ssim = math.nan if win is None else float(structural_similarity(
-        ref, img, data_range=DATA_RANGE, win_size=win, channel_axis=-1 if img.ndim == 3 else None))
+    rmse = metrics.rmse(img, ref)
+    psnr, ssim = metrics.psnr(img, ref, DATA_RANGE), metrics.ssim(img, ref, DATA_RANGE)
     if img.ndim == 3:
         img, ref = img @ np.asarray(LUMINANCE), ref @ np.asarray(LUMINANCE)
-    m = aliasing.error_measures(img, ref, sigma)
+    m = metrics.error_measures(img, ref, sigma)
     return {
         "rmse": rmse,
-        "psnr": math.inf if rmse == 0 else 20 * math.log10(DATA_RANGE / rmse),
+        "psnr": psnr,
         "ssim": ssim,
         "aliasing": m["peak_to_mean"],
         "aliasing_noise": m["noise_peak_to_mean"],
         "structured": m["structured"],
         "noise": m["noise"],
     }
-
-
-def _peak_memory(run) -> float:
-    """Peak bytes that ``run()`` allocates (NumPy reports its buffers to ``tracemalloc``), MiB."""
-    if tracemalloc.is_tracing():
-        tracemalloc.reset_peak()
-        start, _ = tracemalloc.get_traced_memory()
-        run()
-        return (tracemalloc.get_traced_memory()[1] - start) / 2**20
-    tracemalloc.start()
-    try:
-        run()
-        return tracemalloc.get_traced_memory()[1] / 2**20
-    finally:
-        tracemalloc.stop()
 
 
 def measure_setting(target, setting: Setting, reference: np.ndarray, repeat: int = 3,
@@ -116,14 +89,9 @@ def measure_setting(target, setting: Setting, reference: np.ndarray, repeat: int
         The :data:`COLUMNS` of the row.
     """
     run = target.runner(setting)
-    times, cpu, out = [], [], None
-    for _ in range(max(1, repeat)):
-        start, start_cpu = time.perf_counter(), time.process_time()
-        out = run()
-        times.append(time.perf_counter() - start)
-        cpu.append(time.process_time() - start_cpu)
-    image, rays, mean_spp = out
-    peak = _peak_memory(run) if memory else math.nan
+    runs = repeat_timed(run, repeat)
+    image, rays, mean_spp = runs.result
+    peak = peak_memory_mib(run) if memory else math.nan
     return {
         "scene": target.name, "scene_hash": target.hash, "reference_hash": target.reference_hash,
         "key": setting.key, "groups": "+".join(setting.groups),
@@ -132,8 +100,8 @@ def measure_setting(target, setting: Setting, reference: np.ndarray, repeat: int
         "max_depth": setting.max_depth, "weight_cutoff": setting.weight_cutoff, "dtype": setting.dtype,
         "knob": setting.knob, "knob_value": setting.knob_value, "off": setting.off,
         "width": target.width, "height": target.height,
-        "seconds": statistics.median(times), "seconds_min": min(times), "cpu_seconds": statistics.median(cpu),
-        "repeat": len(times),
+        "seconds": runs.median, "seconds_min": runs.min, "cpu_seconds": runs.median_cpu,
+        "repeat": len(runs.wall),
         "rays_total": int(sum(rays.values())), "rays": json.dumps(rays, sort_keys=True),
         "peak_mib": peak,
         **image_errors(image, reference),

@@ -11,9 +11,10 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import time
 from pathlib import Path
 from typing import TYPE_CHECKING
+
+from rtref.bench.timing import timed
 
 if TYPE_CHECKING:
     import numpy as np
@@ -87,9 +88,7 @@ def reference_image(scene, cache_dir, workers: int = 1, scheduler: str | None = 
     if path.exists():
         return np.load(path)
     cache_dir.mkdir(parents=True, exist_ok=True)
-    start = time.perf_counter()
-    image = render_reference_image(scene, workers, scheduler)
-    seconds = time.perf_counter() - start
+    seconds, _, image = timed(lambda: render_reference_image(scene, workers, scheduler))
     tmp = path.with_name(f"{key}.npy.tmp")
     with open(tmp, "wb") as f:
         np.save(f, image)

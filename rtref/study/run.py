@@ -271,7 +271,7 @@ def pattern_study(pattern: str = "edge", out_dir=None, *, width: int = 64, heigh
                   fresh: bool = False, workers: int = 1, scheduler: str | None = None) -> StudyResult:
     """Study a 2D pattern of :data:`PATTERNS` against its exact pixel coverage.
 
-    Each sampler renders the pattern with :func:`rtref.aliasing.render_pattern` (the
+    Each sampler renders the pattern with :func:`rtref.signals.demos.render_pattern` (the
     samplers and box filter of the tracer, without the rays), so the error is the
     sampling error alone.
 

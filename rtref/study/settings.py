@@ -32,10 +32,9 @@ if TYPE_CHECKING:
     from rtref.study.targets import SceneTarget
 
 __all__ = [
-    "SAMPLERS", "CUTOFFS", "ADAPTIVE_THRESHOLDS", "GROUPS", "Setting",
-    "sample_counts", "sampler_settings", "scene_settings", "pattern_settings",
-    "SampleKnob", "SAMPLE_KNOBS", "RENDER_SAMPLE_SETTINGS", "GLOSSY", "register_sample_knob", "sample_knobs",
-    "EffectSwitch", "EFFECT_SWITCHES", "register_effect_switch", "effect_switches", "AREA_LIGHTS",
+    "SAMPLERS", "CUTOFFS", "Setting", "sample_counts", "scene_settings", "pattern_settings",
+    "SampleKnob", "SAMPLE_KNOBS", "register_sample_knob", "sample_knobs",
+    "EffectSwitch", "EFFECT_SWITCHES", "register_effect_switch",
 ]
 
 SAMPLERS = ("center", "regular", "random", "jittered", "adaptive")
@@ -46,10 +45,6 @@ CUTOFFS = (0.0, 1 / 1024, 1 / 256, 1 / 64, 1 / 16, 1 / 4)
 
 ADAPTIVE_THRESHOLDS = (0.1, 0.025)
 """The contrast thresholds of the adaptive sampler swept at each of its levels."""
-
-# groups of the sweep; "sampler" rows are the convergence lines
-GROUPS = ("sampler", "depth", "cutoff", "dtype", "samples", "off")
-
 
 @dataclass(frozen=True)
 class Setting:

@@ -103,38 +103,38 @@ class SceneTarget:
 
 
 def _edge(width: int, height: int):
-    from rtref import aliasing
+    from rtref.signals import patterns, references
 
     normal = (1.0, -0.37)  # an edge 20 degrees off the vertical, through the image centre
     offset = normal[0] * width / 2 + normal[1] * height / 2
-    return (lambda xy: aliasing.halfplane(xy, normal, offset),
-            aliasing.halfplane_coverage(width, height, normal, offset))
+    return (lambda xy: patterns.halfplane(xy, normal, offset),
+            references.halfplane_coverage(width, height, normal, offset))
 
 
 def _disk(width: int, height: int):
-    from rtref import aliasing
+    from rtref.signals import patterns, references
 
     center, radius = (width / 2 + 0.13, height / 2 + 0.29), 0.4 * min(width, height)
-    return (lambda xy: aliasing.disk(xy, center, radius), aliasing.disk_coverage(width, height, center, radius))
+    return (lambda xy: patterns.disk(xy, center, radius), references.disk_coverage(width, height, center, radius))
 
 
 def _comb(width: int, height: int):
-    from rtref import aliasing
+    from rtref.signals import patterns, references
 
     teeth = dict(n_teeth=max(1, int(width / 1.01)), tooth_width=1.01, tooth_height=float(height))
-    return (lambda xy: aliasing.comb(xy, **teeth), aliasing.comb_coverage(width, height, **teeth))
+    return (lambda xy: patterns.comb(xy, **teeth), references.comb_coverage(width, height, **teeth))
 
 
 def _zone_plate(width: int, height: int):
-    from rtref import aliasing
+    from rtref.signals import patterns, references
 
     k = math.pi / (3 * min(width, height) / 8)  # one cycle per pixel at 3/8 of the size from the centre
     center = (width / 2, height / 2)
-    return (lambda xy: aliasing.zone_plate(xy, k, center), aliasing.zone_plate_pixel_average(width, height, k, center))
+    return (lambda xy: patterns.zone_plate(xy, k, center), references.zone_plate_pixel_average(width, height, k, center))
 
 
 PATTERNS = {"edge": _edge, "disk": _disk, "comb": _comb, "zone_plate": _zone_plate}
-"""The 2D patterns of :mod:`rtref.aliasing` with exact references:
+"""The 2D patterns of :mod:`rtref.signals.patterns` with exact references:
 ``name -> f(width, height) -> (pattern(xy), exact pixel averages (H, W))``.
 
 ``edge``: a half-plane through the centre, 20 degrees off the vertical (the jaggies);
@@ -144,7 +144,7 @@ pixels wide; ``zone_plate``: a chirp reaching one cycle per pixel at 3/8 of the 
 
 
 class PatternTarget:
-    """A 2D coverage pattern to study, rendered with :func:`rtref.aliasing.render_pattern`.
+    """A 2D coverage pattern to study, rendered with :func:`rtref.signals.demos.render_pattern`.
 
     The reference is exact (the pattern's box-filtered pixel values), and every sample is
     one ``eye`` ray.
@@ -183,7 +183,7 @@ class PatternTarget:
         """A function that renders the setting once: ``() -> (image, rays by kind, mean spp)``."""
         import numpy as np
 
-        from rtref.aliasing import render_pattern
+        from rtref.signals.demos import render_pattern
 
         if setting.sampler == "adaptive":
             extra = dict(threshold=setting.adaptive_threshold, max_level=setting.adaptive_max_level)

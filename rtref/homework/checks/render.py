@@ -1,8 +1,9 @@
 """Render comparison: a scene rendered with the student's functions against rtref's render.
 
 Both renders are tiny (tens of pixels on a side) and compared in sRGB, the way the images
-are seen, with scikit-image's PSNR and SSIM. A correct implementation differs from rtref's
-only by rounding (PSNR of 60 dB or more); a wrong one shows as wrong pixels.
+are seen, with scikit-image's PSNR and SSIM (:mod:`rtref.signals.metrics`). A correct
+implementation differs from rtref's only by rounding (PSNR of 60 dB or more); a wrong one
+shows as wrong pixels.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 
 from rtref.homework.checks import StudentError, Unimplemented, fail
 
-__all__ = ["TEMPLATE_SCENES", "scene_path", "compare_render", "image_metrics"]
+__all__ = ["TEMPLATE_SCENES", "scene_path", "compare_render"]
 
 TEMPLATE_SCENES = Path(__file__).resolve().parent.parent / "templates" / "scenes"
 
@@ -26,22 +27,19 @@ def scene_path(name: str) -> Path:
 def image_metrics(reference: np.ndarray, image: np.ndarray) -> dict:
     """PSNR (dB) and SSIM of ``image`` against ``reference`` (linear RGB), and the bad pixels.
 
-    Both are encoded to sRGB in ``[0, 1]`` first; NaN and infinite pixels are counted and
-    compared as black.
+    Both are encoded to sRGB in ``[0, 1]`` first (data range 1); NaN and infinite pixels are
+    counted and compared as black. :func:`rtref.signals.metrics.psnr` is ``inf`` for equal
+    images, :func:`rtref.signals.metrics.ssim` uses a window of 7 pixels (smaller for a
+    smaller image).
     """
-    from skimage.metrics import peak_signal_noise_ratio, structural_similarity
+    from rtref.signals import metrics
 
     bad = ~np.isfinite(image).all(axis=-1)
     clean = np.where(bad[..., None], 0.0, image)
     a, b = srgb(reference), srgb(clean)
-    mse = float(np.mean((a - b) ** 2))
-    psnr = float("inf") if mse == 0 else float(peak_signal_noise_ratio(a, b, data_range=1.0))
-    side = min(a.shape[0], a.shape[1])
-    win = min(7, side if side % 2 else side - 1)
-    ssim = float(structural_similarity(a, b, data_range=1.0, channel_axis=-1, win_size=win))
     error = np.abs(a - b).max(axis=-1)
-    return {"psnr": psnr, "ssim": ssim, "nonfinite": int(bad.sum()), "differ": float(np.mean(error > 2 / 255)),
-            "max_error": float(error.max()), "errors": np.sort(error.ravel())[::-1]}
+    return {"psnr": metrics.psnr(b, a), "ssim": metrics.ssim(b, a), "nonfinite": int(bad.sum()),
+            "differ": float(np.mean(error > 2 / 255)), "max_error": float(error.max()), "errors": np.sort(error.ravel())[::-1]}
 
 
 def srgb(linear) -> np.ndarray:

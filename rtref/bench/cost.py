@@ -4,19 +4,20 @@ For each effect, one small scene (three spheres over a floor, a point light) is 
 several sample counts twice: with the effect switched on by its scene key and with it off
 (the same scene as a Whitted scene). The rays are counted by kind; the time is the minimum
 CPU time over ``repeat`` renders (the process's, so other programs on the machine disturb
-it less than wall-clock time). Run::
+it less than wall-clock time; :func:`rtref.bench.timing.repeat_timed`). Run::
 
-    python -m rtref.cost                  # 1, 4, 16, 64 samples per pixel, 120 x 90
-    python -m rtref.cost --spp 1 4 --size 64 48 --repeat 1
+    python -m rtref.bench.cost            # 1, 4, 16, 64 samples per pixel, 120 x 90
+    python -m rtref.bench.cost --spp 1 4 --size 64 48 --repeat 1
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
-import time
 
-__all__ = ["EFFECTS", "base_scene", "effect_costs"]
+from rtref.bench.timing import repeat_timed
+
+__all__ = ["effect_costs"]
 
 
 def base_scene(width: int, height: int) -> dict:
@@ -78,12 +79,8 @@ EFFECTS = {
 def _measure(scene, spp: int, repeat: int):
     import rtref
 
-    best, result = float("inf"), None
-    for _ in range(repeat):
-        start = time.process_time()
-        result = rtref.render(scene, spp=spp)
-        best = min(best, time.process_time() - start)
-    return best, result.stats
+    runs = repeat_timed(lambda: rtref.render(scene, spp=spp), repeat)
+    return runs.min_cpu, runs.result.stats
 
 
 def effect_costs(spp_list=(1, 4, 16, 64), width: int = 120, height: int = 90, repeat: int = 2,
@@ -111,7 +108,7 @@ def effect_costs(spp_list=(1, 4, 16, 64), width: int = 120, height: int = 90, re
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m rtref.cost", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m rtref.bench.cost", description=__doc__.splitlines()[0])
     parser.add_argument("--spp", type=int, nargs="+", default=[1, 4, 16, 64])
     parser.add_argument("--size", type=int, nargs=2, default=[120, 90], metavar=("W", "H"))
     parser.add_argument("--repeat", type=int, default=2)

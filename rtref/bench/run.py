@@ -7,7 +7,8 @@ the same with the weight cutoff on two worker processes; the Whitted scene and a
 distributed-effects scene (area light, glossy surfaces) at their own sizes. Each case is
 timed ``repeat`` times and the median is reported; peak memory is measured in a separate
 run under ``tracemalloc`` (NumPy reports its buffers to it), so that the timed runs are not
-slowed down (with workers, it is the main process's memory only).
+slowed down (with workers, it is the main process's memory only). The timing harness is
+:mod:`rtref.bench.timing`.
 
 The speed of a shared machine drifts by tens of per cent over seconds, so a case with
 workers is timed in alternation with the same render on one worker, pair by pair: its
@@ -20,12 +21,11 @@ from __future__ import annotations
 import cProfile
 import pstats
 import statistics
-import time
-import tracemalloc
 
+from rtref.bench.timing import alternate, peak_memory_mib, repeat_timed, timed
 from rtref.cli import SCENES_DIR
 
-__all__ = ["run_bench", "CASES"]
+__all__ = ["run_bench"]
 
 # name, scene file, render overrides
 CASES = [
@@ -60,14 +60,6 @@ def _case_scene(file: str, quick: bool):
     return scene, size
 
 
-def _timed_render(scene, overrides: dict):
-    import rtref
-
-    t0 = time.perf_counter()
-    result = rtref.render(scene, **overrides)
-    return time.perf_counter() - t0, result
-
-
 def measure(scene, overrides: dict, repeat: int) -> dict:
     """Median seconds over ``repeat`` renders, the rays by kind, and the peak traced memory.
 
@@ -78,31 +70,27 @@ def measure(scene, overrides: dict, repeat: int) -> dict:
 
     from rtref.workers import shutdown_pool
 
+    def render():
+        return rtref.render(scene, **overrides)
+
     workers = overrides.get("workers", 1)
-    first = None
     if workers > 1:
         shutdown_pool()   # so that the first render starts the pool, as a one-off render would
-        first = _timed_render(scene, overrides)[0]
-    times, single = [], []
-    for _ in range(repeat):
-        if workers > 1:
-            single.append(_timed_render(scene, {**overrides, "workers": 1})[0])
-        seconds, result = _timed_render(scene, overrides)
-        times.append(seconds)
-    tracemalloc.start()
-    rtref.render(scene, **overrides)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    seconds = statistics.median(times)
+        first = timed(render)[0]
+        single, runs = alternate(lambda: rtref.render(scene, **{**overrides, "workers": 1}), render, repeat)
+    else:
+        runs = repeat_timed(render, repeat)
+    peak = peak_memory_mib(render)
+    seconds, result = runs.median, runs.result
     rays = result.stats["rays"]
     total = sum(rays.values())
     return {
-        "seconds": seconds, "seconds_min": min(times), "rays": rays, "rays_total": total,
+        "seconds": seconds, "seconds_min": runs.min, "rays": rays, "rays_total": total,
         "rays_per_second": total / seconds,
         "rays_per_second_by_kind": {k: v / seconds for k, v in rays.items()},
-        "peak_memory_mib": peak / 2**20,
+        "peak_memory_mib": peak,
         "size": f"{result.stats['width']}x{result.stats['height']}",
-    } | (_speedup(single, times, first) if workers > 1 else {})
+    } | (_speedup(single.wall, runs.wall, first) if workers > 1 else {})
 
 
 def _speedup(single: list, parallel: list, first: float) -> dict:
