@@ -1,15 +1,104 @@
 """The exact references of rtref.signals.references against independent numerical integrals.
 
 Each reference is checked at a few points against a computation that shares none of its
-algebra: a fine midpoint grid over the light, the lens rim traced ray by ray, a brute-force
-grid in (x, y, t) over a moving disk.
+algebra: the pattern sampled on a fine grid in each pixel, a fine midpoint grid over the
+light, the lens rim traced ray by ray, a brute-force grid in (x, y, t) over a moving disk.
 """
+
+import functools
+import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from rtref.signals import references
+from rtref import sampling
+from rtref.signals import patterns, references
+
+# --------------------------------------------------------------------------- box-filtered pixel values
+
+
+def brute_force(pattern, width, height, n=64):
+    """The box-filtered image by an ``n x n`` regular grid per pixel (midpoint rule)."""
+    xy, pixel = sampling.pixel_samples("regular", width, height, n * n)
+    return sampling.accumulate(pixel, pattern(xy), width, height)
+
+
+@pytest.mark.parametrize("f, angle", [(0.3, 0.0), (0.45, 0.7), (0.8, 2.0)])
+def test_stripes_exact_average_matches_brute_force(f, angle):
+    exact = references.stripes_pixel_average(9, 7, f, angle, phase=0.3)
+    brute = brute_force(functools.partial(patterns.stripes, f=f, angle=angle, phase=0.3), 9, 7)
+    assert np.abs(exact - brute).max() < 1e-3
+
+
+@pytest.mark.parametrize("k, center", [(0.2, (7.3, 5.9)), (0.05, (0.0, 0.0)), (0.6, (8.0, 6.0))])
+def test_zone_plate_exact_average_matches_a_fine_grid(k, center):
+    exact = references.zone_plate_pixel_average(16, 12, k, center)
+    brute = brute_force(functools.partial(patterns.zone_plate, k=k, center=center), 16, 12)
+    assert exact.shape == (12, 16)
+    assert np.abs(exact - brute).max() < 2e-3 * max(1.0, k / 0.2) ** 2
+
+
+def test_halfplane_coverage_matches_brute_force():
+    for normal, offset in [((0.3, -1.0), -3.0), ((-1.0, 0.4), -5.0), ((1.0, 1.0), 9.1)]:
+        exact = references.halfplane_coverage(12, 9, normal, offset)
+        brute = brute_force(functools.partial(patterns.halfplane, normal=normal, offset=offset), 12, 9)
+        assert np.abs(exact - brute).max() < 2e-3
+
+
+def test_halfplane_coverage_axis_aligned_is_exact():
+    cover = references.halfplane_coverage(4, 2, (1.0, 0.0), 2.25)
+    assert np.array_equal(cover, [[1, 1, 0.25, 0], [1, 1, 0.25, 0]])
+    cover = references.halfplane_coverage(1, 3, (0.0, -2.0), -2.0)  # y >= 1
+    assert np.array_equal(cover[:, 0], [0, 1, 1])
+
+
+@given(angle=st.floats(0, 2 * np.pi), offset=st.floats(-10, 10))
+def test_complementary_halfplanes_cover_each_pixel_once(angle, offset):
+    n = (math.cos(angle), math.sin(angle))
+    a = references.halfplane_coverage(6, 5, n, offset)
+    b = references.halfplane_coverage(6, 5, (-n[0], -n[1]), -offset)
+    assert np.all((a >= 0) & (a <= 1))
+    assert np.allclose(a + b, 1, atol=1e-12)
+
+
+def test_disk_coverage_matches_brute_force_and_sums_to_the_area():
+    exact = references.disk_coverage(12, 9, (5.3, 4.1), 3.7)
+    brute = brute_force(functools.partial(patterns.disk, center=(5.3, 4.1), radius=3.7), 12, 9)
+    assert np.abs(exact - brute).max() < 3e-3
+    assert math.isclose(exact.sum(), math.pi * 3.7**2, rel_tol=1e-12)
+
+
+def test_polygon_coverage_matches_brute_force_and_sums_to_the_area():
+    tri = np.array([(1.2, 0.5), (10.7, 3.3), (4.1, 8.6)])
+
+    def inside(xy):
+        sides = [(b[0] - a[0]) * (xy[:, 1] - a[1]) - (b[1] - a[1]) * (xy[:, 0] - a[0])
+                 for a, b in zip(tri, np.roll(tri, -1, axis=0))]
+        return np.all(np.array(sides) >= 0, axis=0).astype(float)
+
+    for vertices in (tri, tri[::-1]):  # either orientation
+        exact = references.polygon_coverage(vertices, 12, 9)
+        assert math.isclose(exact.sum(), 34.415, rel_tol=1e-12)  # the shoelace area
+    assert np.abs(exact - brute_force(inside, 12, 9)).max() < 2e-3
+
+
+def test_polygon_coverage_of_a_concave_polygon_clipped_by_the_image():
+    l_shape = [(-1, -1), (3, -1), (3, 1), (1, 1), (1, 3), (-1, 3)]  # an L, partly outside
+    cover = references.polygon_coverage(l_shape, 3, 3)
+    assert np.array_equal(cover, [[1, 1, 1], [1, 0, 0], [1, 0, 0]])
+
+
+def test_comb_coverage_is_the_teeth_area():
+    cover = references.comb_coverage(21, 10, 20, 1.01, 10)
+    assert math.isclose(cover.sum(), 20 * 1.01 * 10 / 2, rel_tol=1e-12)
+    brute = brute_force(functools.partial(patterns.comb, n_teeth=20, tooth_width=1.01, tooth_height=10), 21, 10, n=32)
+    assert np.abs(cover - brute).max() < 0.02
+
+
+# --------------------------------------------------------------------------- area lights
 
 
 def grid_irradiance(p, normal, corner, edge_u, edge_v, n=400, visible=None):
