@@ -124,7 +124,8 @@ def test_wagon_wheel_apparent_rotation_matches_the_prediction():
 def test_wagon_wheel_turns_at_omega_and_repeats_every_spoke_spacing():
     theta = np.linspace(0, 2 * np.pi, 50)
     assert np.allclose(patterns.wagon_wheel(theta, 0.3, 2.0, 8), patterns.wagon_wheel(theta - 0.6, 0.0, 2.0, 8))
-    assert np.allclose(patterns.wagon_wheel(theta + 2 * np.pi / 8, 0.0, 2.0, 8), patterns.wagon_wheel(theta, 0.0, 2.0, 8))
+    turned = patterns.wagon_wheel(theta + 2 * np.pi / 8, 0.0, 2.0, 8)            # by one spoke spacing
+    assert np.allclose(turned, patterns.wagon_wheel(theta, 0.0, 2.0, 8))
     assert patterns.wagon_wheel(0.0, 0.0, 2.0, 8) == 1.0 and patterns.wagon_wheel(np.pi / 8, 0.0, 2.0, 8) < 1e-15
 
 

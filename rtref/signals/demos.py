@@ -90,7 +90,7 @@ def compare_samplers(pattern, reference: np.ndarray, configs: dict, seed: int = 
     seed : int
         The seed of every random sampler.
     sigma : float
-        For :func:`error_measures`.
+        For :func:`~rtref.signals.metrics.error_measures`.
 
     Returns
     -------
@@ -240,9 +240,9 @@ def comb_demo(cases: str = "abcde", seed: int = 0) -> dict:
     dict
         ``case -> {"image", "exact", "rmse", "peak_to_mean", "noise_peak_to_mean",
         "period", "predicted_period"}``, where ``peak_to_mean`` is the
-        :func:`aliasing_measure` of the column sums (the comb's profile),
-        ``period`` the :func:`dominant_period` of their error and
-        ``predicted_period`` the :func:`comb_alias_period` (first three
+        :func:`~rtref.signals.metrics.aliasing_measure` of the column sums (the comb's profile),
+        ``period`` the :func:`~rtref.signals.predictions.dominant_period` of their error and
+        ``predicted_period`` the :func:`~rtref.signals.predictions.comb_alias_period` (first three
         harmonics) for the regular grids, whose sample pattern repeats every
         pixel; ``None`` for the jittered ones, which do not alias.
     """

@@ -183,7 +183,7 @@ def measured_rotation(frames: np.ndarray, n_spokes: int) -> np.ndarray:
     Parameters
     ----------
     frames : ndarray, shape (F, A)
-        From :func:`wagon_wheel_frames`.
+        From :func:`~rtref.signals.patterns.wagon_wheel_frames`.
 
     Returns
     -------

@@ -44,7 +44,7 @@ __all__ = [
 def stripes_pixel_average(
     width: int, height: int, f: float, angle: float = 0.0, phase: float = 0.0, origin=(0.5, 0.5)
 ) -> np.ndarray:
-    """The exact box-filtered pixel values of :func:`stripes`.
+    """The exact box-filtered pixel values of :func:`~rtref.signals.patterns.stripes`.
 
     Returns
     -------
@@ -76,7 +76,7 @@ def _fresnel_means(lo: np.ndarray, k: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def zone_plate_pixel_average(width: int, height: int, k: float, center=None) -> np.ndarray:
-    """The exact box-filtered pixel values of :func:`zone_plate`.
+    """The exact box-filtered pixel values of :func:`~rtref.signals.patterns.zone_plate`.
 
     Parameters
     ----------
@@ -268,7 +268,10 @@ def polygon_coverage(vertices, width: int, height: int) -> np.ndarray:
 
 
 def comb_coverage(width: int, height: int, n_teeth: int, tooth_width: float, tooth_height: float, origin=(0.0, None)):
-    """The exact area of the comb in each pixel (:func:`polygon_coverage` of :func:`comb_vertices`)."""
+    """The exact area of the comb in each pixel.
+
+    :func:`polygon_coverage` of the outline :func:`~rtref.signals.patterns.comb_vertices`.
+    """
     return polygon_coverage(comb_vertices(n_teeth, tooth_width, tooth_height, origin), width, height)
 
 
