@@ -3,7 +3,7 @@
 The film of a ``W x H`` render is the image, ``H x W x 3`` values of the render's dtype
 (4 or 8 bytes), and the count of samples spent on each pixel, ``H x W`` float64 values:
 ``H W (3 itemsize + 8)`` bytes. A render on a pool of worker processes keeps a second copy
-that the workers write into (``rtref.workers.SharedFilm``). The tiles' own working arrays
+that the workers write into (``rtref.parallel.workers.SharedFilm``). The tiles' own working arrays
 are bounded by the chunk size (tens of thousands of rays), whatever the film's size, so the
 film is what grows without bound.
 
