@@ -23,7 +23,7 @@ import statistics
 import time
 import tracemalloc
 
-from rtref.cli import SCENES_DIR
+from rtref.resources import SCENES_DIR
 
 __all__ = ["run_bench", "CASES"]
 

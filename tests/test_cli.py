@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from rtref.cli import SCENES_DIR, main
+from rtref.cli import main
+from rtref.resources import SCENES_DIR, resolve_scene_path, scene_names
 
 
 def test_render_writes_a_png_and_prints_stats(tmp_path, capsys):
@@ -72,3 +73,63 @@ def test_samples_image_shows_where_the_adaptive_sampler_spent(tmp_path):
                  "-o", str(out), "--samples-image", str(counts)]) == 0
     spp = np.load(counts)[..., 0]
     assert spp.shape == (30, 40) and spp.min() >= 1 and spp.max() > 2 * spp.min()
+
+
+def _subcommands(parser):
+    import argparse
+
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices
+    return {}
+
+
+def _every_command():
+    from rtref.cli import build_parser
+
+    out = []
+    for name, sub in _subcommands(build_parser()).items():
+        out.append([name])
+        out += [[name, inner] for inner in _subcommands(sub)]
+    return out
+
+
+@pytest.mark.parametrize("command", _every_command(), ids=" ".join)
+def test_every_command_answers_help(command, capsys):
+    assert main([*command, "-h"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: rtref " + " ".join(command))
+
+
+def test_every_command_that_takes_a_scene_file_takes_a_bundled_name():
+    from rtref.cli import build_parser
+
+    parser = build_parser()
+    takes_scene = []
+    for command in _every_command():
+        sub = parser
+        for name in command:
+            sub = _subcommands(sub)[name]
+        if any(a.dest == "scene" for a in sub._actions):
+            takes_scene.append(" ".join(command))
+            help_text = next(a.help for a in sub._actions if a.dest == "scene")
+            assert "bundled scene" in help_text, command
+    assert {"render", "view", "study", "homework render"} <= set(takes_scene)
+
+
+def test_scene_names_resolve_to_the_bundled_files(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert scene_names() == sorted(p.stem for p in SCENES_DIR.glob("*.toml"))
+    assert resolve_scene_path("whitted") == SCENES_DIR / "whitted.toml"
+    assert resolve_scene_path("whitted.toml") == SCENES_DIR / "whitted.toml"
+    (tmp_path / "whitted").write_text("")                   # a file of that name wins
+    assert resolve_scene_path("whitted") == tmp_path.joinpath("whitted").relative_to(tmp_path)
+    from pathlib import Path
+
+    assert resolve_scene_path("sub/whitted") == Path("sub/whitted")   # a path is never a name
+
+
+def test_render_by_bundled_name_from_another_folder(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["render", "whitted", "--size", "8x6", "--quiet"]) == 0
+    assert (tmp_path / "whitted.png").exists()

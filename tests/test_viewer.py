@@ -16,10 +16,10 @@ import pytest
 
 from rtref.raytree import RayNode, RayTree
 from rtref.scene import Camera, Checker, Light, Material, Plane, RenderSettings, Scene, Sphere
-from viewer import panel
-from viewer.geometry import image_plane
-from viewer.ray_layers import HIGHLIGHT, NORMALS, STYLES, Lengths, build_layers
-from viewer.steps import generations, step_plan
+from rtref.viewer import panel
+from rtref.viewer.geometry import image_plane
+from rtref.viewer.ray_layers import HIGHLIGHT, NORMALS, STYLES, Lengths, build_layers
+from rtref.viewer.steps import generations, step_plan
 
 try:
     import pyvista as pv
@@ -32,7 +32,7 @@ def _offscreen_works() -> str | None:
     if pv is None:
         return "pyvista is not installed (pip install 'rtref[viewer]')"
     try:
-        from viewer.app import _prefer_egl_without_display
+        from rtref.viewer.app import _prefer_egl_without_display
         _prefer_egl_without_display()
         pl = pv.Plotter(off_screen=True, window_size=[32, 24])
         pl.add_mesh(pv.Sphere(), color="red")
@@ -318,6 +318,84 @@ def test_pixel_centres_follow_the_camera_conventions_and_map_back(camera):
     assert plane.pixel_at(plane.corners[2]) == (w - 1, h - 1)   # bottom-right corner
 
 
+def test_the_state_steps_and_selects_without_pyvista():
+    from rtref.viewer.state import ViewerState
+    tree = tiny_tree()
+    state = ViewerState()
+    assert state.n_steps == 0 and state.set_step(5) == 0
+    assert state.panel_text() == "no pixel traced yet"
+    assert state.set_tree(tree) == 2 and state.current == 6          # the last level: the TIR ray
+    assert state.visible().all() and state.highlighted().tolist() == [6]
+    assert state.set_step(1) == 1 and state.visible().tolist() == [True] * 6 + [False]
+    assert state.highlighted().tolist() == [1, 2, 3, 4, 5] and state.current == 1
+    assert state.cycle_node(+1) and state.current == 2
+    assert state.cycle_node(-1) and state.cycle_node(-1) and state.current == 5   # wraps round
+    assert state.prev_step() == 0 and state.prev_step() == 0 and state.current == 0
+    assert state.next_step() == 1 and state.last_step() == 2 and state.first_step() == 0
+    text = state.panel_text()
+    assert text.startswith("pixel (3, 2)   step 0 of 2   mode level") and "ray 0: eye" in text
+    state.set_step(1)
+    state.select_node(4)
+    assert state.set_mode("node") == 4 and state.n_steps == 7     # the selected ray stays in view
+    assert state.toggle_mode() == 1 and state.mode == "level"
+    with pytest.raises(ValueError, match="index"):
+        state.select_node(7)
+    with pytest.raises(ValueError, match="mode"):
+        state.set_mode("depth")
+
+
+def test_the_state_module_and_the_pure_modules_need_no_pyvista():
+    import subprocess
+    import sys
+    code = ("import sys; sys.modules['pyvista'] = None\n"
+            "import rtref.viewer.state, rtref.viewer.scene_kinds, rtref.viewer.geometry\n"
+            "import rtref.viewer.ray_layers, rtref.viewer.panel, rtref.viewer.steps\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+def test_the_command_line_knows_the_viewers_modes_and_views():
+    from rtref.cli.view import STEP_MODES, VIEWS
+    from rtref.viewer.app import VIEWS as app_views
+    from rtref.viewer.steps import MODES
+    assert STEP_MODES == MODES and VIEWS == app_views
+
+
+def test_the_image_plane_uses_the_tracers_camera_frame():
+    from rtref.camera import camera_frame, image_plane_half_size
+    camera = Camera(position=(0.5, 2.0, 6.0), look_at=(0.0, 0.5, 0.0), up=(0.1, 1.0, 0.0), fov=50.0)
+    plane = image_plane(camera, 40, 30, distance=2.0)
+    u, v, w = camera_frame(camera)
+    half_w, half_h = image_plane_half_size(camera, 40, 30)
+    assert np.array_equal(plane.u, u) and np.array_equal(plane.v, v) and np.array_equal(plane.w, w)
+    assert plane.half_width == 2.0 * half_w and plane.half_height == 2.0 * half_h
+
+
+def test_the_viewers_srgb_is_the_films():
+    pytest.importorskip("pyvista")
+    from rtref.film import encode_srgb
+    from rtref.viewer.scene_meshes import to_srgb8
+    img = _image(16, 12) * 1.2 - 0.1                  # some values outside [0, 1], clipped
+    assert np.array_equal(to_srgb8(img), encode_srgb(img))
+    assert to_srgb8(np.full((1, 1, 3), np.nan)).tolist() == [[[0, 0, 0]]]
+    assert to_srgb8(np.full((2, 2, 4), 7, dtype=np.uint8)).shape == (2, 2, 3)
+
+
+def test_scene_extent_gathers_the_bounded_shapes_and_placed_lights(scene):
+    pytest.importorskip("pyvista")
+    from rtref.viewer.scene_kinds import light_anchor, shape_bounds, shape_frame
+    from rtref.viewer.scene_meshes import scene_extent
+    assert shape_bounds(scene.objects[2]) is None                  # the infinite floor
+    lo, hi = shape_bounds(scene.objects[1])
+    assert np.allclose(lo, [1.1, 0.0, -2.2]) and np.allclose(hi, [2.5, 1.4, -0.8])
+    assert light_anchor(scene.lights[1]) is None                   # directional
+    assert np.allclose(shape_frame(scene.objects[0])[1], 1.6)
+    ext = scene_extent(scene)
+    pts = np.array([scene.camera.position, scene.camera.look_at, *shape_bounds(scene.objects[0]),
+                    lo, hi, scene.lights[0].position])
+    assert np.allclose(ext.center, 0.5 * (pts.min(axis=0) + pts.max(axis=0)))
+
+
 # -- the viewer, off screen -------------------------------------------------------------------
 
 def _image(w, h):
@@ -332,7 +410,7 @@ def _image(w, h):
 
 @pytest.fixture
 def viewer(scene, glass_tree):
-    from viewer import RayTreeViewer
+    from rtref.viewer import RayTreeViewer
     v = RayTreeViewer(scene, image=_image(32, 24), tree=glass_tree, off_screen=True,
                       window_size=(640, 480))
     yield v
@@ -345,7 +423,7 @@ def _ray_actors(v):
 
 def _expected_counts(tree, step):
     """Segments per ray layer at ``step`` (level mode), counted from the tree itself."""
-    from viewer.ray_layers import ray_layer_name
+    from rtref.viewer.ray_layers import ray_layer_name
     gen = generations(tree)
     counts = {}
     for node in tree.nodes:
@@ -467,8 +545,8 @@ def test_through_the_pinhole_the_image_plane_matches_the_render(scene, camera):
     block edges, which the test also skips (2 screen pixels per side). Against this
     test image a flipped texture scores 8 dB, a mirrored one 10 dB, a texture shifted
     by one pixel 15 dB: all far below."""
-    from viewer import RayTreeViewer
-    from viewer.scene_meshes import to_srgb8
+    from rtref.viewer import RayTreeViewer
+    from rtref.viewer.scene_meshes import to_srgb8
     w, h, k = 32, 24, 8
     if camera is not None:
         from dataclasses import replace
@@ -526,7 +604,7 @@ def test_screenshot_is_written_atomically_and_shows_the_rays(viewer, tmp_path):
 
 @offscreen
 def test_stepping_a_1000_segment_tree_redraws_fast(scene, capsys):
-    from viewer import RayTreeViewer
+    from rtref.viewer import RayTreeViewer
     t0 = time.perf_counter()
     v = RayTreeViewer(scene, image=_image(32, 24), tree=big_tree(1000), off_screen=True,
                       mode="node")
@@ -547,31 +625,51 @@ def test_stepping_a_1000_segment_tree_redraws_fast(scene, capsys):
 # -- the command ------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("argv, message", [
-    ([], "SCENE"),
+    ([], "scene"),
     (["s.toml", "--pixel", "a,b"], "--pixel"),
     (["s.toml", "--size", "0x10"], "--size"),
     (["s.toml", "--step", "-1", "--screenshot", "x.png"], "--step"),
     (["s.toml", "--pixel", "500,5", "--screenshot", "x.png"], "--pixel"),
     (["s.toml", "--bogus"], "--bogus"),
+    (["no_such_scene", "--screenshot", "x.png"], "no_such_scene"),
 ])
 def test_bad_arguments_give_one_line_and_exit_2(argv, message, capsys):
-    from viewer.app import main
-    assert main(argv) == 2
+    from rtref.cli import main
+    assert main(["view", *argv]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and message in err
+    assert err.count("\n") == 1 and message in err and err.startswith("rtref")
+
+
+def test_view_answers_help(capsys):
+    from rtref.cli import main
+    assert main(["view", "-h"]) == 0
+    out = capsys.readouterr().out
+    assert "--pixel" in out and "--screenshot" in out and "bundled scene" in out
 
 
 def test_without_pyvista_the_command_says_how_to_install_it_and_exits_2(tmp_path):
     import subprocess
     import sys
     code = ("import sys; sys.modules['pyvista'] = None\n"
-            "import viewer, viewer.geometry, viewer.steps, viewer.ray_layers, viewer.panel\n"
-            "from viewer.app import main\n"
-            "sys.exit(main(['scene.toml', '--screenshot', 'x.png']))\n")
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    r = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True)
+            "import rtref.viewer, rtref.viewer.geometry, rtref.viewer.steps, rtref.viewer.state\n"
+            "import rtref.viewer.ray_layers, rtref.viewer.panel, rtref.viewer.scene_kinds\n"
+            "from rtref.cli import main\n"
+            "sys.exit(main(['view', 'whitted', '--screenshot', 'x.png']))\n")
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 2, r.stderr
     assert "pip install" in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_the_command_line_does_not_import_the_viewer_until_view_runs():
+    import subprocess
+    import sys
+    code = ("import sys\n"
+            "from rtref.cli import build_parser\n"
+            "build_parser().parse_args(['view', 'whitted'])\n"
+            "print(sorted(m for m in sys.modules if m.startswith('rtref.viewer') or m == 'pyvista'))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "[]"
 
 
 # -- with the real tracer, once it is there ---------------------------------------------------
@@ -596,7 +694,7 @@ WHITTED = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 @needs_tracer
 def test_pick_pixel_uses_the_tracer(scene, tmp_path):
     import rtref
-    from viewer import RayTreeViewer
+    from rtref.viewer import RayTreeViewer
     result = rtref.render(scene, width=32, height=24)
     v = RayTreeViewer(scene, image=result.image, pixel=(16, 12), off_screen=True)
     tree = v.tree
@@ -614,16 +712,20 @@ def test_pick_pixel_uses_the_tracer(scene, tmp_path):
 @pytest.mark.skipif(not (_rtref_has("load_scene", "render", "trace_pixel") and os.path.exists(WHITTED)),
                     reason="needs rtref.load_scene, render, trace_pixel and scenes/whitted.toml")
 def test_view_command_writes_a_screenshot(tmp_path):
-    from viewer.app import main
+    from rtref.cli import main
     out = tmp_path / "whitted-view.png"
-    assert main([WHITTED, "--pixel", "80,60", "--screenshot", str(out), "--step", "1",
+    assert main(["view", WHITTED, "--pixel", "80,60", "--screenshot", str(out), "--step", "1",
                  "--size", "160x120"]) == 0
     assert out.stat().st_size > 1000
+    by_name = tmp_path / "by-name.png"          # a bundled scene by its name, as the README says
+    assert main(["view", "whitted", "--pixel", "120,60", "--screenshot", str(by_name),
+                 "--size", "160x120"]) == 0
+    assert by_name.stat().st_size > 1000
 
 
 @offscreen
 def test_the_viewer_draws_into_a_given_plotter(scene, glass_tree):
-    from viewer import RayTreeViewer
+    from rtref.viewer import RayTreeViewer
     pl = pv.Plotter(off_screen=True, window_size=[320, 240])
     v = RayTreeViewer(scene, tree=glass_tree, plotter=pl, interactive=False)
     assert v.plotter is pl and v._slider is None
@@ -645,7 +747,7 @@ def test_a_pixel_through_the_glass_sphere_of_the_whitted_scene(tmp_path):
     import imageio.v3 as iio
     import rtref
     from dataclasses import replace
-    from viewer import RayTreeViewer
+    from rtref.viewer import RayTreeViewer
     scene = rtref.load_scene(WHITTED)
     scene = replace(scene, render=replace(scene.render, width=160, height=120))
     glass = next(i for i, o in enumerate(scene.objects)

@@ -3,12 +3,15 @@
 :class:`RayTreeViewer` draws the scene (shapes in their materials' colours, glass
 semi-transparent, the lights, the camera with its frustum, and the image plane
 textured with the render) and the ray tree of one pixel, which it reveals step by
-step. Keys, the slider and mouse picking all call the same plain methods
-(:meth:`~RayTreeViewer.set_step`, :meth:`~RayTreeViewer.next_step`,
+step. What is shown (the tree, the step, the mode, the selected ray) is a
+:class:`~rtref.viewer.state.ViewerState`, with no drawing in it; the viewer changes
+it, then draws what it says. Keys, the slider and mouse picking all call the same
+plain methods (:meth:`~RayTreeViewer.set_step`, :meth:`~RayTreeViewer.next_step`,
 :meth:`~RayTreeViewer.pick_pixel`, ...), so a test or a notebook drives exactly
 what a user does.
 
-:func:`main` is the ``rtref view`` command.
+:func:`open_view` renders a scene and opens the viewer on it (the ``rtref view``
+command, whose flags ``rtref.cli.view`` parses, and :func:`rtref.viewer.view`).
 
 pyvista is imported only when a viewer is built, so that the command can say how
 to install it when it is missing.
@@ -16,7 +19,6 @@ to install it when it is missing.
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import time
@@ -24,11 +26,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from viewer.geometry import image_plane
-from viewer.panel import HELP
-from viewer.steps import MODES, step_plan
+from rtref.viewer.geometry import image_plane
+from rtref.viewer.panel import HELP
+from rtref.viewer.scene_kinds import shape_frame
+from rtref.viewer.state import ViewerState
+from rtref.viewer.steps import MODES
 
-__all__ = ["RayTreeViewer", "main", "INSTALL_HINT"]
+__all__ = ["RayTreeViewer", "open_view", "import_pyvista", "INSTALL_HINT", "VIEWS"]
 
 INSTALL_HINT = ("rtref view needs pyvista: install it with  pip install 'rtref[viewer]'"
                 "  (or  pip install pyvista)")
@@ -37,7 +41,7 @@ BACKGROUND = "#1b1d23"
 VIEWS = ("overview", "rays", "camera")
 
 
-def _import_pyvista():
+def import_pyvista():
     """pyvista, or ImportError with the install hint."""
     try:
         import pyvista
@@ -100,12 +104,9 @@ class RayTreeViewer:
     Attributes
     ----------
     plotter : pyvista.Plotter
-    tree : rtref.raytree.RayTree or None
-    step : int
-        The current step, ``0 .. n_steps - 1``.
-    mode : str
-    current : int or None
-        The node whose numbers the panel shows.
+    state : rtref.viewer.state.ViewerState
+        What is shown; ``tree``, ``plan``, ``step``, ``mode``, ``current`` and
+        ``n_steps`` read it.
 
     Notes
     -----
@@ -119,13 +120,12 @@ class RayTreeViewer:
     def __init__(self, scene, image=None, pixel=None, plotter=None, off_screen=False, *,
                  tree=None, mode="level", image_distance=1.0, window_size=(1024, 768),
                  interactive=True, multi_samples=4):
-        pv = _import_pyvista()
-        from viewer import scene_meshes as sm
-        from viewer.ray_layers import STYLES, Lengths
-        from viewer.ray_meshes import RayMeshes
+        pv = import_pyvista()
+        from rtref.viewer import scene_meshes as sm
+        from rtref.viewer.ray_layers import STYLES, Lengths
+        from rtref.viewer.ray_meshes import RayMeshes
 
-        if mode not in MODES:
-            raise ValueError(f"mode: expected one of {MODES}, got {mode!r}")
+        state = ViewerState(mode)
         if image is not None:
             image = np.asarray(image)
             if image.ndim != 3 or image.shape[2] < 3:
@@ -135,11 +135,7 @@ class RayTreeViewer:
                 scene = replace(scene, render=replace(scene.render, width=w, height=h))
         self.scene = scene
         self.image = image
-        self.mode = mode
-        self.tree = None
-        self.plan = None
-        self.step = 0
-        self.current = None
+        self.state = state
         self._overlays = True
         self.timings: dict[str, float] = {}
         t0 = time.perf_counter()
@@ -209,7 +205,7 @@ class RayTreeViewer:
         return actors
 
     def _add_legend(self):
-        from viewer.ray_layers import STYLES
+        from rtref.viewer.ray_layers import STYLES
         names = ["eye", "shadow:lit", "shadow:partial", "shadow:blocked", "reflection",
                  "transmission", "normal", "tir", "miss"]
         labels = [[STYLES[n].label, STYLES[n].color, "rectangle"] for n in names]
@@ -269,7 +265,7 @@ class RayTreeViewer:
         reflection and refraction drawings (through a sphere, the refracted path stays
         in it).
         """
-        from viewer.ray_layers import is_shadow_kind
+        from rtref.viewer.ray_layers import is_shadow_kind
         if self.tree is None:
             return self.overview()
         self._show_camera_marks(True)
@@ -278,9 +274,9 @@ class RayTreeViewer:
         if not eye_ray.hit or eye_ray.object_index < 0:
             return self.overview()
         # The first surface hit and what happens on it (the entry and exit of a glass).
-        obj = self.scene.objects[eye_ray.object_index]
-        if obj.type == "sphere":
-            center, radius = np.asarray(obj.center, float), 1.6 * float(obj.radius)
+        frame = shape_frame(self.scene.objects[eye_ray.object_index])
+        if frame is not None:
+            center, radius = frame
         else:
             pts = np.array([n.point for n in self.tree.nodes
                             if n.object_index == eye_ray.object_index and n.point is not None
@@ -335,6 +331,19 @@ class RayTreeViewer:
         self._set_camera_overview()
         self.render()
 
+    # -- the state ------------------------------------------------------------
+
+    tree = property(lambda self: self.state.tree, doc="The ray tree shown (or None).")
+    plan = property(lambda self: self.state.plan, doc="The tree's step plan (or None).")
+    step = property(lambda self: self.state.step, doc="The current step.")
+    mode = property(lambda self: self.state.mode, doc='``"level"`` or ``"node"``.')
+    current = property(lambda self: self.state.current, doc="The node the panel shows (or None).")
+
+    @property
+    def n_steps(self) -> int:
+        """Number of steps of the current tree in the current mode (0 without a tree)."""
+        return self.state.n_steps
+
     # -- the tree -------------------------------------------------------------
 
     def set_tree(self, tree, step=None) -> None:
@@ -345,12 +354,8 @@ class RayTreeViewer:
         tree : rtref.raytree.RayTree
         step : int, optional
         """
-        from viewer.ray_layers import build_layers
-        self.tree = tree
-        self.plan = step_plan(tree, self.mode)
-        self.rays.set_layers(build_layers(tree, self.plan.step_of_node, self.lengths))
-        self._update_slider_range()
-        self.set_step(self.n_steps - 1 if step is None else step)
+        self.state.set_tree(tree, step)
+        self._draw_tree()
 
     def pick_pixel(self, x: int, y: int):
         """Trace pixel column ``x``, row ``y`` with ``rtref.trace_pixel`` and show its tree.
@@ -381,11 +386,6 @@ class RayTreeViewer:
 
     # -- stepping -------------------------------------------------------------
 
-    @property
-    def n_steps(self) -> int:
-        """Number of steps of the current tree in the current mode (0 without a tree)."""
-        return self.plan.n_steps if self.plan is not None else 0
-
     def set_step(self, k: int) -> int:
         """Show the tree up to step ``k`` (clamped), highlighting step ``k``'s rays.
 
@@ -394,18 +394,11 @@ class RayTreeViewer:
         int
             The step now shown.
         """
-        if self.plan is None:
+        if self.state.plan is None:
             return 0
         t0 = time.perf_counter()
-        k = self.plan.clamp(k)
-        self.step = k
-        self.rays.show_step(k)
-        at = self.plan.nodes_at(k)
-        self.current = int(at[0]) if len(at) else None
-        self._update_panel()
-        if self._slider is not None:
-            self._slider.GetRepresentation().SetValue(k)
-        self.render()
+        k = self.state.set_step(k)
+        self._draw_step()
         self.timings["step"] = time.perf_counter() - t0
         return k
 
@@ -425,49 +418,51 @@ class RayTreeViewer:
 
     def set_mode(self, mode: str) -> None:
         """Step by ``"level"`` or by ``"node"``; keeps the current ray in view."""
-        if mode not in MODES:
-            raise ValueError(f"mode: expected one of {MODES}, got {mode!r}")
-        self.mode = mode
-        if self.tree is None:
-            return
-        current = self.current
-        self.plan = step_plan(self.tree, mode)
-        from viewer.ray_layers import build_layers
-        self.rays.set_layers(build_layers(self.tree, self.plan.step_of_node, self.lengths))
-        self._update_slider_range()
-        self.set_step(self.plan.step_of_node[current] if current is not None else 0)
+        self.state.set_mode(mode)
+        if self.state.tree is not None:
+            self._draw_tree()
 
     def toggle_mode(self) -> None:
         self.set_mode(MODES[(MODES.index(self.mode) + 1) % len(MODES)])
 
     def select_node(self, index: int) -> None:
         """Show node ``index``'s numbers in the panel (it need not be in the current step)."""
-        if self.tree is None or not 0 <= index < len(self.tree.nodes):
-            raise ValueError(f"index: expected a node of the tree, got {index}")
-        self.current = int(index)
+        self.state.select_node(index)
         self._update_panel()
         self.render()
 
-    def _cycle_node(self, delta: int) -> None:
-        if self.plan is None:
-            return
-        at = list(self.plan.nodes_at(self.step))
-        if not at:
-            return
-        i = at.index(self.current) if self.current in at else -delta
-        self.select_node(at[(i + delta) % len(at)])
-
     def next_node(self) -> None:
         """The panel shows the next ray of the current step."""
-        self._cycle_node(+1)
+        if self.state.cycle_node(+1):
+            self._update_panel()
+            self.render()
 
     def prev_node(self) -> None:
         """The panel shows the previous ray of the current step."""
-        self._cycle_node(-1)
+        if self.state.cycle_node(-1):
+            self._update_panel()
+            self.render()
 
     def visible_segments(self) -> dict[str, int]:
         """The number of items shown per layer (ray segments, normals, markers)."""
         return self.rays.shown()
+
+    # -- drawing the state ------------------------------------------------------
+
+    def _draw_tree(self) -> None:
+        """New layers for the state's tree and plan, then its step."""
+        from rtref.viewer.ray_layers import build_layers
+        self.rays.set_layers(build_layers(self.state.tree, self.state.plan.step_of_node, self.lengths))
+        self._update_slider_range()
+        self._draw_step()
+
+    def _draw_step(self) -> None:
+        """The rays, the panel and the slider of the state's step."""
+        self.rays.show_step(self.state.step)
+        self._update_panel()
+        if self._slider is not None:
+            self._slider.GetRepresentation().SetValue(self.state.step)
+        self.render()
 
     # -- panel and slider -----------------------------------------------------
 
@@ -477,16 +472,8 @@ class RayTreeViewer:
         return self._panel_text
 
     def _update_panel(self) -> None:
-        from viewer.panel import node_text, summary_text
-        if self.tree is None:
-            text = "no pixel traced yet"
-        else:
-            n_in = len(self.plan.nodes_at(self.step))
-            text = summary_text(self.tree, self.mode, self.step, self.n_steps, self.current, n_in)
-            if self.current is not None:
-                text += "\n\n" + node_text(self.tree, self.current, self.scene)
-        self._panel_text = text
-        self._panel.SetText(2, text)           # 2: the upper left corner
+        self._panel_text = self.state.panel_text(self.scene)
+        self._panel.SetText(2, self._panel_text)           # 2: the upper left corner
 
     def _update_slider_range(self) -> None:
         if self._slider is None:
@@ -497,7 +484,7 @@ class RayTreeViewer:
         self._slider.SetEnabled(self._overlays and self.n_steps > 1)
 
     def _on_slider(self, value) -> None:
-        if self.plan is None:
+        if self.state.plan is None:
             return
         k = int(round(value))
         if k != self.step:
@@ -546,123 +533,52 @@ class RayTreeViewer:
         self.plotter.close()
 
 
-# -- the command ----------------------------------------------------------------
+# -- opening a view ------------------------------------------------------------
 
-class _ArgumentError(Exception):
-    pass
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):          # one line, no usage dump
-        raise _ArgumentError(message)
-
-
-def _pair(text: str, sep: str, what: str) -> tuple[int, int]:
-    try:
-        a, b = (int(s) for s in text.lower().split(sep))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
-    return a, b
-
-
-def _pixel(text):
-    return _pair(text, ",", "X,Y (two integers)")
-
-
-def _size(text):
-    w, h = _pair(text, "x", "WxH (two positive integers)")
-    if w <= 0 or h <= 0:
-        raise argparse.ArgumentTypeError(f"expected WxH (two positive integers), got {text!r}")
-    return w, h
-
-
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="rtref view",
-                description="Show a scene in 3D and step through the ray tree of one pixel.")
-    p.add_argument("scene", metavar="SCENE", help="scene file (TOML)")
-    p.add_argument("--pixel", type=_pixel, metavar="X,Y",
-                   help="trace this pixel (column X, row Y; row 0 at the top)")
-    p.add_argument("--screenshot", metavar="OUT.png",
-                   help="render off screen to this PNG instead of opening a window")
-    p.add_argument("--step", type=int, metavar="K",
-                   help="show the tree up to step K (default: the whole tree)")
-    p.add_argument("--size", type=_size, default=(160, 120), metavar="WxH",
-                   help="size of the render on the image plane (default 160x120)")
-    p.add_argument("--mode", choices=MODES, default="level",
-                   help="step by recursion level or by single ray (default level)")
-    p.add_argument("--view", choices=VIEWS, default="overview",
-                   help="where to look from: the whole scene, close to the rays, or"
-                        " through the camera's pinhole (default overview)")
-    p.add_argument("--window", type=_size, default=(1024, 768), metavar="WxH",
-                   help="window or screenshot size in screen pixels (default 1024x768)")
-    return p
-
-
-def main(argv=None) -> int:
-    """``rtref view SCENE [--pixel X,Y] [--screenshot OUT.png] [--step K] [--size WxH]``.
-
-    Also ``--mode level|node``, ``--view overview|rays|camera`` and ``--window WxH``.
-    The image on the image plane is rendered with ``rtref.render`` at ``--size``
-    (default 160x120), and pixels are traced at that size.
+def open_view(scene, *, size=(160, 120), pixel=None, step=None, mode="level", view="overview",
+              window=(1024, 768), screenshot=None):
+    """Render ``scene`` at ``size``, and show it with the ray tree of ``pixel``.
 
     Parameters
     ----------
-    argv : list of str, optional
-        The arguments after ``view`` (default: ``sys.argv[1:]``).
+    scene : rtref.scene.Scene
+    size : (int, int)
+        The render on the image plane; pixels are traced at this size.
+    pixel : (int, int), optional
+        Column and row of the pixel to trace.
+    step : int, optional
+        Show the tree up to this step (default: the whole tree).
+    mode : {"level", "node"}
+    view : {"overview", "rays", "camera"}
+        Where to look from: the whole scene, close to the rays, or through the pinhole.
+    window : (int, int)
+        Window or screenshot size in screen pixels.
+    screenshot : str or os.PathLike, optional
+        Render off screen to this PNG instead of opening a window.
 
     Returns
     -------
-    int
-        0 on success, 2 for bad arguments, a bad scene, or pyvista missing
-        (each reported as one line on stderr).
+    RayTreeViewer
+        The viewer (closed after a screenshot).
     """
-    argv = sys.argv[1:] if argv is None else list(argv)
-    try:
-        args = _parser().parse_args(argv)
-    except _ArgumentError as exc:
-        print(f"rtref view: error: {exc}", file=sys.stderr)
-        return 2
-    except SystemExit as exc:          # --help
-        return int(exc.code or 0)
-    try:
-        _import_pyvista()
-    except ImportError:
-        print(INSTALL_HINT, file=sys.stderr)
-        return 2
-    if args.step is not None and args.step < 0:
-        print(f"rtref view: error: --step: expected K >= 0, got {args.step}", file=sys.stderr)
-        return 2
-    width, height = args.size
-    if args.pixel is not None and not (0 <= args.pixel[0] < width and 0 <= args.pixel[1] < height):
-        print(f"rtref view: error: --pixel: expected 0 <= X < {width} and 0 <= Y < {height},"
-              f" got {args.pixel[0]},{args.pixel[1]}", file=sys.stderr)
-        return 2
-    if args.screenshot is None and sys.platform.startswith("linux") and not (
-            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        print("rtref view: error: no display; use --screenshot OUT.png to render off screen",
-              file=sys.stderr)
-        return 2
-
     import rtref
-    try:
-        scene = rtref.load_scene(args.scene)
-    except (OSError, ValueError) as exc:
-        print(f"rtref view: error: {exc}", file=sys.stderr)
-        return 2
+
+    if view not in VIEWS:
+        raise ValueError(f"view: expected one of {VIEWS}, got {view!r}")
+    width, height = size
     scene = replace(scene, render=replace(scene.render, width=width, height=height))
     image = rtref.render(scene, width=width, height=height).image
-
-    viewer = RayTreeViewer(scene, image=image, pixel=args.pixel, off_screen=bool(args.screenshot),
-                           mode=args.mode, window_size=args.window)
-    if args.step is not None:
-        viewer.set_step(args.step)
-    if args.view == "rays":
+    viewer = RayTreeViewer(scene, image=image, pixel=pixel, off_screen=screenshot is not None,
+                           mode=mode, window_size=window)
+    if step is not None:
+        viewer.set_step(step)
+    if view == "rays":
         viewer.view_rays()
-    elif args.view == "camera":
+    elif view == "camera":
         viewer.look_through_camera()
-    if args.screenshot:
-        viewer.screenshot(args.screenshot)
+    if screenshot is not None:
+        viewer.screenshot(screenshot)
         viewer.close()
-        return 0
-    viewer.show()
-    return 0
+    else:
+        viewer.show()
+    return viewer

@@ -3,7 +3,8 @@
 Pure NumPy, no display: the camera basis, the image plane placed in the scene,
 and the two maps between a pixel and a point on that plane.
 
-The conventions are the tracer's (``rtref.camera``): the basis is
+The basis and the plane's half sizes are the tracer's own (``rtref.camera.camera_frame``
+and ``image_plane_half_size``), so that the two cannot drift apart: the basis is
 
     w = normalize(position - look_at),  u = normalize(up x w),  v = w x u,
 
@@ -26,19 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rtref.camera import camera_frame, image_plane_half_size
+
 __all__ = ["camera_basis", "ImagePlane", "image_plane"]
 
 
-def _unit(v) -> np.ndarray:
-    v = np.asarray(v, dtype=np.float64)
-    n = float(np.linalg.norm(v))
-    if n == 0.0:
-        raise ValueError(f"camera: expected a non-zero vector, got {tuple(v)}")
-    return v / n
-
-
 def camera_basis(camera) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The eye and the orthonormal camera basis.
+    """The eye and the orthonormal camera basis, the tracer's own (:func:`rtref.camera.camera_frame`).
 
     Parameters
     ----------
@@ -57,11 +52,8 @@ def camera_basis(camera) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray
     >>> u.tolist(), v.tolist(), w.tolist()
     ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0])
     """
-    eye = np.asarray(camera.position, dtype=np.float64)
-    w = _unit(eye - np.asarray(camera.look_at, dtype=np.float64))
-    u = _unit(np.cross(np.asarray(camera.up, dtype=np.float64), w))
-    v = np.cross(w, u)
-    return eye, u, v, w
+    u, v, w = camera_frame(camera)
+    return np.asarray(camera.position, dtype=np.float64), u, v, w
 
 
 @dataclass(frozen=True)
@@ -182,12 +174,9 @@ def image_plane(camera, width: int, height: int, distance: float = 1.0) -> Image
     (1.0, 2.0)
     """
     eye, u, v, w = camera_basis(camera)
-    aspect = width / height
+    half_w, half_h = image_plane_half_size(camera, width, height)    # the plane at distance 1
     orthographic = camera.type == "orthographic"
-    if orthographic:
-        half_h = 0.5 * float(camera.view_height)
-    else:
-        half_h = distance * float(np.tan(np.radians(camera.fov) / 2.0))
+    scale = 1.0 if orthographic else float(distance)
     return ImagePlane(eye=eye, center=eye - distance * w, u=u, v=v, w=w,
-                      half_width=aspect * half_h, half_height=half_h,
+                      half_width=scale * half_w, half_height=scale * half_h,
                       width=int(width), height=int(height), orthographic=orthographic)

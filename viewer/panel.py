@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from viewer.ray_layers import is_shadow_kind, shadow_state
+from rtref.viewer.ray_layers import is_shadow_kind, shadow_state
 
 __all__ = ["fmt_vec", "incidence_angles", "node_text", "summary_text", "HELP"]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from viewer.ray_layers import HIGHLIGHT, POINT_LAYERS, Layer, style_of
+from rtref.viewer.ray_layers import HIGHLIGHT, POINT_LAYERS, Layer, style_of
 
 __all__ = ["RayMeshes"]
 

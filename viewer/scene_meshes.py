@@ -13,7 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 import pyvista as pv
 
-from viewer.geometry import ImagePlane
+from rtref.film import encode_srgb
+from rtref.viewer.geometry import ImagePlane
+from rtref.viewer.scene_kinds import is_curved, light_anchor, shape_bounds
 
 __all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style",
            "light_meshes", "camera_meshes", "image_plane_mesh", "image_texture"]
@@ -36,19 +38,13 @@ def scene_extent(scene) -> Extent:
     """
     pts = [np.asarray(scene.camera.position, float), np.asarray(scene.camera.look_at, float)]
     for obj in scene.objects:
-        if obj.type == "sphere":
-            c, r = np.asarray(obj.center, float), float(obj.radius)
-            pts += [c - r, c + r]
-        elif obj.type == "rect":
-            r = 0.5 * float(np.hypot(*obj.size))
-            c = np.asarray(obj.center, float)
-            pts += [c - r, c + r]
-        elif obj.type == "disk":
-            c, r = np.asarray(obj.center, float), float(obj.radius)
-            pts += [c - r, c + r]
+        bounds = shape_bounds(obj)
+        if bounds is not None:
+            pts += list(bounds)
     for light in scene.lights:
-        if light.type != "directional":
-            pts.append(np.asarray(light.position, float))
+        anchor = light_anchor(light)
+        if anchor is not None:
+            pts.append(anchor)
     pts = np.array(pts)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     return Extent(center=0.5 * (lo + hi), radius=max(0.5 * float(np.linalg.norm(hi - lo)), 1e-3))
@@ -57,17 +53,13 @@ def scene_extent(scene) -> Extent:
 def to_srgb8(image) -> np.ndarray:
     """A linear RGB image as 8-bit sRGB, shape (H, W, 3) uint8 (uint8 input is kept).
 
-    Notes
-    -----
-    The sRGB transfer function: ``12.92 c`` for ``c <= 0.0031308``, else
-    ``1.055 c^(1/2.4) - 0.055``; values are clipped to ``[0, 1]`` first.
+    The encoding is rtref's own, :func:`rtref.film.encode_srgb` (values clipped to
+    ``[0, 1]``); NaN, which a render never has, is drawn black.
     """
     image = np.asarray(image)
     if image.dtype == np.uint8:
         return image[..., :3]
-    c = np.clip(np.nan_to_num(image[..., :3].astype(np.float64)), 0.0, 1.0)
-    s = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
-    return np.round(s * 255.0).astype(np.uint8)
+    return encode_srgb(np.nan_to_num(image[..., :3].astype(np.float64)))
 
 
 def _unit(v) -> np.ndarray:
@@ -176,7 +168,7 @@ def shape_item(shape, material, extent: Extent) -> tuple[pv.PolyData, dict]:
         mesh.cell_data["rgb"] = _checker_colors(mesh, material.color, checker)
         style.pop("color")
         style.update(scalars="rgb", rgb=True)
-    style["smooth_shading"] = shape.type == "sphere"
+    style["smooth_shading"] = is_curved(shape)
     return mesh, style
 
 

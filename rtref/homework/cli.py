@@ -24,7 +24,7 @@ __all__ = ["add_homework_parser", "main"]
 
 def add_homework_parser(subparsers) -> argparse.ArgumentParser:
     """Add ``homework`` and its commands to the subparsers of rtref's command line."""
-    from rtref.cli import _add_render_flags
+    from rtref.cli.flags import add_render_flags
 
     hw = subparsers.add_parser("homework", help="assignments: write a student folder, render with it, grade it",
                                description="Homework on top of rtref (see docs/homework.md).")
@@ -43,7 +43,7 @@ def add_homework_parser(subparsers) -> argparse.ArgumentParser:
     p = sub.add_parser("render", help="render a scene with the functions of a student folder "
                                       "(the same as rtref render SCENE --use DIR)")
     p.add_argument("folder", metavar="DIR", help="the student folder")
-    _add_render_flags(p)
+    add_render_flags(p)
     p.add_argument("-o", "--output", metavar="OUT", help="image file (.png, .npy, .tiff); default SCENE.png")
     p.add_argument("--stats", action="store_true", help="print rays by kind and the effects that ran")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -98,7 +98,7 @@ def cmd_new(args) -> int:
 
 def resolve_scene(text: str, folder) -> Path:
     """A scene file, a scene of the student folder (``glass_ball``), or a bundled scene (``whitted``)."""
-    from rtref.cli import resolve_scene_path
+    from rtref.resources import resolve_scene_path
 
     path = Path(text)
     if path.exists():
@@ -111,7 +111,7 @@ def resolve_scene(text: str, folder) -> Path:
 
 def cmd_render(args) -> int:
     import rtref
-    from rtref.cli import format_stats, render_overrides
+    from rtref.cli.flags import format_stats, render_overrides
     from rtref.film import check_image_path
     from rtref.homework.plugin import use_student
 
@@ -146,10 +146,10 @@ def cmd_grade(args) -> int:
 
 def main(argv=None) -> int:
     """``python -m rtref.homework ...``: the homework commands, without rtref's other ones."""
-    from rtref.cli import _Parser, run_command
+    from rtref.cli.flags import Parser, run_command
 
-    parser = _Parser(prog="rtref homework", description="Homework on top of rtref (see docs/homework.md).")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = Parser(prog="rtref homework", description="Homework on top of rtref (see docs/homework.md).")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     add_homework_parser(sub)
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] != ["homework"]:

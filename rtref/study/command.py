@@ -98,7 +98,7 @@ def cmd_study(args) -> int:
         result = pattern_study(args.pattern, out, width=width, height=height, max_spp=args.max_spp or 256,
                                seed=args.seed or 0, **common)
     else:
-        from rtref.cli import resolve_scene_path
+        from rtref.resources import resolve_scene_path
 
         path = resolve_scene_path(args.scene)
         width, height = args.size or (None, None)
