@@ -7,7 +7,7 @@ STAMP   = $(VENV)/.installed-stamp
 
 .PHONY: demo test bench golden clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[viewer,test,plots,dask]'
 	touch $(STAMP)

@@ -8,6 +8,7 @@ render`` too) can use it without importing the others.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 __all__ = ["UsageError", "Parser", "size", "pixel", "add_scene_argument", "add_render_flags",
@@ -115,3 +116,6 @@ def run_command(parse) -> int:
     except KeyboardInterrupt:
         print("rtref: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:            # the output went to a pipe that closed (| head)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
