@@ -79,12 +79,8 @@ def table(n1: float, n2: float, angles=DEFAULT_ANGLES) -> str:
     return "\n".join(lines)
 
 
-def main(argv=None) -> int:
-    """Print the tables; ``argv`` as for the command line (``None``: ``sys.argv[1:]``)."""
-    parser = argparse.ArgumentParser(
-        prog="rtref optics",
-        description="Print reflection, refraction and Fresnel reflectance for a few angles of incidence.",
-    )
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The flags ``--index`` and ``--angles`` (``rtref optics`` and ``python -m rtref.optics_demo``)."""
     parser.add_argument(
         "--index",
         "-n",
@@ -102,13 +98,30 @@ def main(argv=None) -> int:
         metavar="DEG",
         help="angles of incidence in degrees, in [0, 90]; default: " + " ".join(f"{a:g}" for a in DEFAULT_ANGLES),
     )
-    args = parser.parse_args(argv)
+
+
+def run(args) -> int:
+    """Print the tables for parsed flags; bad values raise ``ValueError`` (one line)."""
     if any(not (0 <= a <= 90) for a in args.angles):
-        parser.error(f"--angles: expected degrees in [0, 90], got {args.angles}")
+        raise ValueError(f"--angles: expected degrees in [0, 90], got {args.angles}")
     if any(not (math.isfinite(n) and n > 0) for n in args.index):
-        parser.error(f"--index: expected positive finite refractive indices, got {args.index}")
+        raise ValueError(f"--index: expected positive finite refractive indices, got {args.index}")
     print("\n\n".join(table(1.0, n, args.angles) for n in args.index))
     return 0
+
+
+def main(argv=None) -> int:
+    """Print the tables; ``argv`` as for the command line (``None``: ``sys.argv[1:]``)."""
+    parser = argparse.ArgumentParser(
+        prog="rtref optics",
+        description="Print reflection, refraction and Fresnel reflectance for a few angles of incidence.",
+    )
+    add_arguments(parser)
+    args = parser.parse_args(argv)
+    try:
+        return run(args)
+    except ValueError as exc:
+        parser.error(str(exc))
 
 
 if __name__ == "__main__":

@@ -40,7 +40,12 @@ def add_scenes_parser(sub) -> None:
 
 
 def add_optics_parser(sub) -> None:
-    p = sub.add_parser("optics", help="print reflection, refraction and Fresnel numbers for a few angles")
+    from rtref.optics_demo import add_arguments
+
+    p = sub.add_parser("optics", help="print reflection, refraction and Fresnel numbers for a few angles",
+                       description="Print reflection, refraction and Fresnel reflectance for a few "
+                                   "angles of incidence.")
+    add_arguments(p)
     p.set_defaults(func=cmd_optics)
 
 
@@ -102,9 +107,9 @@ def cmd_scenes(args) -> int:
 
 
 def cmd_optics(args) -> int:
-    from rtref.optics_demo import main as optics_main
+    from rtref.optics_demo import run
 
-    return optics_main([])
+    return run(args)
 
 
 def cmd_bench(args) -> int:
