@@ -89,7 +89,7 @@ class RayTreeViewer:
     tree : rtref.raytree.RayTree, optional
         A ray tree to show instead of tracing ``pixel``.
     mode : {"level", "node"}
-        Step by recursion level or by single ray (see :mod:`viewer.steps`).
+        Step by recursion level or by single ray (see :mod:`rtref.viewer.steps`).
     image_distance : float
         How far in front of the eye the image plane is drawn (perspective cameras).
     window_size : (int, int)

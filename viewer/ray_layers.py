@@ -223,7 +223,7 @@ def build_layers(tree, step_of_node, lengths: Lengths) -> dict[str, Layer]:
     ----------
     tree : rtref.raytree.RayTree
     step_of_node : ndarray of int, shape (N,)
-        From :class:`viewer.steps.StepPlan`.
+        From :class:`rtref.viewer.steps.StepPlan`.
     lengths : Lengths
 
     Returns

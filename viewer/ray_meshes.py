@@ -1,6 +1,6 @@
 """The ray tree on a plotter: one actor per layer, updated in place.
 
-Each layer of :mod:`viewer.ray_layers` (a ray kind, the normals, the markers,
+Each layer of :mod:`rtref.viewer.ray_layers` (a ray kind, the normals, the markers,
 the highlight of the current step) is one :class:`pyvista.PolyData` with one
 actor, created once. A new tree replaces the points of those meshes; a new step
 only replaces their cell arrays with a prefix (or, for the highlight, a slice) of

@@ -148,7 +148,7 @@ def main(argv=None) -> int:
     """``python -m rtref.homework ...``: the homework commands, without rtref's other ones."""
     from rtref.cli.flags import Parser, run_command
 
-    parser = Parser(prog="rtref homework", description="Homework on top of rtref (see docs/homework.md).")
+    parser = Parser(prog="rtref", description="Homework on top of rtref (see docs/homework.md).")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     add_homework_parser(sub)
     argv = list(sys.argv[1:] if argv is None else argv)
