@@ -23,7 +23,7 @@ import pstats
 import statistics
 
 from rtref.bench.timing import alternate, peak_memory_mib, repeat_timed, timed
-from rtref.cli import SCENES_DIR
+from rtref.resources import SCENES_DIR
 
 __all__ = ["run_bench"]
 
