@@ -388,7 +388,7 @@ def test_scene_extent_gathers_the_bounded_shapes_and_placed_lights(scene):
     from rtref.viewer.scene_meshes import scene_extent
     assert shape_bounds(scene.objects[2]) is None                  # the infinite floor
     lo, hi = shape_bounds(scene.objects[1])
-    assert np.allclose(lo, [1.1, 0.0, -2.2]) and np.allclose(hi, [2.5, 1.4, -0.8])
+    assert np.allclose(lo, [1.1, 0.0, -2.2]) and np.allclose(hi, [2.5, 1.4, -0.8])   # the box of its bounds()
     assert light_anchor(scene.lights[1]) is None                   # directional
     assert np.allclose(shape_frame(scene.objects[0])[1], 1.6)
     ext = scene_extent(scene)

@@ -1,24 +1,35 @@
-"""What the viewer needs to know of each shape and light type, one function per concern.
+"""What the viewer needs to know of each shape and light, asked of the engine's interfaces.
 
-Pure NumPy, no display. These are the only places outside the meshes
-(:func:`rtref.viewer.scene_meshes.shape_mesh` and
-:func:`~rtref.viewer.scene_meshes.light_meshes`) where the viewer looks at a shape's or a
-light's ``type``; when shapes and lights answer ``bounds()`` themselves, each function
-becomes one call.
+Pure NumPy, no display. Every answer comes from the registries ``rtref.shapes.SHAPES`` and
+``rtref.lights.LIGHTS`` and the :class:`rtref.base.shape.Shape` protocol (``bounds()``,
+``area()``, ``sample()``): the viewer never tests a type name, so a new shape or light is
+drawn as soon as it is in its registry.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["shape_bounds", "light_anchor", "shape_frame", "is_curved"]
+from rtref.lights import LIGHTS
+from rtref.shapes import SHAPES
+
+__all__ = ["shape_of", "emitter_of", "shape_bounds", "light_anchor", "shape_frame", "is_curved",
+           "surface_grid"]
+
+
+def shape_of(record):
+    """The engine's shape (one instance, float64) of a scene object."""
+    return SHAPES[record.type]([record], np.float64)
+
+
+def emitter_of(light):
+    """The shape an area light emits from (one instance, float64), or None for a delta light."""
+    source = LIGHTS[light.type](light, np.float64)
+    return None if source.delta else source.surface
 
 
 def shape_bounds(shape) -> tuple[np.ndarray, np.ndarray] | None:
-    """A box ``(lo, hi)`` around a bounded shape; None for an infinite plane.
-
-    A sphere's and a disk's box is ``center -+ radius``; a rectangle's is the cube around
-    its centre whose half side is half its diagonal (whatever its orientation).
+    """The axis-aligned box ``(lo, hi)`` of a bounded shape (its ``bounds()``); None for an unbounded one.
 
     Examples
     --------
@@ -27,31 +38,46 @@ def shape_bounds(shape) -> tuple[np.ndarray, np.ndarray] | None:
     >>> lo.tolist(), hi.tolist()
     ([-0.5, 0.5, -0.5], [0.5, 1.5, 0.5])
     """
-    kind = shape.type
-    if kind in ("sphere", "disk"):
-        c, r = np.asarray(shape.center, float), float(shape.radius)
-    elif kind == "rect":
-        c, r = np.asarray(shape.center, float), 0.5 * float(np.hypot(*shape.size))
-    else:
+    lo, hi = (b[0] for b in shape_of(shape).bounds())
+    if not (np.isfinite(lo).all() and np.isfinite(hi).all()):
         return None
-    return c - r, c + r
+    return lo, hi
 
 
 def light_anchor(light) -> np.ndarray | None:
-    """Where a light is placed in the scene; None for a directional light (infinitely far)."""
-    if light.type == "directional":
-        return None
-    return np.asarray(light.position, float)
+    """Where a light is placed in the scene; None for a light at infinity (it has no ``position``)."""
+    position = getattr(light, "position", None)
+    return None if position is None else np.asarray(position, float)
 
 
 def shape_frame(shape) -> tuple[np.ndarray, float] | None:
-    """The sphere (centre, radius) that frames a shape seen whole, or None for the shapes
-    that are framed around the rays' hits on them instead (planes, rectangles, disks)."""
-    if shape.type == "sphere":
-        return np.asarray(shape.center, float), 1.6 * float(shape.radius)
-    return None
+    """The sphere (centre, radius) that frames a curved shape seen whole, or None for the flat
+    shapes, which are framed around the rays' hits on them instead."""
+    if not is_curved(shape):
+        return None
+    center, radius = shape_of(shape).bounding_sphere(0)
+    return np.asarray(center, float), 1.6 * float(radius)
 
 
 def is_curved(shape) -> bool:
-    """True for the shapes drawn with smooth (interpolated) shading."""
-    return shape.type == "sphere"
+    """True for the shapes drawn with smooth (interpolated) shading (``Shape.curved``)."""
+    return bool(SHAPES[shape.type].curved)
+
+
+def surface_grid(surface, resolution: tuple[int, int]):
+    """Points ``Q(u)`` on a ``(n1 + 1) x (n2 + 1)`` grid of the unit square, through the shape's ``sample``.
+
+    Any shape with a finite area maps the unit square onto its surface (``Shape.sample``), so
+    the grid of those points is a mesh of the surface: quads between neighbouring points.
+
+    Returns
+    -------
+    points : ndarray, shape ((n1 + 1) (n2 + 1), 3)
+    quads : ndarray of int, shape (n1 n2, 4)
+    """
+    n1, n2 = resolution
+    u1, u2 = np.meshgrid(np.linspace(0, 1, n1 + 1), np.linspace(0, 1, n2 + 1), indexing="ij")
+    points, _ = surface.sample(np.stack([u1.ravel(), u2.ravel()], axis=-1), 0)
+    i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
+    p0 = (i * (n2 + 1) + j).ravel()
+    return np.asarray(points, float), np.column_stack([p0, p0 + n2 + 1, p0 + n2 + 2, p0 + 1])

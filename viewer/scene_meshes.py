@@ -15,7 +15,8 @@ import pyvista as pv
 
 from rtref.film import encode_srgb
 from rtref.viewer.geometry import ImagePlane
-from rtref.viewer.scene_kinds import is_curved, light_anchor, shape_bounds
+from rtref.viewer.scene_kinds import (emitter_of, is_curved, light_anchor, shape_bounds, shape_of,
+                                      surface_grid)
 
 __all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style",
            "light_meshes", "camera_meshes", "image_plane_mesh", "image_texture"]
@@ -91,12 +92,39 @@ def _grid(center, a, b, size_a, size_b, res_a, res_b) -> pv.PolyData:
     return pv.PolyData(pts, faces=quads.ravel())
 
 
+def surface_mesh(surface, resolution: tuple[int, int]) -> pv.PolyData:
+    """The mesh of a bounded surface, from its ``sample`` map of the unit square (:func:`surface_grid`)."""
+    points, quads = surface_grid(surface, resolution)
+    return pv.PolyData(points, faces=np.column_stack([np.full(len(quads), 4), quads]).ravel()).clean()
+
+
+def _unbounded_square(shape, extent: Extent, checker_size: float | None) -> pv.PolyData:
+    """An infinite plane, drawn as a square 5 scene radii wide around the scene's centre."""
+    n = _unit(shape.normal)
+    p0 = np.asarray(shape.point, float)
+    c = extent.center - ((extent.center - p0) @ n) * n   # the scene's centre, on the plane
+    side = 5.0 * extent.radius
+    a, b = _tangents(n)
+    if checker_size:
+        # Snap the square to the checker so that cell edges fall on cube faces.
+        # (Exact for axis-aligned planes, whose tangents are world axes.)
+        c = c - (c @ a % checker_size) * a - (c @ b % checker_size) * b
+        res = 2 * int(min(100, max(1, np.ceil(side / checker_size / 2))))
+        side = res * checker_size
+    else:
+        res = 1
+    return _grid(c, a, b, side, side, res, res)
+
+
 def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.PolyData:
-    """The surface of one scene shape.
+    """The surface of one scene object.
+
+    A bounded shape is meshed from its own ``sample`` map (curved shapes finer, and
+    everything finer under a checkerboard); an unbounded one (the plane) is drawn as a square.
 
     Parameters
     ----------
-    shape : rtref.scene.Sphere, Plane, Rect or Disk
+    shape : a scene object record (sphere, plane, rect, disk, ...)
     extent : Extent
         Sizes the square that stands for an infinite plane (5 scene radii wide).
     checker_size : float, optional
@@ -107,35 +135,11 @@ def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.P
     -------
     pyvista.PolyData
     """
-    kind = shape.type
-    if kind == "sphere":
-        res = 96 if checker_size else 48
-        return pv.Sphere(radius=float(shape.radius), center=shape.center,
-                         theta_resolution=res, phi_resolution=res * 2 // 3)
-    if kind == "plane":
-        n = _unit(shape.normal)
-        p0 = np.asarray(shape.point, float)
-        c = extent.center - ((extent.center - p0) @ n) * n   # the scene's centre, on the plane
-        side = 5.0 * extent.radius
-        a, b = _tangents(n)
-        if checker_size:
-            # Snap the square to the checker so that cell edges fall on cube faces.
-            # (Exact for axis-aligned planes, whose tangents are world axes.)
-            c = c - (c @ a % checker_size) * a - (c @ b % checker_size) * b
-            res = 2 * int(min(100, max(1, np.ceil(side / checker_size / 2))))
-            side = res * checker_size
-        else:
-            res = 1
-        return _grid(c, a, b, side, side, res, res)
-    if kind == "rect":
-        a, b = _tangents(shape.normal, shape.up)
-        res = 64 if checker_size else 1
-        return _grid(shape.center, a, b, float(shape.size[0]), float(shape.size[1]), res, res)
-    if kind == "disk":
-        r_res, c_res = (24, 96) if checker_size else (1, 64)
-        return pv.Disc(center=shape.center, inner=0.0, outer=float(shape.radius),
-                       normal=shape.normal, r_res=r_res, c_res=c_res)
-    raise ValueError(f"shape: unknown type {kind!r}")
+    surface = shape_of(shape)
+    if not np.isfinite(surface.area()[0]):
+        return _unbounded_square(shape, extent, checker_size)
+    fine = 96 if checker_size else 48
+    return surface_mesh(surface, (fine, fine * 2 // 3) if is_curved(shape) else ((64, 64) if checker_size else (8, 8)))
 
 
 def _checker_colors(mesh: pv.PolyData, base, checker) -> np.ndarray:
@@ -173,34 +177,25 @@ def shape_item(shape, material, extent: Extent) -> tuple[pv.PolyData, dict]:
 
 
 def light_meshes(light, extent: Extent) -> list[tuple[pv.PolyData, dict]]:
-    """How a light is drawn: a point as a small sphere, a directional light as an
-    arrow towards the scene, an area light as its shape; all in the light's colour."""
+    """How a light is drawn: a point as a small sphere, a light at infinity as an arrow towards
+    the scene, an area light as its shape (one-sided ones with their normal); all in its colour."""
     color = to_srgb8(np.clip(np.asarray(light.color, float), 0, 1)).tolist()
     emissive = {"color": color, "lighting": False}
     r = extent.radius
-    kind = light.type
-    if kind == "point":
-        return [(pv.Sphere(radius=0.03 * r, center=light.position), emissive)]
-    if kind == "directional":
+    anchor = light_anchor(light)
+    if anchor is None:
         d = _unit(light.direction)
         start = extent.center - 1.1 * r * d
         arrow = pv.Arrow(start=start, direction=d, scale=0.5 * r, tip_length=0.3,
                          tip_radius=0.12, shaft_radius=0.04)
         return [(arrow, {"color": color})]
-    if kind == "rect":
-        a, b = _tangents(light.normal, light.up)
-        mesh = _grid(light.position, a, b, float(light.size[0]), float(light.size[1]), 1, 1)
-    elif kind == "disk":
-        mesh = pv.Disc(center=light.position, inner=0.0, outer=float(light.radius),
-                       normal=light.normal, r_res=1, c_res=48)
-    elif kind == "sphere":
-        mesh = pv.Sphere(radius=float(light.radius), center=light.position)
-    else:
-        raise ValueError(f"light: unknown type {kind!r}")
-    items = [(mesh, emissive)]
-    if kind in ("rect", "disk"):
-        p = np.asarray(light.position, float)
-        items.append((pv.Line(p, p + 0.1 * r * _unit(light.normal)), emissive))
+    surface = emitter_of(light)
+    if surface is None:
+        return [(pv.Sphere(radius=0.03 * r, center=anchor), emissive)]
+    curved = type(surface).curved
+    items = [(surface_mesh(surface, (48, 32) if curved else (8, 8)), emissive)]
+    if not curved:   # a flat light emits from one side: show which
+        items.append((pv.Line(anchor, anchor + 0.1 * r * _unit(light.normal)), emissive))
     return items
 
 

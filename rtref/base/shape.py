@@ -37,11 +37,13 @@ class Shape(ABC):
     """All instances of one kind of surface in a scene.
 
     Class attributes: ``type_name`` (the scene format's ``type``), ``record`` (the scene's
-    dataclass for one instance). Instances are indexed ``0 .. len - 1`` in the order given.
+    dataclass for one instance), ``curved`` (drawn with smooth shading by the viewer).
+    Instances are indexed ``0 .. len - 1`` in the order given.
     """
 
     type_name: ClassVar[str]
     record: ClassVar[type]
+    curved: ClassVar[bool] = False
 
     @abstractmethod
     def __len__(self) -> int:

@@ -78,6 +78,7 @@ class Spheres(Instances, Shape):
 
     type_name = "sphere"
     record = Sphere
+    curved = True
 
     def __init__(self, objects: list[Sphere], dtype, kernels=None):
         """``kernels``: a :class:`rtref.base.kernels.Kernels` (None: rtref's own ``intersect_sphere``)."""
