@@ -71,6 +71,7 @@ class PerspectiveCamera(_Projection):
     """From the eye ``E`` through ``E + s u + t v - w``: ``D = normalize(s u + t v - w)``."""
 
     type_name = "perspective"
+    parallel = False
 
     def half_height(self):
         return math.tan(math.radians(self.camera.fov) / 2)
@@ -84,6 +85,7 @@ class OrthographicCamera(_Projection):
     """Parallel rays along ``-w``, starting on the image plane at ``E + s u + t v``."""
 
     type_name = "orthographic"
+    parallel = True
 
     def half_height(self):
         return self.camera.view_height / 2

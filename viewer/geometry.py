@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rtref.camera import camera_frame, image_plane_half_size
+from rtref.camera import CAMERAS, camera_frame, image_plane_half_size
 
 __all__ = ["camera_basis", "ImagePlane", "image_plane"]
 
@@ -175,7 +175,7 @@ def image_plane(camera, width: int, height: int, distance: float = 1.0) -> Image
     """
     eye, u, v, w = camera_basis(camera)
     half_w, half_h = image_plane_half_size(camera, width, height)    # the plane at distance 1
-    orthographic = camera.type == "orthographic"
+    orthographic = CAMERAS[camera.type].parallel
     scale = 1.0 if orthographic else float(distance)
     return ImagePlane(eye=eye, center=eye - distance * w, u=u, v=v, w=w,
                       half_width=scale * half_w, half_height=scale * half_h,

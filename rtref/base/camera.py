@@ -28,6 +28,8 @@ class Camera(ABC):
     """
 
     type_name: ClassVar[str]
+    parallel: ClassVar[bool]
+    """True for a parallel projection (all rays share one direction)."""
 
     def __init__(self, camera, width: int, height: int, dtype=np.float64):
         self.camera, self.width, self.height = camera, width, height

@@ -28,6 +28,9 @@ class PixelSampler(ABC):
     """
 
     type_name: ClassVar[str]
+    refines: ClassVar[bool] = False
+    """True for a sampler that chooses its positions while it traces (the adaptive one): its
+    knobs are its thresholds and levels, not ``spp``."""
 
     def __init__(self, settings, kernels):
         self.settings, self.kernels = settings, kernels

@@ -82,6 +82,7 @@ class AdaptiveSampler(PixelSampler):
     """Whitted's adaptive supersampling (the ``adaptive_sample`` kernel); ``spp`` is not used."""
 
     type_name = "adaptive"
+    refines = True
 
     @staticmethod
     def effect(spp):

@@ -69,7 +69,7 @@ def render_pattern(
     image : ndarray, shape (height, width)
     samples_per_pixel : ndarray of int, shape (height, width)
     """
-    if sampler == "adaptive":
+    if samplers.SAMPLERS[sampler].refines:
         return samplers.adaptive_sample(pattern, width, height, rng=rng, dtype=dtype, **adaptive)
     xy, pixel = samplers.pixel_samples(sampler, width, height, spp, rng, dtype=dtype)
     image = samplers.accumulate(pixel, pattern(xy), width, height)

@@ -106,6 +106,6 @@ def costs_at_least(a: Setting, b: Setting) -> bool:
     """
     if "sampler" not in a.groups or "sampler" not in b.groups or a.sampler != b.sampler:
         return False
-    if a.sampler == "adaptive":
+    if a.refines:
         return b.adaptive_max_level >= a.adaptive_max_level and b.adaptive_threshold <= a.adaptive_threshold
     return b.spp >= a.spp

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from rtref.study.analysis import eligible, finite, fit_slopes, pareto_front
+from rtref.samplers import SAMPLERS as SAMPLER_CLASSES
 from rtref.study.settings import SAMPLERS
 
 __all__ = ["markdown_table", "slopes_table", "label", "plot_error_vs_time", "plot_costs", "effect_costs"]
@@ -20,7 +21,7 @@ __all__ = ["markdown_table", "slopes_table", "label", "plot_error_vs_time", "plo
 
 def label(row: dict) -> str:
     """A short description of a row's setting."""
-    if row["sampler"] == "adaptive":
+    if SAMPLER_CLASSES[row["sampler"]].refines:
         text = f"adaptive t={row['adaptive_threshold']:g} L={row['adaptive_max_level']}"
     else:
         text = f"{row['sampler']} {row['spp']}"

@@ -28,6 +28,9 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from rtref.lights import LIGHTS
+from rtref.samplers import SAMPLERS as PIXEL_SAMPLERS
+
 if TYPE_CHECKING:
     from rtref.study.targets import SceneTarget
 
@@ -37,8 +40,8 @@ __all__ = [
     "EffectSwitch", "EFFECT_SWITCHES", "register_effect_switch",
 ]
 
-SAMPLERS = ("center", "regular", "random", "jittered", "adaptive")
-"""The pixel samplers a study compares, in the order of its table and legend."""
+SAMPLERS = tuple(PIXEL_SAMPLERS)
+"""The pixel samplers a study compares (every sampler of the registry), in the order of its table and legend."""
 
 CUTOFFS = (0.0, 1 / 1024, 1 / 256, 1 / 64, 1 / 16, 1 / 4)
 """The weight cutoffs swept (0: every ray of non-zero weight is traced)."""
@@ -85,10 +88,15 @@ class Setting:
     groups: tuple[str, ...] = field(default=(), compare=False)
 
     @property
+    def refines(self) -> bool:
+        """Whether its sampler refines as it goes (the adaptive one): set by thresholds, not ``spp``."""
+        return PIXEL_SAMPLERS[self.sampler].refines
+
+    @property
     def key(self) -> str:
         """The setting's identity in the CSV: every field that changes the render, as text."""
         parts = [f"sampler={self.sampler}"]
-        if self.sampler == "adaptive":
+        if self.refines:
             parts += [f"threshold={self.adaptive_threshold!r}", f"level={self.adaptive_max_level}"]
         else:
             parts.append(f"spp={self.spp}")
@@ -106,7 +114,7 @@ class Setting:
     def overrides(self) -> dict:
         """The render settings to apply to the scene (``[render]`` keys)."""
         out = {"sampler": self.sampler, "dtype": self.dtype}
-        if self.sampler == "adaptive":
+        if self.refines:
             out |= {"adaptive_threshold": self.adaptive_threshold,
                     "adaptive_max_level": self.adaptive_max_level}
         else:
@@ -176,8 +184,8 @@ def sampler_settings(samplers: Sequence[str], max_spp: int, base: dict,
     out = []
     for level, spp in enumerate(sample_counts(max_spp)):  # spp = 4^level
         for sampler in samplers:
-            if sampler == "adaptive":
-                out += [Setting("adaptive", 1, adaptive_threshold=float(t), adaptive_max_level=level,
+            if PIXEL_SAMPLERS[sampler].refines:
+                out += [Setting(sampler, 1, adaptive_threshold=float(t), adaptive_max_level=level,
                                 groups=("sampler",), **base)
                         for t in sorted(thresholds, reverse=True) if level >= 1]
             elif sampler == "center" and spp > 1 or sampler == "regular" and spp == 1:
@@ -230,7 +238,6 @@ class SampleKnob:
         return list(self.values(max_spp) if self.values else sample_counts(max_spp))
 
 
-AREA_LIGHTS = ("rect", "disk", "sphere")
 GLOSSY = ("glossy_reflection", "glossy_transmission")
 
 # the render settings of the distributed effects and the effects each one serves; a
@@ -244,12 +251,12 @@ RENDER_SAMPLE_SETTINGS = {
 
 
 def _area_light_samples(scene):
-    values = [light.samples for light in scene.lights if light.type in AREA_LIGHTS]
+    values = [light.samples for light in scene.lights if not LIGHTS[light.type].delta]
     return max(values) if values else None
 
 
 def _set_area_light_samples(scene, n: int):
-    lights = tuple(dataclasses.replace(light, samples=n) if light.type in AREA_LIGHTS else light
+    lights = tuple(dataclasses.replace(light, samples=n) if not LIGHTS[light.type].delta else light
                    for light in scene.lights)
     return dataclasses.replace(scene, lights=lights)
 
@@ -350,7 +357,7 @@ def _area_lights_to_points(d: dict) -> dict:
 
     point_keys = type_keys("lights")["point"]
     d["lights"] = [{k: v for k, v in light.items() if k in point_keys} | {"type": "point"}
-                   if light["type"] in AREA_LIGHTS else light for light in d["lights"]]
+                   if not LIGHTS[light["type"]].delta else light for light in d["lights"]]
     return d
 
 

@@ -185,7 +185,7 @@ class PatternTarget:
 
         from rtref.signals.demos import render_pattern
 
-        if setting.sampler == "adaptive":
+        if setting.refines:
             extra = dict(threshold=setting.adaptive_threshold, max_level=setting.adaptive_max_level)
         else:
             extra = {}
