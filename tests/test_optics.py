@@ -802,7 +802,7 @@ def test_bad_input_raises_value_error_naming_the_argument(call, words):
 
 
 def test_demo_prints_the_table(capsys):
-    from rtref import optics_demo
+    from rtref.cli import optics_table as optics_demo
 
     assert optics_demo.main([]) == 0
     out = capsys.readouterr().out

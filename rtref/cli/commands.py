@@ -40,7 +40,7 @@ def add_scenes_parser(sub) -> None:
 
 
 def add_optics_parser(sub) -> None:
-    from rtref.optics_demo import add_arguments
+    from rtref.cli.optics_table import add_arguments
 
     p = sub.add_parser("optics", help="print reflection, refraction and Fresnel numbers for a few angles",
                        description="Print reflection, refraction and Fresnel reflectance for a few "
@@ -107,7 +107,7 @@ def cmd_scenes(args) -> int:
 
 
 def cmd_optics(args) -> int:
-    from rtref.optics_demo import run
+    from rtref.cli.optics_table import run
 
     return run(args)
 

@@ -1,1 +1,8 @@
-"""integrator"""
+"""The integrator: the recursive (Whitted) ray tracer as a wavefront bounce loop.
+
+- :mod:`~rtref.integrator.whitted`: the loop (intersect, compact, shade, spawn) and the tracer;
+- :mod:`~rtref.integrator.shading`: local illumination, with shadow rays;
+- :mod:`~rtref.integrator.secondary`: reflection and transmission rays, Fresnel, TIR;
+- :mod:`~rtref.integrator.rays`: the ray batch, robust ray origins;
+- :mod:`~rtref.integrator.recorder`, :mod:`~rtref.integrator.raytree`: the ray tree of one pixel.
+"""

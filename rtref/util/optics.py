@@ -17,9 +17,14 @@ Conventions (the same in every function):
   are float32; refractive indices are converted to that dtype.
 
 The public functions check their arguments and raise :class:`ValueError`
-with a message that names the argument. The tracer calls the unchecked cores
+with a message that names the argument, then call the unchecked cores
 (``_reflect``, ``_refract``, ``_cos_transmitted``, ``_fresnel``,
 ``_fresnel_sp``, ``_schlick``), which take ``eta`` and the cosines directly.
+The tracer calls the public functions, through its kernels
+(:class:`rtref.base.kernels.Kernels`), exactly as it would call a student's
+replacement. So :func:`fresnel_dielectric` computes ``cos(theta_t)`` again from
+``cos(theta_i)`` after :func:`refract` found it: the price of one signature
+for rtref's formula and the student's (a few operations per transparent hit).
 
 Examples
 --------

@@ -9,7 +9,7 @@ reflected; and where total internal reflection begins.
 The ray travels in the xy plane onto the surface y = 0 from above, with the
 normal n = (0, 1, 0): ``d = (sin theta_i, -cos theta_i, 0)``.
 
-Run it as ``rtref optics`` or ``python -m rtref.optics_demo``.
+Run it as ``rtref optics`` or ``python -m rtref.cli.optics_table``.
 """
 
 from __future__ import annotations
@@ -80,7 +80,7 @@ def table(n1: float, n2: float, angles=DEFAULT_ANGLES) -> str:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The flags ``--index`` and ``--angles`` (``rtref optics`` and ``python -m rtref.optics_demo``)."""
+    """The flags ``--index`` and ``--angles`` (``rtref optics`` and ``python -m rtref.cli.optics_table``)."""
     parser.add_argument(
         "--index",
         "-n",
