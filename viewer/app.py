@@ -30,7 +30,7 @@ from rtref.viewer.geometry import image_plane
 from rtref.viewer.panel import HELP
 from rtref.viewer.scene_kinds import shape_frame
 from rtref.viewer.state import ViewerState
-from rtref.viewer.steps import MODES
+from rtref.viewer.steps import MODES, Stepping
 
 __all__ = ["RayTreeViewer", "open_view", "import_pyvista", "INSTALL_HINT", "VIEWS"]
 
@@ -65,7 +65,7 @@ def _prefer_egl_without_display() -> None:
             os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = "vtkEGLRenderWindow"
 
 
-class RayTreeViewer:
+class RayTreeViewer(Stepping):
     """A scene in 3D with the ray tree of one pixel, revealed step by step.
 
     Parameters
@@ -401,20 +401,6 @@ class RayTreeViewer:
         self._draw_step()
         self.timings["step"] = time.perf_counter() - t0
         return k
-
-    def next_step(self) -> int:
-        """One step further (stays at the last)."""
-        return self.set_step(self.step + 1)
-
-    def prev_step(self) -> int:
-        """One step back (stays at the first)."""
-        return self.set_step(self.step - 1)
-
-    def first_step(self) -> int:
-        return self.set_step(0)
-
-    def last_step(self) -> int:
-        return self.set_step(self.n_steps - 1)
 
     def set_mode(self, mode: str) -> None:
         """Step by ``"level"`` or by ``"node"``; keeps the current ray in view."""

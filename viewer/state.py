@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.viewer.panel import node_text, summary_text
-from rtref.viewer.steps import MODES, step_plan
+from rtref.viewer.steps import MODES, Stepping, step_plan
 
 __all__ = ["ViewerState"]
 
 
-class ViewerState:
+class ViewerState(Stepping):
     """The ray tree shown, its step plan, the step and the selected ray.
 
     Parameters
@@ -96,20 +96,6 @@ class ViewerState:
         at = self.plan.nodes_at(self.step)
         self.current = int(at[0]) if len(at) else None
         return self.step
-
-    def next_step(self) -> int:
-        """One step further (stays at the last)."""
-        return self.set_step(self.step + 1)
-
-    def prev_step(self) -> int:
-        """One step back (stays at the first)."""
-        return self.set_step(self.step - 1)
-
-    def first_step(self) -> int:
-        return self.set_step(0)
-
-    def last_step(self) -> int:
-        return self.set_step(self.n_steps - 1)
 
     # -- the selected ray -------------------------------------------------------
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MODES", "generations", "StepPlan", "step_plan"]
+__all__ = ["MODES", "generations", "StepPlan", "step_plan", "Stepping"]
 
 MODES = ("level", "node")
 
@@ -117,3 +117,21 @@ def step_plan(tree, mode: str = "level") -> StepPlan:
         n_steps = len(gen)
     order = bfs[np.argsort(step_of_node[bfs], kind="stable")]
     return StepPlan(mode=mode, step_of_node=step_of_node, order=order, n_steps=n_steps)
+
+
+class Stepping:
+    """Moving through the steps, for any class with ``step``, ``n_steps`` and ``set_step(k)``."""
+
+    def next_step(self) -> int:
+        """One step further (stays at the last)."""
+        return self.set_step(self.step + 1)
+
+    def prev_step(self) -> int:
+        """One step back (stays at the first)."""
+        return self.set_step(self.step - 1)
+
+    def first_step(self) -> int:
+        return self.set_step(0)
+
+    def last_step(self) -> int:
+        return self.set_step(self.n_steps - 1)
