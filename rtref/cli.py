@@ -155,13 +155,13 @@ def cmd_render(args) -> int:
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
     samples_image = check_image_path(args.samples_image) if args.samples_image else None
-    from rtref.homework.plugin import use_student
+    from rtref.homework.kernels import student_kernels
 
     workers = args.workers if args.workers is not None else default_workers()
-    with use_student(args.use):
-        result = rtref.render(scene, progress=not args.quiet, workers=workers,
-                              tile_rows=args.tile_rows, scheduler=args.scheduler,
-                              **render_overrides(args))
+    kernels = student_kernels(args.use)  # --use DIR: the student's functions; else rtref's own
+    result = rtref.render(scene, progress=not args.quiet, workers=workers,
+                          tile_rows=args.tile_rows, scheduler=args.scheduler, kernels=kernels,
+                          **render_overrides(args))
     result.save(output)
     if samples_image:
         save_samples_image(samples_image, result.samples_per_pixel)

@@ -20,6 +20,8 @@ import pytest
 
 import rtref
 from rtref.homework import assignments, grader, plugin, scaffold
+from rtref.homework import kernels as hw_kernels
+from rtref.homework.kernels import student_functions, student_kernels
 from rtref.homework.checks.render import scene_path
 
 FAST = dict(max_examples=8, render_scale=0.5)  # the grader's settings for end-to-end runs here
@@ -302,46 +304,116 @@ def render(scene, **kwargs):
     ("shading", "shadows.toml", {}), ("sampling", "jaggies.toml", {"sampler": "jittered", "spp": 4}),
     ("sampling", "jaggies.toml", {"sampler": "adaptive"}), ("disk", "soft_focus.toml", {"spp": 4}),
 ])
-def test_rtrefs_own_functions_plugged_in_render_the_same_image(tmp_path, name, scene, settings):
+def test_rtrefs_own_functions_as_kernels_render_the_same_image(tmp_path, name, scene, settings):
     folder = write_student(tmp_path / name, name, reference_source(name))
     expected = render(scene, **settings)
-    with plugin.use_student(folder, notify=None) as plugged:
-        got = render(scene, **settings)
-    assert np.allclose(got, expected, rtol=0, atol=1e-12)  # bit for bit but for the order of the Phong sums
-    used = [f for f in plugged.functions.values() if f.calls]
+    kernels = student_kernels(folder, notify=None)
+    a = assignments.get_assignment(name)
+    assert set(kernels.replaced()) == {f.stands_for for f in a.functions if f.stands_for}
+    result = rtref.render(scene_path(scene), width=24, height=18, kernels=kernels, **settings)
+    assert np.allclose(result.image, expected, rtol=0, atol=1e-12)  # bit for bit but for the order of the Phong sums
+    assert result.stats["kernels_replaced"] == kernels.replaced()
+    used = [f for f in student_functions(kernels).values() if f.calls]
     assert used, "the render must call the student's functions"
+
+
+def test_the_assignment_table_names_the_kernels_each_function_fills():
+    from rtref.base.kernels import KERNEL_NAMES, Kernels
+
+    filled = [f.stands_for for a in assignments.ASSIGNMENTS.values() for f in a.functions if f.stands_for]
+    assert sorted(filled) == sorted(KERNEL_NAMES)  # every kernel is some assignment's, once
+    own = Kernels()
+    for field, (positional, keywords) in hw_kernels.TRACER_CALLS.items():  # rtref's own fit the tracer's calls
+        hw_kernels.check_signature(field, getattr(own, field))
+    assert student_kernels(None) == Kernels()  # `rtref render` without --use
 
 
 def test_unimplemented_functions_fall_back_to_rtrefs_with_a_notice(tmp_path):
     folder = tmp_path / "hw"
     scaffold.new_folder("optics", folder)
     notices = []
-    with plugin.use_student(folder, notify=notices.append):
-        got = render("glass_ball.toml")
+    kernels = student_kernels(folder, notify=notices.append)
+    got = render("glass_ball.toml", kernels=kernels)
     assert np.array_equal(got, render("glass_ball.toml"))
     text = "\n".join(notices)
+    assert "homework: rendering with" in notices[0]
     for name in ("reflect", "refract", "fresnel_dielectric"):
         assert f"homework: {name} is not implemented yet (it raises NotImplementedError): using rtref's own" in text
+        assert getattr(kernels, name).mode == "reference"
 
 
-def test_a_wrong_function_is_a_wrong_picture_and_the_patches_are_undone(tmp_path):
-    from rtref import optics, shapes
-    from rtref import samplers
-    from rtref.integrator import whitted as tracer
+def _rtref_objects() -> dict:
+    """Every attribute of rtref's modules and of the classes they define, the entries of its
+    registries and the defaults of ``Kernels()``: what a student's render must leave as it is."""
+    from rtref.base.kernels import KERNEL_NAMES, Kernels
+    from rtref.lights import LIGHTS
+    from rtref.samplers import SAMPLERS
+    from rtref.shapes import SHAPES
 
-    originals = (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, samplers.concentric_disk)
-    with plugin.use_student(buggy(tmp_path, "flipped_sign"), notify=None):
-        assert optics.refract is not originals[0]
-        wrong = render("glass_ball.toml")
+    seen = {}
+    for name, module in list(sys.modules.items()):
+        if name == "rtref" or name.startswith("rtref."):
+            for key, value in list(vars(module).items()):
+                seen[(name, key)] = value
+                if isinstance(value, type) and value.__module__.startswith("rtref"):
+                    seen.update({(name, key, attr): member for attr, member in list(vars(value).items())})
+    for label, registry in (("SHAPES", SHAPES), ("LIGHTS", LIGHTS), ("SAMPLERS", SAMPLERS)):
+        seen.update({(label, key): value for key, value in registry.items()})
+    own = Kernels()
+    seen.update({("Kernels()", f): getattr(own, f) for f in KERNEL_NAMES})
+    return seen
+
+
+STUDENT_RENDERS = [("intersect", "spheres.toml", {}), ("shading", "shadows.toml", {}),
+                   ("sampling", "jaggies.toml", {"sampler": "adaptive"}),
+                   ("sampling", "jaggies.toml", {"sampler": "jittered", "spp": 4}),
+                   ("disk", "soft_focus.toml", {"spp": 4})]
+
+
+def test_a_wrong_function_is_a_wrong_picture_and_nothing_in_rtref_is_replaced(tmp_path):
+    for _, scene, settings in STUDENT_RENDERS:  # import every module these renders use
+        render(scene, **settings)
+    before = _rtref_objects()
+    wrong = render("glass_ball.toml", kernels=student_kernels(buggy(tmp_path, "flipped_sign"), notify=None))
     assert not np.allclose(wrong, render("glass_ball.toml"), atol=0.05)
-    with pytest.raises(RuntimeError), plugin.use_student(buggy(tmp_path, "far_root"), notify=None):
-        raise RuntimeError("an error inside the block")
-    for kind in ("shading", "disk"):
-        with plugin.use_student(write_student(tmp_path / kind, kind, reference_source(kind)), notify=None):
-            pass
-    assert (optics.refract, dict(shapes.SHAPE_KINDS), tracer.Tracer.light_term, samplers.concentric_disk) == originals
-    with plugin.use_student(None) as plugged:  # what `rtref render` does without --use
-        assert plugged is None
+    for kind, scene, settings in STUDENT_RENDERS:
+        kernels = student_kernels(write_student(tmp_path / kind, kind, reference_source(kind)), notify=None)
+        render(scene, kernels=kernels, **settings)
+        assert any(f.calls for f in student_functions(kernels).values())
+    during = []  # and while a student's function runs, inside the tracer
+    source = ("from rtref.homework.plugin import reference_phong, reference_shadow_origin as shadow_origin\n"
+              "def phong(*args):\n    look()\n    return reference_phong(*args)\n")
+    kernels = student_kernels(write_student(tmp_path / "looks", "shading", source), notify=None)
+    kernels.phong.func.__globals__["look"] = lambda: during or during.append(_rtref_objects())
+    render("shadows.toml", kernels=kernels)
+    gone = object()
+    for after in (during[0], _rtref_objects()):
+        changed = [key for key, value in before.items() if after.get(key, gone) is not value]
+        assert not changed, changed  # nor deleted
+    assert len(before) > 1000  # the modules of the tracer, not a few
+
+
+def test_a_wrong_signature_or_return_shape_is_an_error_that_says_what_was_expected(tmp_path):
+    folder = write_student(tmp_path / "sig", "optics", OPTICS.replace("def refract(d, n, n1, n2):",
+                                                                      "def refract(d, n, eta):"))
+    with pytest.raises(plugin.HomeworkError, match=r"optics.py, line \d+: refract\(d, n, eta\) cannot be called as "
+                                                   r"the tracer calls it, refract\(d, n, n1, n2\)"):
+        student_kernels(folder, notify=None)
+    folder = write_student(tmp_path / "kw", "sampling", "def jittered(width, height, spp, rng, rows=None):\n"
+                                                        "    return None\n")
+    with pytest.raises(plugin.HomeworkError, match=r"jittered\(width, height, spp, rng, rows=..., dtype=...\): "
+                                                   r"got an unexpected keyword argument 'dtype'"):
+        student_kernels(folder, notify=None)
+    # a result of the wrong shape, even one rtref could recover from, is an error, never rtref's own in its place
+    folder = write_student(tmp_path / "shape", "optics", OPTICS + "\n_mine = reflect\n"
+                           "def reflect(d, n):\n    return _mine(d, n)[:, :2]\n")
+    with pytest.raises((plugin.HomeworkError, RuntimeError), match=r"reflect's result has shape \(\d+, 2\), "
+                                                                    r"expected a float array of shape \(\d+, 3\)"):
+        render("glass_ball.toml", kernels=student_kernels(folder, notify=None))
+    folder = write_student(tmp_path / "pair", "optics", OPTICS + "\n_mine = refract\n"
+                           "def refract(d, n, n1, n2):\n    return _mine(d, n, n1, n2)[0]\n")
+    with pytest.raises((plugin.HomeworkError, RuntimeError), match="refract must return a tuple of 2 values"):
+        render("glass_ball.toml", kernels=student_kernels(folder, notify=None))
 
 
 def test_a_function_for_one_ray_at_a_time_still_renders(tmp_path):
@@ -360,11 +432,13 @@ def intersect_sphere(origin, direction, center, radius):
     return t if t > 0 else math.inf
 '''
     notices = []
-    with plugin.use_student(write_student(tmp_path / "hw", "intersect", source), notify=notices.append):
-        got = render("spheres.toml")
+    kernels = student_kernels(write_student(tmp_path / "hw", "intersect", source), notify=notices.append)
+    assert kernels.replaced() == ["intersect_sphere"]
+    got = render("spheres.toml", kernels=kernels)
     assert np.allclose(got, render("spheres.toml"), atol=1e-9)
     text = "\n".join(notices)
     assert "does one ray at a time" in text and "has no function intersect_plane" in text
+    assert kernels.intersect_sphere.mode == "rows"
 
 
 def test_errors_in_student_code_name_the_function_and_the_line(tmp_path):
@@ -372,13 +446,11 @@ def test_errors_in_student_code_name_the_function_and_the_line(tmp_path):
                                                                      "def refract(d, n, n1, n2):\n    1 / 0\n"))
     # a HomeworkError (a ValueError), which rtref's tile runner may wrap into its own error, with the message kept
     with pytest.raises((plugin.HomeworkError, RuntimeError), match=r"refract raised ZeroDivisionError.*optics.py, line \d+"):
-        with plugin.use_student(folder, notify=None):
-            render("glass_ball.toml")
+        render("glass_ball.toml", kernels=student_kernels(folder, notify=None))
     (tmp_path / "bad").mkdir()
     write_student(tmp_path / "bad", "optics", "def reflect(d, n)\n    return d\n")
     with pytest.raises(plugin.HomeworkError, match=r"could not import .*SyntaxError.*line 1"):
-        with plugin.use_student(tmp_path / "bad", notify=None):
-            pass
+        student_kernels(tmp_path / "bad", notify=None)
     with pytest.raises(plugin.HomeworkError, match="no such folder"):
         plugin.load_student(tmp_path / "missing")
 
@@ -437,6 +509,32 @@ def test_seeded_bugs_fail_the_checks_they_should(tmp_path, bug, fails, words):
     assert {"vectorized"} - failed, "the other checks still pass"
     if bug == "no_offset":
         assert "PSNR" in rows["render.shadows"]["message"] and "speckles" in rows["render.shadows"]["message"]
+
+
+WRONG_KERNELS = {  # render check: a student function that is wrong only in the picture
+    "render.glass_ball": ("optics", "def refract(d, n, n1, n2):\n    t, tir = _mine(d, n, n1, n2)\n"
+                                    "    return np.where(tir[:, None], t, d), tir\n"),  # glass bends nothing
+    "render.spheres": ("intersect", "def intersect_plane(origin, direction, point, normal):\n"
+                                    "    return np.full(len(origin), np.inf)\n"),  # no floor
+    "render.shadows": ("shading", "def phong(*args):\n    return 0.5 * _mine(*args)\n"),  # half the light
+    "render.adaptive": ("sampling", "def adaptive_sample(*args, **kwargs):\n    image, spp = _mine(*args, **kwargs)\n"
+                                    "    return 0.5 * image, spp\n"),
+    "render.jittered": ("sampling", "def jittered(*args, **kwargs):\n    xy, pixel = _mine(*args, **kwargs)\n"
+                                    "    return 0.5 * xy, pixel\n"),  # every sample in the top left quarter
+    "render.soft_focus": ("disk", "def concentric_disk(u):\n    return 3 * _mine(u)\n"),  # lens and light 3 times as wide
+}
+
+
+@pytest.mark.parametrize("check_id", sorted(WRONG_KERNELS))
+def test_a_wrong_kernel_fails_its_render_check(tmp_path, check_id):
+    """The render checks render with the student's kernels: never rtref's render against itself."""
+    name, wrong = WRONG_KERNELS[check_id]
+    mine = wrong.split("(")[0].removeprefix("def ")
+    source = (f"import numpy as np\n{reference_source(name)}\n_mine = {mine}\n{wrong}")
+    assert run_here(write_student(tmp_path / "right", name, reference_source(name)),
+                    only=[check_id])[check_id]["status"] == "pass"
+    row = run_here(write_student(tmp_path / "wrong", name, source), only=[check_id])[check_id]
+    assert row["status"] == "fail" and "PSNR" in row["message"], row
 
 
 def test_shrunk_examples_are_small(tmp_path):

@@ -1,8 +1,8 @@
-"""The registry of assignments: what the student writes, and where it plugs into rtref.
+"""The registry of assignments: what the student writes, and which of the tracer's kernels it fills.
 
 Each :class:`Assignment` names the functions a student implements (:class:`Function`),
-the module file they live in, the scenes that show them at work, and the module of
-checks that grades them (``rtref.homework.checks.NAME``). The templates of the student
+the module file they live in, the field of :class:`rtref.base.kernels.Kernels` each one
+fills when rendering, the scenes that show them at work, and the module of checks that grades them (``rtref.homework.checks.NAME``). The templates of the student
 folder are in ``rtref/homework/templates/NAME/``.
 
 Examples
@@ -11,6 +11,8 @@ Examples
 ('optics', 'optics.py')
 >>> [f.name for f in get_assignment("intersect").functions]
 ['intersect_sphere', 'intersect_plane']
+>>> [f.stands_for for f in get_assignment("optics").functions]  # the Kernels fields they fill
+['reflect', 'refract', 'fresnel_dielectric', None]
 """
 
 from __future__ import annotations
@@ -32,8 +34,9 @@ class Function:
     summary : str
         One line, for ``rtref homework list``.
     stands_for : str or None
-        What it replaces inside rtref while rendering (documentation only; the plugin
-        does the replacing), or None when the tracer has no place for it yet.
+        The field of :class:`rtref.base.kernels.Kernels` it fills when rendering (the tracer
+        calls it there in place of rtref's own), or None when the tracer has no place for
+        it (the grader checks it all the same).
     args : tuple of str, or None
         How each positional argument runs over a batch of rays, for calling a function
         that handles one ray at a time: ``"vec"`` (shape (N, 3) or (3,)), ``"scalar"``
@@ -89,13 +92,13 @@ def _register(a: Assignment) -> None:
 _register(Assignment(
     1, "optics", "Reflection, refraction with total internal reflection, Fresnel", "optics.py",
     (
-        Function("reflect", "mirror direction R = d - 2 (d.n) n", "rtref.optics.reflect",
+        Function("reflect", "mirror direction R = d - 2 (d.n) n", "reflect",
                  ("vec", "vec"), "vec"),
-        Function("refract", "Snell's law in vector form, with the TIR mask", "rtref.optics.refract",
+        Function("refract", "Snell's law in vector form, with the TIR mask", "refract",
                  ("vec", "vec", "scalar", "scalar"), ("vec", "bool")),
         Function("fresnel_dielectric", "exact unpolarized Fresnel reflectance",
-                 "rtref.optics.fresnel_dielectric", ("scalar", "scalar", "scalar"), "scalar"),
-        Function("schlick", "Schlick's approximation, correct also inside glass", "rtref.optics.schlick",
+                 "fresnel_dielectric", ("scalar", "scalar", "scalar"), "scalar"),
+        Function("schlick", "Schlick's approximation, correct also inside glass", None,
                  ("scalar", "scalar", "scalar"), "scalar"),
     ),
     ("glass_ball.toml", "bubble.toml"),
@@ -107,9 +110,9 @@ _register(Assignment(
     2, "intersect", "Ray-sphere and ray-plane intersection", "intersect.py",
     (
         Function("intersect_sphere", "nearest t > 0 of N rays with a sphere, inf on a miss",
-                 "rtref.shapes.Spheres", ("vec", "vec", "const", "const"), "scalar"),
+                 "intersect_sphere", ("vec", "vec", "const", "const"), "scalar"),
         Function("intersect_plane", "t > 0 of N rays with a plane, inf on a miss",
-                 "rtref.shapes.Planes (also rects and disks)", ("vec", "vec", "const", "const"), "scalar"),
+                 "intersect_plane", ("vec", "vec", "const", "const"), "scalar"),
     ),
     ("spheres.toml",),
     "Every eye, shadow, reflection and transmission ray of the tracer finds spheres and planes "
@@ -120,10 +123,9 @@ _register(Assignment(
     3, "shading", "Phong shading with shadow rays", "shading.py",
     (
         Function("phong", "diffuse + specular light from one light, kd C (N.L) + ks (R.V)^n",
-                 "the Phong terms of rtref.integrator.whitted.Tracer.shade", ("vec", "vec", "vec", "vec", "scalar", "scalar"),
-                 "vec"),
+                 "phong", ("vec", "vec", "vec", "vec", "scalar", "scalar"), "vec"),
         Function("shadow_origin", "where a shadow ray starts: off the surface, without shadow acne",
-                 "the shadow-ray origins of rtref.integrator.whitted.Tracer.shade", ("vec", "vec"), "vec"),
+                 "shadow_origin", ("vec", "vec"), "vec"),
     ),
     ("shadows.toml",),
     "Local illumination: the tracer shades every hit with your phong and casts its shadow rays "
@@ -134,9 +136,9 @@ _register(Assignment(
     4, "sampling", "Jittered and adaptive pixel sampling", "sampling.py",
     (
         Function("jittered", "one random sample in each cell of a grid of strata per pixel",
-                 "rtref.samplers.pixel_samples('jittered', ...)"),
+                 "jittered"),
         Function("adaptive_sample", "Whitted's adaptive supersampling: corners and centre, subdivide",
-                 "rtref.samplers.adaptive_sample"),
+                 "adaptive_sample"),
     ),
     ("jaggies.toml",),
     "Anti-aliasing: renders with --sampler jittered or --sampler adaptive use your samplers.",
@@ -146,7 +148,7 @@ _register(Assignment(
     5, "disk", "Distributed ray tracing: sampling a disk (lens, disk light)", "disk.py",
     (
         Function("concentric_disk", "Shirley and Chiu's concentric map of the square to the disk",
-                 "concentric_disk in rtref.samplers, rtref.samplers.dimensions, rtref.lights.area (lens, disk lights)"),
+                 "concentric_disk"),
         Function("disk_points", "stratified points on a disk in space (a disk light or a lens)"),
     ),
     ("soft_focus.toml",),

@@ -113,13 +113,13 @@ def cmd_render(args) -> int:
     import rtref
     from rtref.cli import format_stats, render_overrides
     from rtref.film import check_image_path
-    from rtref.homework.plugin import use_student
+    from rtref.homework.kernels import student_kernels
 
     path = resolve_scene(args.scene, args.folder)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
-    with use_student(args.folder):
-        result = rtref.render(scene, progress=not args.quiet, **render_overrides(args))
+    kernels = student_kernels(args.folder)
+    result = rtref.render(scene, progress=not args.quiet, kernels=kernels, **render_overrides(args))
     result.save(output)
     s = result.stats
     print(f"wrote {output} ({s['width']}x{s['height']}, {s['mean_spp']:g} spp, {s['seconds']:.2f} s)")

@@ -149,6 +149,8 @@ def _warm_up(assignment, job) -> None:
     if any(checks[c].kind == "render" for c in job["checks"] if c in checks):
         import skimage.metrics  # noqa: F401
 
+        import rtref.homework.kernels  # noqa: F401
+
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv

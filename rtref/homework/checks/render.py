@@ -1,8 +1,11 @@
-"""Render comparison: a scene rendered with the student's functions against rtref's render.
+"""Render comparison: a scene rendered with the student's kernels against rtref's render.
 
 Both renders are tiny (tens of pixels on a side) and compared in sRGB, the way the images
 are seen, with scikit-image's PSNR and SSIM. A correct implementation differs from rtref's
-only by rounding (PSNR of 60 dB or more); a wrong one shows as wrong pixels.
+only by rounding (PSNR of 60 dB or more); a wrong one shows as wrong pixels. The student's
+render gets the student's functions as its kernels (:func:`rtref.homework.kernels.kernels_of`),
+and the check makes sure that the render called them: it never compares rtref's render
+with itself.
 """
 
 from __future__ import annotations
@@ -84,16 +87,22 @@ def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_
         The metrics, for the report.
     """
     import rtref
-    from rtref.homework.plugin import HomeworkError, plug_in
+    from rtref.homework.kernels import kernels_of, student_functions
+    from rtref.homework.plugin import HomeworkError, Student
 
     width = max(8, round(size[0] * ctx.render_scale))
     height = max(8, round(size[1] * ctx.render_scale))
     loaded = rtref.load_scene(scene_path(scene))
     reference = rtref.render(loaded, width=width, height=height, **settings).image
+    for name in functions:
+        if ctx.assignment.function(name).stands_for is None:
+            raise ValueError(f"render check of {scene}: {name} is not one of the tracer's kernels")
+        if not callable(getattr(ctx.module, name, None)):
+            raise StudentError(f"{ctx.path.name} has no function {name}")
     notes = []
     try:
-        with plug_in(ctx.assignment, ctx.module, notes.append, ctx.path) as plugged:
-            image = rtref.render(loaded, width=width, height=height, **settings).image
+        kernels = kernels_of(Student(ctx.path.parent, ctx.assignment, ctx.path, ctx.module), notes.append)
+        result = rtref.render(loaded, width=width, height=height, kernels=kernels, **settings)
     except Exception as exc:  # rtref's own render of the scene worked: the failure is the student's
         text = str(exc)
         if not isinstance(exc, HomeworkError) and "HomeworkError: " in text:  # wrapped by the tile runner
@@ -101,9 +110,17 @@ def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_
         elif not isinstance(exc, HomeworkError):
             text = f"{type(exc).__name__}: {text}"
         raise StudentError(f"rendering {scene} with your functions failed: {text}") from None
-    used = [plugged.functions[f] for f in functions]
+    image, mine = result.image, student_functions(kernels)
+    used = [mine[f] for f in functions]
     if all(f.mode == "reference" for f in used):
         raise Unimplemented(", ".join(functions))
+    unused = [f.name for f in used if not f.calls]
+    replaced = set(result.stats["kernels_replaced"])
+    if unused:
+        raise RuntimeError(f"render check of {scene}: the render did not call {', '.join(unused)}")
+    if not {ctx.assignment.function(f).stands_for for f in functions} <= replaced:  # never rtref against itself
+        raise RuntimeError(f"render check of {scene}: the render did not use the student's {', '.join(functions)} "
+                           f"(replaced: {', '.join(sorted(replaced)) or 'none'})")
     fallbacks = [f.name for f in used if f.mode == "reference"]
     m = image_metrics(reference, image)
     measured = f"PSNR {m['psnr']:.1f} dB, SSIM {m['ssim']:.3f}"

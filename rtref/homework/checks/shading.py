@@ -15,7 +15,6 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from rtref.shapes.world import coordinates
 from rtref.homework.checks import CheckList, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
 from rtref.homework.plugin import reference_phong
@@ -166,9 +165,9 @@ def surface_points(draw):
         aim = center + size * (rng.uniform(-3, 3, size=(m, 1)) * u + rng.uniform(-3, 3, size=(m, 1)) * v)
     o = np.broadcast_to(eye, aim.shape).astype(dtype)
     d = normalize(aim - eye).astype(dtype)
-    t = next(shape.distances(coordinates(o), coordinates(d)))
+    t = next(shape.distances(o, d))
     hit = np.isfinite(t)
-    point, ng = shape.refine((o + t[:, None] * d)[hit], np.zeros(int(hit.sum()), dtype=np.intp))
+    point, ng, _ = shape.surface((o + t[:, None] * d)[hit], np.zeros(int(hit.sum()), dtype=np.intp))
     normal = np.where((dot(d[hit], ng) > 0)[:, None], -ng, ng).astype(dtype)
     light = normalize(normal + 0.9 * normalize(rng.normal(size=normal.shape))).astype(dtype)
     keep = dot(normal, light) > 0.05
@@ -191,10 +190,10 @@ def shadow_acne(hw, ctx):
         if not len(point):
             return
         origin = shadow_origins(hw, point, normal).astype(dtype)
-        again = next(shape.crossings(coordinates(origin), coordinates(light), np.full(len(point), np.inf, dtype)))
+        again = next(shape.crossings(origin, light, np.full(len(point), np.inf, dtype)))
         if again.any():
             i = int(np.flatnonzero(again)[0])
-            t = float(next(shape.distances(coordinates(origin[i:i + 1]), coordinates(light[i:i + 1])))[0])
+            t = float(next(shape.distances(origin[i:i + 1], light[i:i + 1]))[0])
             what = f"a sphere of radius {fmt(size)}" if kind == "sphere" else "a plane"
             fail(f"{int(again.sum())} of {len(point)} shadow rays from points on {what} ({dtype} coordinates up to "
                  f"{fmt(float(np.abs(point).max()), 3)}) hit the surface they start on, at t = {fmt(t, 3)}: shadow acne, "
