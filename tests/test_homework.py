@@ -323,7 +323,8 @@ def test_the_assignment_table_names_the_kernels_each_function_fills():
     filled = [f.stands_for for a in assignments.ASSIGNMENTS.values() for f in a.functions if f.stands_for]
     assert sorted(filled) == sorted(KERNEL_NAMES)  # every kernel is some assignment's, once
     own = Kernels()
-    for field, (positional, keywords) in hw_kernels.TRACER_CALLS.items():  # rtref's own fit the tracer's calls
+    assert sorted(hw_kernels.TRACER_CALLS) == sorted(KERNEL_NAMES)
+    for field in KERNEL_NAMES:  # rtref's own fit the tracer's calls as written down
         hw_kernels.check_signature(field, getattr(own, field))
     assert student_kernels(None) == Kernels()  # `rtref render` without --use
 

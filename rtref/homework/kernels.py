@@ -126,6 +126,9 @@ def kernels_of(student: Student, notify: Callable[[str], None] | None = None) ->
             tell(f"homework: {student.path.name} has no function {spec.name}: using rtref's own")
             continue
         check_signature(spec.stands_for, func, student.path)
+        if spec.args is None and spec.name not in OUTPUT_CHECKS:
+            raise ValueError(f"assignment {student.assignment.name}: {spec.name} has neither argument kinds "
+                             f"nor an output check, expected one of them")
         fields[spec.stands_for] = StudentFunction(spec, func, getattr(own, spec.stands_for), student.path, tell,
                                                   OUTPUT_CHECKS.get(spec.name))
     return Kernels(**fields)
