@@ -7,6 +7,7 @@ that runs it and returns the exit status.
 from __future__ import annotations
 
 import json
+import sys
 
 from rtref.cli.flags import add_render_flags, default_workers, format_stats, render_overrides
 from rtref.resources import resolve_scene_path, scene_names, scene_summary
@@ -62,17 +63,20 @@ def add_bench_parser(sub) -> None:
 def cmd_render(args) -> int:
     import rtref
     from rtref.film import check_image_path
-    from rtref.homework.plugin import use_student
+    from rtref.homework.kernels import student_kernels
 
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
     samples_image = check_image_path(args.samples_image) if args.samples_image else None
     workers = args.workers if args.workers is not None else default_workers()
-    with use_student(args.use):
-        result = rtref.render(scene, progress=not args.quiet, workers=workers,
-                              tile_rows=args.tile_rows, scheduler=args.scheduler,
-                              **render_overrides(args))
+    kernels = student_kernels(args.use)  # --use DIR: the student's functions; else rtref's own
+    if kernels.replaced() and (workers > 1 or args.scheduler):
+        print("homework: rendering in this process (a student's functions are not sent to other "
+              "processes or to a cluster)", file=sys.stderr)
+    result = rtref.render(scene, progress=not args.quiet, workers=workers,
+                          tile_rows=args.tile_rows, scheduler=args.scheduler, kernels=kernels,
+                          **render_overrides(args))
     result.save(output)
     if samples_image:
         save_samples_image(samples_image, result.samples_per_pixel)
