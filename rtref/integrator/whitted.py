@@ -39,6 +39,7 @@ import numpy as np
 
 from rtref.base.kernels import Kernels
 from rtref.camera import shutter_times
+from rtref.film import pixel_sums
 from rtref.integrator.rays import RayBatch, offset_scale
 from rtref.integrator.recorder import Recorder
 from rtref.integrator.secondary import SecondaryRays
@@ -56,10 +57,8 @@ DISTRIBUTED_EFFECTS = frozenset({"glossy_reflection", "glossy_transmission", "so
 
 
 def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
-    """``radiance[sample[i]] += values[i]`` for every ``i``, repeated samples summed (bincount)."""
-    n = len(radiance)
-    for c in range(3):
-        radiance[:, c] += np.bincount(sample, weights=values[:, c], minlength=n)
+    """``radiance[sample[i]] += values[i]`` for every ``i``, repeated samples summed (:func:`rtref.film.pixel_sums`)."""
+    radiance += pixel_sums(sample, values, len(radiance))
 
 
 @dataclass
