@@ -350,9 +350,27 @@ def test_the_state_module_and_the_pure_modules_need_no_pyvista():
     import sys
     code = ("import sys; sys.modules['pyvista'] = None\n"
             "import rtref.viewer.state, rtref.viewer.scene_kinds, rtref.viewer.geometry\n"
-            "import rtref.viewer.ray_layers, rtref.viewer.panel, rtref.viewer.steps\n")
+            "import rtref.viewer.ray_layers, rtref.viewer.panel, rtref.viewer.steps, rtref.viewer.views\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+def test_the_first_hit_is_framed_in_its_plane_of_incidence(glass_tree, scene):
+    from rtref.viewer.geometry import image_plane
+    from rtref.viewer.views import first_hit_frame, sphere_view
+
+    class Extent:
+        radius = 10.0
+
+    ip = image_plane(scene.camera, 8, 6)
+    center, radius, direction, up = first_hit_frame(glass_tree, scene, Extent, ip)
+    eye = glass_tree.nodes[0]
+    # looking along the normal of the plane that holds the eye ray and the normal at its hit
+    assert abs(direction @ eye.direction) < 1e-9 and abs(direction @ eye.normal) < 1e-9
+    assert abs(np.linalg.norm(direction) - 1) < 1e-12 and abs(up @ direction) < 1e-9
+    position, focal, _ = sphere_view(ip, center, radius, 30.0, direction, up)
+    distance = np.linalg.norm(np.subtract(position, focal))
+    assert distance * np.sin(np.radians(15.0)) == pytest.approx(1.1 * radius)
 
 
 def test_the_command_line_knows_the_viewers_modes_and_views():

@@ -28,9 +28,9 @@ import numpy as np
 
 from rtref.viewer.geometry import image_plane
 from rtref.viewer.panel import HELP
-from rtref.viewer.scene_kinds import shape_frame
 from rtref.viewer.state import ViewerState
 from rtref.viewer.steps import MODES, Stepping
+from rtref.viewer.views import first_hit_frame, sphere_view
 
 __all__ = ["RayTreeViewer", "open_view", "import_pyvista", "INSTALL_HINT", "VIEWS"]
 
@@ -240,62 +240,26 @@ class RayTreeViewer(Stepping):
         pl.pickable_actors = [self.scene_actors["image"]]
 
     def _look_at_sphere(self, center, radius, direction=None, up=None) -> None:
-        """Frame a sphere, seen along ``-direction`` (default: from behind, right of
-        and above the scene's camera)."""
-        ip = self.image_plane
+        """Frame a sphere (:func:`rtref.viewer.views.sphere_view`)."""
         cam = self.plotter.camera
-        d = ip.w + 0.9 * ip.u + 0.6 * ip.v if direction is None else np.asarray(direction, float)
-        d = d / np.linalg.norm(d)
-        up = ip.v if up is None else np.asarray(up, float)
-        dist = 1.1 * radius / np.sin(np.radians(cam.view_angle) / 2)
-        cam.focal_point = tuple(center)
-        cam.position = tuple(np.asarray(center) + dist * d)
-        cam.up = tuple(up)
+        cam.position, cam.focal_point, cam.up = sphere_view(self.image_plane, center, radius,
+                                                            cam.view_angle, direction, up)
         self.plotter.reset_camera_clipping_range()
 
     def _set_camera_overview(self) -> None:
         self._look_at_sphere(self.extent.center, self.extent.radius)
 
     def view_rays(self) -> None:
-        """Zoom to the eye ray's first hit, looking at its plane of incidence.
-
-        The view frames the surface the eye ray hits (a sphere whole, other shapes
-        around the rays' hits on them) and looks along the normal of the plane that
-        holds the eye ray and the surface normal at its hit: the plane of the lecture's
-        reflection and refraction drawings (through a sphere, the refracted path stays
-        in it).
-        """
-        from rtref.viewer.ray_layers import is_shadow_kind
+        """Zoom to the eye ray's first hit, looking at its plane of incidence
+        (:func:`rtref.viewer.views.first_hit_frame`)."""
         if self.tree is None:
             return self.overview()
         self._show_camera_marks(True)
         self.plotter.camera.disable_parallel_projection()
-        eye_ray = self.tree.nodes[0]
-        if not eye_ray.hit or eye_ray.object_index < 0:
+        frame = first_hit_frame(self.tree, self.scene, self.extent, self.image_plane)
+        if frame is None:
             return self.overview()
-        # The first surface hit and what happens on it (the entry and exit of a glass).
-        frame = shape_frame(self.scene.objects[eye_ray.object_index])
-        if frame is not None:
-            center, radius = frame
-        else:
-            pts = np.array([n.point for n in self.tree.nodes
-                            if n.object_index == eye_ray.object_index and n.point is not None
-                            and not is_shadow_kind(n.kind)])
-            lo, hi = pts.min(axis=0), pts.max(axis=0)
-            center = 0.5 * (lo + hi)
-            radius = max(0.8 * float(np.linalg.norm(hi - lo)), 0.15 * self.extent.radius)
-        ip = self.image_plane
-        direction = up = None
-        if eye_ray.normal is not None:
-            side = np.cross(eye_ray.direction, eye_ray.normal)
-            if np.linalg.norm(side) > 1e-3:
-                side = side / np.linalg.norm(side)
-                # Of the two sides, the one nearer the camera's up (and its back).
-                direction = side if side @ (ip.v + 0.3 * ip.w) >= 0 else -side
-                up = ip.v - (ip.v @ direction) * direction
-                if np.linalg.norm(up) < 1e-3:
-                    up = np.asarray(eye_ray.normal, float)
-        self._look_at_sphere(center, radius, direction, up)
+        self._look_at_sphere(*frame)
         self.render()
 
     def _show_camera_marks(self, visible: bool) -> None:
