@@ -20,16 +20,18 @@ DISPLAY_SUFFIXES = (".png", ".jpg", ".jpeg")
 LINEAR_SUFFIXES = (".npy", ".tif", ".tiff")
 
 
-def pixel_sums(index: np.ndarray, values: np.ndarray, n: int, weights=None) -> np.ndarray:
+def pixel_sums(index: np.ndarray, values: np.ndarray, n: int, weights=None, out=None) -> np.ndarray:
     """``sums[p] = sum_{k: index[k] = p} w_k values[k]``, (n, C) float64: one ``np.bincount`` per channel.
 
     The one scatter-add of rtref: pixel sums of the film, and the radiance of each pixel
-    sample summed over the rays of its tree.
+    sample summed over the rays of its tree. With ``out``, the sums are added into it.
     """
     if weights is not None:
         values = values * np.asarray(weights)[:, None]
-    return np.stack([np.bincount(index, weights=values[:, c], minlength=n)
-                     for c in range(values.shape[1])], axis=1)
+    out = np.zeros((n, values.shape[1])) if out is None else out
+    for c in range(values.shape[1]):
+        out[:, c] += np.bincount(index, weights=values[:, c], minlength=n)
+    return out
 
 
 def box_filter(pixel: np.ndarray, radiance: np.ndarray, n_pixels: int) -> np.ndarray:

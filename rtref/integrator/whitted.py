@@ -58,7 +58,7 @@ DISTRIBUTED_EFFECTS = frozenset({"glossy_reflection", "glossy_transmission", "so
 
 def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
     """``radiance[sample[i]] += values[i]`` for every ``i``, repeated samples summed (:func:`rtref.film.pixel_sums`)."""
-    radiance += pixel_sums(sample, values, len(radiance))
+    pixel_sums(sample, values, len(radiance), out=radiance)
 
 
 @dataclass

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene.model import Scene
-from rtref.util.optics import reflect
 from rtref.util.vecmath import dot
 
 __all__ = ["MaterialTable", "phong", "phong_power"]
@@ -40,9 +39,9 @@ def phong(normal, to_light, to_eye, diffuse_color, specular, shininess) -> np.nd
 
     Notes
     -----
-    ``R.V`` is computed as ``R_V.L``, with ``R_V = -V - 2 (-V.N) N`` the mirror image of the
-    incoming ray: the same number as ``R.V`` for ``R = 2 (N.L) N - L``. The highlight is
-    computed only on the rows with ``ks > 0`` and ``N.L > 0``.
+    ``R.V`` is computed as ``R_V.L``, with ``R_V = D - 2 (D.N) N`` (``D = -V``) the mirror image
+    of the incoming ray: the same number as ``R.V`` for ``R = 2 (N.L) N - L``. The highlight
+    is computed only on the rows with ``ks > 0`` and ``N.L > 0``.
 
     Examples
     --------
@@ -53,14 +52,14 @@ def phong(normal, to_light, to_eye, diffuse_color, specular, shininess) -> np.nd
     [[0.75, 0.75, 0.75]]
     """
     n_dot_l = dot(normal, to_light)
-    term = diffuse_color * np.maximum(n_dot_l, 0)[:, None]
-    glossy = np.flatnonzero(specular > 0)
+    highlight = np.zeros_like(n_dot_l)
+    glossy = np.flatnonzero((specular > 0) & (n_dot_l > 0))
     if len(glossy):
-        n = np.take(normal, glossy, axis=0)
-        mirror = reflect(-np.take(to_eye, glossy, axis=0), n)
+        n, d = np.take(normal, glossy, axis=0), -np.take(to_eye, glossy, axis=0)
+        mirror = d - 2 * dot(d, n)[:, None] * n                     # R_V = D - 2 (D.N) N
         r_dot_v = np.maximum(dot(mirror, np.take(to_light, glossy, axis=0)), 0)
-        term[glossy] += (specular[glossy] * phong_power(r_dot_v, shininess[glossy]))[:, None]
-    return term
+        highlight[glossy] = specular[glossy] * phong_power(r_dot_v, shininess[glossy])
+    return diffuse_color * np.maximum(n_dot_l, 0)[:, None] + highlight[:, None]
 
 
 class MaterialTable:

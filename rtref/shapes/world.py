@@ -130,12 +130,18 @@ class World:
             return Surface(s.point + shift, s.geometric_normal, s.shading_normal)
         if len(self.groups) == 1:
             return self.groups[0][0].surface(point, self.local_index[obj])
-        refined, ng, ns = np.empty_like(point), np.empty_like(point), np.empty_like(point)
+        refined, ng = np.empty_like(point), np.empty_like(point)
+        own = []                      # the groups that shade with normals of their own (smooth meshes)
         group = self.group_of[obj]
         for k, (shapes, _) in enumerate(self.groups):
             rows = np.flatnonzero(group == k)
-            refined[rows], ng[rows], ns[rows] = shapes.surface(np.take(point, rows, axis=0),
-                                                               self.local_index[obj[rows]])
+            s = shapes.surface(np.take(point, rows, axis=0), self.local_index[obj[rows]])
+            refined[rows], ng[rows] = s.point, s.geometric_normal
+            if s.shading_normal is not s.geometric_normal:
+                own.append((rows, s.shading_normal))
+        ns = ng.copy() if own else ng
+        for rows, normal in own:
+            ns[rows] = normal
         return Surface(refined, ng, ns)
 
     def transmittance(self, origin, direction, tmax, kt: np.ndarray, time=None) -> np.ndarray:
