@@ -41,6 +41,12 @@ def intersect_plane(origin: np.ndarray, direction: np.ndarray, point, normal) ->
     return np.where(t > 0, t, np.inf)  # NaN (0/0) and -inf fail the test
 
 
+def _across(n: np.ndarray) -> np.ndarray:
+    """For each axis ``k``, the length of the other two components of ``n`` (S, 3): ``sqrt(1 - n_k^2)`` for unit ``n``."""
+    x, y, z = np.abs(n).T
+    return np.stack([np.hypot(y, z), np.hypot(x, z), np.hypot(x, y)], axis=-1)
+
+
 class Planes(Instances, Shape):
     """All infinite planes: a point ``Q`` and a unit normal ``n`` each."""
 
@@ -78,9 +84,12 @@ class Planes(Instances, Shape):
         return ox + t * dx - q[0], oy + t * dy - q[1], oz + t * dz - q[2]
 
     def half_extents(self) -> np.ndarray:
-        """Half the size of each instance's box along x, y, z (S, 3); ``inf`` where unbounded."""
-        flat = np.abs(self.unit_normal) == 1      # a plane facing an axis is flat along it
-        return np.where(flat, 0, np.inf)
+        """Half the size of each instance's box along x, y, z (S, 3); ``inf`` where unbounded.
+
+        A plane is flat along axis ``k`` only when its normal has no other component
+        (:func:`_across`); any tilt, however small, makes it infinite along every axis.
+        """
+        return np.where(_across(self.unit_normal) == 0, 0, np.inf)
 
     def bounds(self):
         h = self.half_extents()
@@ -153,7 +162,8 @@ class Disks(Planes):
         return px * px + py * py + pz * pz <= self.radius[i] ** 2
 
     def half_extents(self):
-        return self.radius[:, None] * np.sqrt(np.maximum(1 - self.unit_normal ** 2, 0))
+        """``r sqrt(1 - n_k^2)`` along axis ``k``, as ``r |(n_i, n_j)|`` (exact for a nearly axis-aligned disk)."""
+        return self.radius[:, None] * _across(self.unit_normal)
 
     def area(self):
         """``A = pi r^2``."""
