@@ -28,7 +28,8 @@ def cameras(draw, kind):
     assume(abs(np.dot(view, up)) < 0.95 * np.linalg.norm(view) * np.linalg.norm(up))
     camera = Camera(type=kind, position=position, look_at=look_at, up=tuple(np.divide(up, np.linalg.norm(up))),
                     fov=draw(st.floats(5, 150)), view_height=draw(st.floats(0.1, 10)))
-    return camera, draw(st.integers(1, 400)), draw(st.integers(1, 300))
+    width = draw(st.integers(1, 400))
+    return camera, width, draw(st.integers(max(1, width // 8), 8 * width))    # aspect ratios 1/8 .. 8
 
 
 def view_direction(camera):
@@ -52,9 +53,12 @@ def test_the_image_centre_looks_along_the_view_direction(kind, dtype, data):
     origin, direction = rays(camera, width, height, xy, dtype)
     assert origin.dtype == direction.dtype == dtype and direction.shape == (32, 3)
     eps = 16 * np.finfo(dtype).eps
+    half_width = CAMERAS[kind](camera, width, height).half_height() * width / height
     np.testing.assert_allclose(np.linalg.norm(direction, axis=1), 1, atol=eps)
-    np.testing.assert_allclose(direction[0], view_direction(camera), atol=eps)
-    np.testing.assert_allclose(origin[0], camera.position, atol=eps * (1 + np.abs(camera.position).max()))
+    # x (2 / W) - 1 rounds to about eps, not 0: an error of eps times the image plane's half width
+    np.testing.assert_allclose(direction[0], view_direction(camera), atol=eps * (1 + half_width))
+    np.testing.assert_allclose(origin[0], camera.position,
+                               atol=eps * (1 + np.abs(camera.position).max() + half_width))
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -102,8 +106,11 @@ def test_the_image_edges_span_the_field_of_view(kind, dtype, data):
         offset = origin - camera.position
         measured = np.stack([offset @ u, offset @ v], axis=1)
     expected = half * np.array([[0, 1], [aspect, 0], [-aspect, -1], [-aspect, 1]])
-    scale = half * max(aspect, 1) + (np.abs(camera.position).max() if kind == "orthographic" else 0)
-    np.testing.assert_allclose(measured, expected, atol=64 * np.finfo(dtype).eps * (1 + scale))
+    if kind == "perspective":          # a ratio R of unit-vector components is good to eps (1 + R^2)
+        scale = (1 + half * max(aspect, 1)) ** 2
+    else:
+        scale = 1 + half * max(aspect, 1) + np.abs(camera.position).max()
+    np.testing.assert_allclose(measured, expected, atol=64 * np.finfo(dtype).eps * scale)
 
 
 def test_the_registry_names_the_projections():
