@@ -1,0 +1,89 @@
+"""The replaceable formulas (:class:`rtref.base.kernels.Kernels`) and how a render uses them."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import rtref
+from rtref.base.kernels import KERNEL_NAMES, Kernels
+from rtref.util.optics import reflect
+from scenes import plane, point_light, scene_dict, sphere
+
+MATERIALS = {
+    "white": {"color": [0.8, 0.8, 0.8], "ambient": 0.1, "diffuse": 0.7, "specular": 0.3, "shininess": 20},
+    "mirror": {"color": [0.2, 0.2, 0.2], "diffuse": 0.2, "reflection": 0.7},
+    "glass": {"color": [0.9, 0.9, 0.9], "diffuse": 0.05, "transmission": 0.8, "ior": 1.5, "fresnel": True},
+}
+
+# the sampler that calls each sampling kernel (the others render with the center sampler)
+SAMPLER = {"jittered": {"sampler": "jittered", "spp": 4}, "adaptive_sample": {"sampler": "adaptive"}}
+
+
+def small_scene():
+    """A mirror and a glass sphere on a plane, under a point light and a disk light (every kernel runs)."""
+    return rtref.load_scene(scene_dict(
+        objects=[sphere((-0.8, 0.0, 0.0), 0.7, "mirror"), sphere((0.8, 0.0, 0.5), 0.7, "glass"),
+                 plane((0.0, -0.7, 0.0), (0.0, 1.0, 0.0), "white")],
+        lights=[point_light((2.0, 4.0, 3.0)),
+                {"type": "disk", "position": [-2.0, 3.0, 2.0], "normal": [0.5, -1.0, -0.5], "radius": 0.6,
+                 "samples": 2}],
+        materials=MATERIALS, width=24, height=18, max_depth=3))
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return small_scene()
+
+
+def counting(f):
+    """``f`` itself, counting its calls in ``wrapper.calls``."""
+    def wrapper(*args, **kwargs):
+        wrapper.calls += 1
+        return f(*args, **kwargs)
+    wrapper.calls = 0
+    return wrapper
+
+
+def test_the_defaults_are_rtrefs_own():
+    assert Kernels().replaced() == []
+    assert KERNEL_NAMES == tuple(f.name for f in dataclasses.fields(Kernels))
+
+
+@pytest.mark.parametrize("name", KERNEL_NAMES)
+def test_a_replaced_field_is_reported(name):
+    own = getattr(Kernels(), name)
+    kernels = Kernels(**{name: counting(own)})
+    assert kernels.replaced() == [name]
+    assert Kernels(**{name: own}).replaced() == []
+
+
+@pytest.mark.parametrize("name", KERNEL_NAMES)
+def test_a_wrapper_of_rtrefs_own_renders_the_same_image(scene, name):
+    """Each kernel replaced by a counting wrapper of rtref's own: called, and the image is the same, bit for bit."""
+    settings = SAMPLER.get(name, {})
+    wrapper = counting(getattr(Kernels(), name))
+    expected = rtref.render(scene, **settings).image
+    image = rtref.render(scene, kernels=Kernels(**{name: wrapper}), **settings).image
+    assert wrapper.calls > 0, f"{name} was not called"
+    np.testing.assert_array_equal(image, expected)
+
+
+def test_a_wrong_kernel_changes_the_image(scene):
+    """``reflect`` returning ``-R`` sends the mirror's rays back into the surface: the image changes."""
+    expected = rtref.render(scene).image
+    assert expected.max() > 0.1
+    wrong = Kernels(reflect=lambda d, n: -reflect(d, n))
+    image = rtref.render(scene, kernels=wrong).image
+    assert np.abs(image - expected).max() > 0.01
+
+
+@pytest.mark.parametrize("kernels", ["reflect", {"reflect": reflect}, Kernels, 3])
+def test_render_refuses_what_is_not_kernels(scene, kernels):
+    with pytest.raises(ValueError) as error:
+        rtref.render(scene, kernels=kernels)
+    message = str(error.value)
+    assert "\n" not in message and message.startswith("kernels:")
+    assert "Kernels" in message
