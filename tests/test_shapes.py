@@ -354,7 +354,6 @@ def test_bounds_hold_the_hit_points(cls, data, seed):
     """bounds() holds every point of the surface that rays find (boxes of unbounded shapes are
     infinite only along the directions the shape extends to)."""
     records = data.draw(instances(cls, max_size=3))
-    assume(not nearly_axis_aligned(records))      # test_bounds_of_nearly_axis_aligned_shapes
     for dtype in DTYPES:
         shape = cls(records, dtype)
         lower, upper = shape.bounds()
@@ -370,30 +369,16 @@ def test_bounds_hold_the_hit_points(cls, data, seed):
 # --------------------------------------------------------------------------- emitters
 
 
-def nearly_axis_aligned(records) -> bool:
-    """Whether a direction key of a record is within 1e-2 of an axis but not on it: the normals
-    whose planes and disks get bounds that are too tight (:func:`test_bounds_of_nearly_axis_aligned_shapes`)."""
-    for r in records:
-        for name, f in keys_of(type(r)).items():
-            check = key_of(f).checker
-            if isinstance(check, Array) and check.unit:
-                c = np.abs(getattr(r, name))
-                if ((c > 1 - 5e-5) & (c < 1)).any():
-                    return True
-    return False
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "Planes.half_extents and Disks.half_extents compute a box's extent along axis k from n_k "
-    "alone (flat where |n_k| == 1; r sqrt(1 - n_k^2)): a normal whose n_k rounds to 1 (the other "
-    "components below sqrt(eps)) is taken as axis-aligned, and for a disk 1 - n_k^2 cancels, "
-    "so bounds() is too tight where the surface is tilted; r sqrt(n_i^2 + n_j^2) is exact"))
 @pytest.mark.parametrize("name, dtype, tilt", [
     ("plane", np.float32, 1e-4), ("plane", np.float64, 1e-9),    # n_y rounds to 1
     ("disk", np.float32, 1e-4), ("disk", np.float64, 1e-9),
     ("disk", np.float32, 1e-3)])                                 # 1 - n_y^2 cancels
 def test_bounds_of_nearly_axis_aligned_shapes(name, dtype, tilt):
-    """A plane or disk (radius 2) of normal ``(0, 1, tilt)``: the hit at ``z = 1.99`` is at ``y = -1.99 tilt``."""
+    """A plane or disk (radius 2) of normal ``(0, 1, tilt)``: the hit at ``z = 1.99`` is at ``y = -1.99 tilt``.
+
+    A normal whose ``n_y`` rounds to 1 is still tilted: a box computed from ``n_y`` alone
+    (``sqrt(1 - n_y^2)``) would be too thin.
+    """
     keys = {"point": [0, 0, 0]} if name == "plane" else {"center": [0, 0, 0], "radius": 2.0}
     records = load("objects", [{"type": name, "normal": [0, 1, tilt], "material": "m", **keys}])
     shape = SHAPES[name](records, dtype)
@@ -418,7 +403,6 @@ def test_samples_lie_on_the_surface_inside_the_bounds(cls, data, seed):
     """sample(u): points inside bounds() and the bounding sphere, on the surface (the implicit
     equation, and a ray shot back along -n hits there), with unit normals equal to surface()'s."""
     records = data.draw(instances(cls, max_size=3))
-    assume(not nearly_axis_aligned(records))      # test_bounds_of_nearly_axis_aligned_shapes
     for dtype in DTYPES:
         shape = cls(records, dtype)
         lower, upper = shape.bounds()
