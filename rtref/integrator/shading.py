@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.integrator.rays import take_rows
+from rtref.integrator.rays import shadow_origin, take_rows
 from rtref.util.vecmath import dot
 
 __all__ = ["Shading"]
@@ -55,7 +55,7 @@ class Shading:
         receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         diffuse_color = m.kd[obj, None] * color
         to_eye, ks, shininess = -hits.direction, m.ks[obj], m.shininess[obj]
-        origin = self.kernels.shadow_origin(hits.point, hits.normal)
+        origin = self.shadow_origins(hits)
         for j, light in enumerate(self.lights):
             seen = light.towards(hits.point, hits.normal, self.importance)
             u = None if light.delta else np.take(rays.dims.light(j, light.samples), rays.sample, axis=0)
@@ -64,6 +64,17 @@ class Shading:
                 phong = self.kernels.phong(hits.normal, sample.L, to_eye, diffuse_color, ks, shininess)
                 local += self.light_term(rays, hits, origin, receives, phong, j, light, sample)
         return local
+
+    def shadow_origins(self, hits) -> np.ndarray:
+        """Where the shadow rays of the hits start (the ``shadow_origin`` kernel).
+
+        rtref's own kernel is the formula of ``hits.above`` (the origins of the reflection
+        rays, :meth:`rtref.integrator.whitted.Tracer.surface`), so those are used as they are
+        rather than computed twice; any other kernel is called.
+        """
+        if self.kernels.shadow_origin is shadow_origin:
+            return hits.above
+        return self.kernels.shadow_origin(hits.point, hits.normal)
 
     def light_term(self, rays, hits, origin, receives, phong, j, light, sample) -> np.ndarray:
         """``S I f phong`` of one light sample at every hit, (N, 3), with its shadow rays.
@@ -80,7 +91,8 @@ class Shading:
         S[lit] = self.transmittance(take_rows(origin, lit), take_rows(L, lit), r[lit],
                                     None if rays.time is None else rays.time[lit], light.kind)
         received = S if f is None else S * f              # S_j f_j
-        term = phong * (received[:, None] * light.color)
+        term = phong * received[:, None]
+        term *= light.color
         self.recorder.shadows(rays, lit, j, take_rows(origin, lit), L, r, S[lit], term, light.kind)
         return term
 

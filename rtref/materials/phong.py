@@ -59,7 +59,9 @@ def phong(normal, to_light, to_eye, diffuse_color, specular, shininess) -> np.nd
         mirror = d - 2 * dot(d, n)[:, None] * n                     # R_V = D - 2 (D.N) N
         r_dot_v = np.maximum(dot(mirror, np.take(to_light, glossy, axis=0)), 0)
         highlight[glossy] = specular[glossy] * phong_power(r_dot_v, shininess[glossy])
-    return diffuse_color * np.maximum(n_dot_l, 0)[:, None] + highlight[:, None]
+    term = diffuse_color * np.maximum(n_dot_l, 0)[:, None]
+    term += highlight[:, None]
+    return term
 
 
 class MaterialTable:

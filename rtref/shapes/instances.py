@@ -40,13 +40,13 @@ class Instances:
         t_best = np.full(len(origin), np.inf, dtype=origin.dtype)
         index = np.full(len(origin), -1, dtype=np.intp)
         for i, t in enumerate(self.distances(origin, direction, motion)):
-            closer = t < t_best
-            t_best = np.where(closer, t, t_best)
-            index = np.where(closer, i, index)
+            closer = t < t_best                      # strict: a NaN never wins, the first of equals does
+            np.copyto(t_best, t, where=closer)
+            np.copyto(index, i, where=closer)
         return t_best, index
 
     def transmittance(self, origin, direction, tmax, kt, motion=None):
         s = np.ones(len(origin), dtype=origin.dtype)
         for i, crossed in enumerate(self.crossings(origin, direction, tmax, motion)):
-            s = np.where(crossed, s * kt[i], s)
+            np.multiply(s, kt[i], out=s, where=crossed)   # S *= kt_i where the ray meets instance i
         return s

@@ -114,9 +114,11 @@ class World:
         obj = np.full(len(origin), -1, dtype=np.intp)
         for shapes, ids in self.groups:
             t, index = shapes.nearest(o, d, self._motion(ids, time))
+            if len(self.groups) == 1:
+                return t, np.where(index >= 0, ids[index], -1)
             closer = t < t_best
-            t_best = np.where(closer, t, t_best)
-            obj = np.where(closer, ids[index], obj)
+            np.copyto(t_best, t, where=closer)
+            np.copyto(obj, ids[index], where=closer)
         return t_best, obj
 
     def surface(self, point: np.ndarray, obj: np.ndarray, time=None) -> Surface:
@@ -161,7 +163,8 @@ class World:
             The rays' times, for moving objects.
         """
         o, d = np.asfortranarray(origin), np.asfortranarray(direction)
-        s = np.ones(len(origin), dtype=self.dtype)
+        s = None
         for shapes, ids in self.groups:
-            s = s * shapes.transmittance(o, d, tmax, kt[ids], self._motion(ids, time))
-        return s
+            group = shapes.transmittance(o, d, tmax, kt[ids], self._motion(ids, time))
+            s = group if s is None else np.multiply(s, group, out=s)
+        return np.ones(len(origin), dtype=self.dtype) if s is None else s
