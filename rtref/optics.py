@@ -4,5 +4,6 @@ They live in :mod:`rtref.util.optics` with the rest of the pure maths; this modu
 their public name, ``from rtref import optics``.
 """
 
-from rtref.util.optics import *  # noqa: F401,F403
-from rtref.util.optics import __all__  # noqa: F401
+from rtref.util.optics import (  # noqa: F401  (the public names)
+    FresnelSP, __all__, critical_angle, fresnel_dielectric, fresnel_dielectric_sp, reflect, refract, schlick,
+)

@@ -41,6 +41,11 @@ class PixelSampler(ABC):
         return "supersampling" if spp > 1 else None
 
     @staticmethod
+    def spp_problem(spp: int) -> str | None:
+        """Why ``spp`` samples per pixel do not suit this sampler (the end of a scene error), or None."""
+        return None
+
+    @staticmethod
     def eye_rays_per_pixel(spp: int) -> int:
         """About how many eye rays a pixel costs (it sizes the chunks of a render)."""
         return spp

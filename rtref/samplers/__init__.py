@@ -15,6 +15,8 @@ The sampling helpers that students and lectures use are importable from here too
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from rtref.base.sampler import PixelSampler
@@ -55,11 +57,26 @@ class CenterSampler(FixedSampler):
 
     type_name = "center"
 
+    @staticmethod
+    def spp_problem(spp):
+        if spp != 1:
+            return (f"must be 1 with sampler 'center' (one ray through each pixel centre), "
+                    f"got {spp} (set sampler to 'regular', 'random' or 'jittered')")
+        return None
+
 
 class RegularSampler(FixedSampler):
     """An ``n x n`` grid per pixel (``spp = n^2``)."""
 
     type_name = "regular"
+
+    @staticmethod
+    def spp_problem(spp):
+        n = math.isqrt(spp)
+        if n * n != spp:
+            return (f"must be a square number (an n x n grid) with sampler 'regular', "
+                    f"got {spp} (try {n * n} or {(n + 1) ** 2})")
+        return None
 
 
 class RandomSampler(FixedSampler):

@@ -15,10 +15,10 @@ that involve several of its keys are its :meth:`Record.checked` method.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field, replace
-from typing import Any, ClassVar, Mapping
+from typing import Any, Mapping
 
+from rtref.samplers import SAMPLERS as PIXEL_SAMPLERS
 from rtref.scene.schema import (
     BOOLEAN, BRIGHTNESS, COEFFICIENT, COLOR, COORDINATE, DIRECTION, FRACTION, LENGTH, SIZE,
     VECTOR, Array, Choice, Invalid, Key, Name, Number, Table, as_given, count, join,
@@ -30,9 +30,8 @@ Vec3 = tuple[float, float, float]
 __all__ = [
     "RenderSettings", "Camera", "Checker", "Material",
     "PointLight", "DirectionalLight", "RectLight", "DiskLight", "SphereLight", "LightRecord",
-    "Light",
     "Sphere", "Plane", "Rect", "Disk", "Shape", "Scene", "Record", "TypedSection",
-    "record_types", "typed_section", "replace",
+    "typed_section", "replace",
 ]
 
 _MISSING = dataclasses.MISSING
@@ -59,7 +58,8 @@ class Record:
 # --------------------------------------------------------------------------- render, camera
 
 
-SAMPLERS = ("center", "regular", "random", "jittered", "adaptive")
+SAMPLERS = tuple(PIXEL_SAMPLERS)
+"""The names of ``sampler``: the registry of pixel samplers, ``rtref.samplers.SAMPLERS``."""
 
 
 @dataclass(frozen=True)
@@ -103,16 +103,10 @@ class RenderSettings(Record):
         "weight (see below); `false`: uniformly, for comparison"))
 
     def checked(self, path: str, table: Mapping) -> RenderSettings:
-        """The sampler's settings must agree: ``spp`` for ``center`` and ``regular``, the levels."""
-        if self.sampler == "center" and self.spp != 1:
-            raise Invalid(join(path, "spp"),
-                          f"must be 1 with sampler 'center' (one ray through each pixel centre), "
-                          f"got {self.spp} (set sampler to 'regular', 'random' or 'jittered')")
-        n = math.isqrt(self.spp)
-        if self.sampler == "regular" and n * n != self.spp:
-            raise Invalid(join(path, "spp"),
-                          f"must be a square number (an n x n grid) with sampler 'regular', "
-                          f"got {self.spp} (try {n * n} or {(n + 1) ** 2})")
+        """The settings must agree: ``spp`` with the sampler (each sampler says), the levels."""
+        problem = PIXEL_SAMPLERS[self.sampler].spp_problem(self.spp)
+        if problem:
+            raise Invalid(join(path, "spp"), problem)
         if self.adaptive_min_level > self.adaptive_max_level:
             raise Invalid(join(path, "adaptive_min_level"),
                           f"must be <= adaptive_max_level ({self.adaptive_max_level}), "

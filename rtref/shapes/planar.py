@@ -89,7 +89,7 @@ class Planes(Instances, Shape):
         A plane is flat along axis ``k`` only when its normal has no other component
         (:func:`_across`); any tilt, however small, makes it infinite along every axis.
         """
-        return np.where(_across(self.unit_normal) == 0, 0, np.inf)
+        return np.where(_across(self.unit_normal) == 0, 0, np.inf).astype(self.point.dtype)
 
     def bounds(self):
         h = self.half_extents()
@@ -157,9 +157,10 @@ class Disks(Planes):
         self.radius = np.asarray([o.radius for o in objects], dtype=dtype)
 
     def inside(self, origin, direction, t, i):
-        """``|P - C| <= r``."""
+        """``|P - C| <= r`` (a far hit of a nearly parallel ray may overflow to inf: a miss)."""
         px, py, pz = self.local_point(origin, direction, t, i)
-        return px * px + py * py + pz * pz <= self.radius[i] ** 2
+        with np.errstate(over="ignore"):
+            return px * px + py * py + pz * pz <= self.radius[i] ** 2
 
     def half_extents(self):
         """``r sqrt(1 - n_k^2)`` along axis ``k``, as ``r |(n_i, n_j)|`` (exact for a nearly axis-aligned disk)."""
