@@ -410,11 +410,11 @@ def test_float32_stays_float32_with_every_effect(monkeypatch):
     seen = []
     original = Shading.light_term
 
-    def spy(self, rays, hits, origin, receives, phong, j, light, sample):
-        term = original(self, rays, hits, origin, receives, phong, j, light, sample)
+    def spy(self, rays, hits, origin, receives, terms, j, light, sample):
+        term = original(self, rays, hits, origin, receives, terms, j, light, sample)
         L, r, falloff = sample
         seen.append((rays.origin.dtype, rays.direction.dtype, rays.time.dtype, L.dtype, r.dtype, term.dtype,
-                     origin.dtype, phong.dtype) + ((falloff.dtype,) if falloff is not None else ()))
+                     origin.dtype) + ((falloff.dtype,) if falloff is not None else ()))
         return term
 
     monkeypatch.setattr(Shading, "light_term", spy)

@@ -50,15 +50,20 @@ class Shape(ABC):
         """The number of instances."""
 
     @abstractmethod
-    def nearest(self, origin: np.ndarray, direction: np.ndarray, motion=None):
-        """The nearest hit of each ray: ``t`` (N,), ``inf`` on a miss, and the instance hit (N,), -1 on a miss."""
+    def nearest(self, origin: np.ndarray, direction: np.ndarray, motion=None, so_far=None):
+        """The nearest hit of each ray: ``t`` (N,), ``inf`` on a miss, and the instance hit (N,), -1 on a miss.
+
+        ``so_far = (t, hit, ids)``: the nearest hits of the shapes asked before, updated in
+        place where this shape is nearer, ``hit`` then holding ``ids[instance]`` (the world's
+        object ids); the world passes them so that no second pass merges the answers.
+        """
 
     @abstractmethod
-    def transmittance(self, origin, direction, tmax, kt: np.ndarray, motion=None) -> np.ndarray:
+    def transmittance(self, origin, direction, tmax, kt: np.ndarray, motion=None, out=None) -> np.ndarray:
         """Any-hit for shadow rays: ``S = prod kt_i`` (N,) over the instances ``i`` met in ``(0, tmax)``.
 
         ``kt`` (len,) is each instance's transmission coefficient: 1 for a clear path, 0 behind
-        an opaque instance.
+        an opaque instance. With ``out`` (N,), ``S`` multiplies into it (the other shapes' part).
         """
 
     @abstractmethod

@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.integrator.rays import shadow_origin, take_rows
+from rtref.materials.phong import phong, phong_terms
+from rtref.util.optics import reflect
 from rtref.util.vecmath import dot
 
 __all__ = ["Shading"]
@@ -54,16 +56,32 @@ class Shading:
         local = m.ka[obj, None] * self.ambient * color
         receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         diffuse_color = m.kd[obj, None] * color
-        to_eye, ks, shininess = -hits.direction, m.ks[obj], m.shininess[obj]
+        terms = self.phong_of(hits, diffuse_color, m.ks[obj], m.shininess[obj])
         origin = self.shadow_origins(hits)
         for j, light in enumerate(self.lights):
             seen = light.towards(hits.point, hits.normal, self.importance)
             u = None if light.delta else np.take(rays.dims.light(j, light.samples), rays.sample, axis=0)
             for k in range(light.samples):                # a loop over light samples, not rays
                 sample = seen.sample(None if u is None else u[:, k])
-                phong = self.kernels.phong(hits.normal, sample.L, to_eye, diffuse_color, ks, shininess)
-                local += self.light_term(rays, hits, origin, receives, phong, j, light, sample)
+                local += self.light_term(rays, hits, origin, receives, terms, j, light, sample)
         return local
+
+    def phong_of(self, hits, diffuse_color, ks, shininess):
+        """The Phong terms of the hits for one light: ``(N.L, L, S f) -> S f (kd C N.L + ks (R.V)^n)``, (N, 3).
+
+        The ``phong`` kernel, scaled by the light that reaches each hit. With rtref's own kernel
+        (and its own ``reflect``), the mirror directions of the hits, which do not depend on the
+        light, are taken once for all lights, and the scale is applied inside
+        (:func:`rtref.materials.phong.phong_terms`): the same numbers, fewer passes.
+        """
+        if self.kernels.phong is phong and self.kernels.reflect is reflect:
+            glossy = np.flatnonzero(ks > 0)
+            mirror, ks, shininess = take_rows(hits.mirror, glossy), ks[glossy], shininess[glossy]
+            return lambda n_dot_l, L, scale: phong_terms(n_dot_l, L, diffuse_color, glossy, mirror, ks,
+                                                         shininess, scale)
+        to_eye = -hits.direction
+        return lambda n_dot_l, L, scale: (self.kernels.phong(hits.normal, L, to_eye, diffuse_color, ks, shininess)
+                                          * scale[:, None])
 
     def shadow_origins(self, hits) -> np.ndarray:
         """Where the shadow rays of the hits start (the ``shadow_origin`` kernel).
@@ -76,22 +94,23 @@ class Shading:
             return hits.above
         return self.kernels.shadow_origin(hits.point, hits.normal)
 
-    def light_term(self, rays, hits, origin, receives, phong, j, light, sample) -> np.ndarray:
+    def light_term(self, rays, hits, origin, receives, terms, j, light, sample) -> np.ndarray:
         """``S I f phong`` of one light sample at every hit, (N, 3), with its shadow rays.
 
-        ``phong`` (N, 3) is the light's Phong terms per unit intensity. Area-light samples
-        cast no shadow ray where ``f = 0`` (the sampled point faces away).
+        ``terms(N.L, L, S f)``: the Phong terms times the light received (:meth:`phong_of`).
+        Area-light samples cast no shadow ray where ``f = 0`` (the sampled point faces away).
         """
         L, r, f = sample
-        lit = (dot(hits.normal, L) > 0) & receives
+        n_dot_l = dot(hits.normal, L)
+        lit = (n_dot_l > 0) & receives
         if not light.delta:
             lit &= f > 0
         lit = np.flatnonzero(lit)
-        S = np.zeros(len(hits.obj), dtype=phong.dtype)
+        S = np.zeros(len(hits.obj), dtype=n_dot_l.dtype)
         S[lit] = self.transmittance(take_rows(origin, lit), take_rows(L, lit), r[lit],
                                     None if rays.time is None else rays.time[lit], light.kind)
         received = S if f is None else S * f              # S_j f_j
-        term = phong * received[:, None]
+        term = terms(n_dot_l, L, received)
         term *= light.color
         self.recorder.shadows(rays, lit, j, take_rows(origin, lit), L, r, S[lit], term, light.kind)
         return term

@@ -7,7 +7,7 @@ import numpy as np
 from rtref.scene.model import Scene
 from rtref.util.vecmath import dot
 
-__all__ = ["MaterialTable", "phong", "phong_power"]
+__all__ = ["MaterialTable", "phong", "phong_terms", "phong_power"]
 
 
 def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -41,7 +41,7 @@ def phong(normal, to_light, to_eye, diffuse_color, specular, shininess) -> np.nd
     -----
     ``R.V`` is computed as ``R_V.L``, with ``R_V = D - 2 (D.N) N`` (``D = -V``) the mirror image
     of the incoming ray: the same number as ``R.V`` for ``R = 2 (N.L) N - L``. The highlight
-    is computed only on the rows with ``ks > 0`` and ``N.L > 0``.
+    is computed only on the rows with ``ks > 0`` (:func:`phong_terms`), and kept where ``N.L > 0``.
 
     Examples
     --------
@@ -51,15 +51,34 @@ def phong(normal, to_light, to_eye, diffuse_color, specular, shininess) -> np.nd
     >>> phong(z, z, z, np.array([[0.5, 0.5, 0.5]]), np.array([0.25]), np.array([10.0])).tolist()
     [[0.75, 0.75, 0.75]]
     """
+    glossy = np.flatnonzero(specular > 0)
+    d, n = -np.take(to_eye, glossy, axis=0), np.take(normal, glossy, axis=0)
+    mirror = d - 2 * dot(d, n)[:, None] * n                         # R_V = D - 2 (D.N) N
     n_dot_l = dot(normal, to_light)
+    term = phong_terms(n_dot_l, to_light, diffuse_color, glossy, mirror, specular[glossy], shininess[glossy])
+    return np.where((n_dot_l > 0)[:, None], term, 0)   # no highlight from a light behind the surface
+
+
+def phong_terms(n_dot_l, to_light, diffuse_color, glossy, mirror, ks, shininess, scale=None) -> np.ndarray:
+    """:func:`phong` from what the tracer already has for every light of a batch of hits, times ``scale``.
+
+    ``n_dot_l`` (N,) is ``N.L``; ``glossy`` the rows with ``ks > 0``, and ``mirror``
+    (len(glossy), 3), ``ks`` and ``shininess`` theirs: the mirror directions
+    ``R_V = D - 2 (D.N) N`` are the same for every light. ``scale`` (N,), the light received
+    ``S f`` (None: 1), multiplies both terms. The highlight is not masked where ``N.L <= 0``:
+    the tracer casts no shadow ray there, so their scale is 0. The tracer calls this with its
+    own hits' mirror directions when the ``phong`` kernel is rtref's own
+    (:mod:`rtref.integrator.shading`), and :func:`phong` calls it too.
+    """
+    diffuse = np.maximum(n_dot_l, 0)
     highlight = np.zeros_like(n_dot_l)
-    glossy = np.flatnonzero((specular > 0) & (n_dot_l > 0))
+    if scale is not None:
+        diffuse *= scale
     if len(glossy):
-        n, d = np.take(normal, glossy, axis=0), -np.take(to_eye, glossy, axis=0)
-        mirror = d - 2 * dot(d, n)[:, None] * n                     # R_V = D - 2 (D.N) N
         r_dot_v = np.maximum(dot(mirror, np.take(to_light, glossy, axis=0)), 0)
-        highlight[glossy] = specular[glossy] * phong_power(r_dot_v, shininess[glossy])
-    term = diffuse_color * np.maximum(n_dot_l, 0)[:, None]
+        highlight[glossy] = ks * (phong_power(r_dot_v, shininess) if scale is None
+                                  else scale[glossy] * phong_power(r_dot_v, shininess))
+    term = diffuse_color * diffuse[:, None]
     term += highlight[:, None]
     return term
 

@@ -36,17 +36,17 @@ class Instances:
         for t in self.distances(origin, direction, motion):
             yield t < tmax
 
-    def nearest(self, origin, direction, motion=None):
-        t_best = np.full(len(origin), np.inf, dtype=origin.dtype)
-        index = np.full(len(origin), -1, dtype=np.intp)
+    def nearest(self, origin, direction, motion=None, so_far=None):
+        t_best, index, ids = so_far if so_far is not None else (
+            np.full(len(origin), np.inf, dtype=origin.dtype), np.full(len(origin), -1, dtype=np.intp), None)
         for i, t in enumerate(self.distances(origin, direction, motion)):
             closer = t < t_best                      # strict: a NaN never wins, the first of equals does
             np.copyto(t_best, t, where=closer)
-            np.copyto(index, i, where=closer)
+            np.copyto(index, i if ids is None else ids[i], where=closer)
         return t_best, index
 
-    def transmittance(self, origin, direction, tmax, kt, motion=None):
-        s = np.ones(len(origin), dtype=origin.dtype)
-        for i, crossed in enumerate(self.crossings(origin, direction, tmax, motion)):
-            np.multiply(s, kt[i], out=s, where=crossed)   # S *= kt_i where the ray meets instance i
+    def transmittance(self, origin, direction, tmax, kt, motion=None, out=None):
+        s = np.ones(len(origin), dtype=origin.dtype) if out is None else out
+        for i, t in enumerate(self.distances(origin, direction, motion)):
+            np.multiply(s, kt[i], out=s, where=t < tmax)   # S *= kt_i where the ray meets instance i
         return s

@@ -113,12 +113,7 @@ class World:
         t_best = np.full(len(origin), np.inf, dtype=self.dtype)
         obj = np.full(len(origin), -1, dtype=np.intp)
         for shapes, ids in self.groups:
-            t, index = shapes.nearest(o, d, self._motion(ids, time))
-            if len(self.groups) == 1:
-                return t, np.where(index >= 0, ids[index], -1)
-            closer = t < t_best
-            np.copyto(t_best, t, where=closer)
-            np.copyto(obj, ids[index], where=closer)
+            shapes.nearest(o, d, self._motion(ids, time), (t_best, obj, ids))
         return t_best, obj
 
     def surface(self, point: np.ndarray, obj: np.ndarray, time=None) -> Surface:
@@ -163,8 +158,7 @@ class World:
             The rays' times, for moving objects.
         """
         o, d = np.asfortranarray(origin), np.asfortranarray(direction)
-        s = None
+        s = np.ones(len(origin), dtype=self.dtype)
         for shapes, ids in self.groups:
-            group = shapes.transmittance(o, d, tmax, kt[ids], self._motion(ids, time))
-            s = group if s is None else np.multiply(s, group, out=s)
-        return np.ones(len(origin), dtype=self.dtype) if s is None else s
+            shapes.transmittance(o, d, tmax, kt[ids], self._motion(ids, time), out=s)
+        return s
