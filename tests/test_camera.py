@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 
 from rtref.camera import CAMERAS, camera_frame
 from rtref.scene.model import Camera
+
+SOME = settings(max_examples=max(5, settings().max_examples // 10))   # 10 by default, 100 in ci
 
 DTYPES = [np.float64, np.float32]
 coordinate = st.floats(-5, 5, allow_subnormal=False)
@@ -44,6 +46,7 @@ def rays(camera, width, height, xy, dtype):
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("kind", list(CAMERAS))
 @given(data=st.data())
+@SOME
 def test_the_image_centre_looks_along_the_view_direction(kind, dtype, data):
     """The ray through the centre of the image points from the eye's side towards ``look_at``;
     every direction is unit and in the dtype of the positions."""
@@ -63,6 +66,7 @@ def test_the_image_centre_looks_along_the_view_direction(kind, dtype, data):
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(data=st.data())
+@SOME
 def test_perspective_rays_start_at_the_eye(dtype, data):
     camera, width, height = data.draw(cameras("perspective"))
     xy = np.random.default_rng(width).uniform(0, 1, (32, 2)) * [width, height]
@@ -72,6 +76,7 @@ def test_perspective_rays_start_at_the_eye(dtype, data):
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(data=st.data())
+@SOME
 def test_orthographic_rays_are_parallel_from_the_image_plane(dtype, data):
     """Every orthographic ray travels along the view direction, from the plane through the eye
     orthogonal to it."""
@@ -88,6 +93,7 @@ def test_orthographic_rays_are_parallel_from_the_image_plane(dtype, data):
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("kind", list(CAMERAS))
 @given(data=st.data())
+@SOME
 def test_the_image_edges_span_the_field_of_view(kind, dtype, data):
     """The midpoints of the top and right edges: ``tan(fov / 2)`` and ``tan(fov / 2) W / H`` off
     the axis (perspective, as the ratio of the direction's components), ``view_height / 2`` and

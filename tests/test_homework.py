@@ -10,6 +10,7 @@ process, which is faster and shows the same messages.
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 import warnings
@@ -281,11 +282,15 @@ def test_visible_tests_fail_for_the_unimplemented_template(tmp_path):
 def _pytest_in_process(folder: Path) -> int:
     """Run a student folder's visible tests in this process (importlib mode: no clash with rtref's own
     test modules of the same names), with the folder on ``sys.path`` as pytest puts it when run there."""
+    from hypothesis import settings
+
     sys.path.insert(0, str(folder))
+    settings.load_profile("default")   # a student runs them so: not the project's thorough ci profile
     try:
         return int(pytest.main([str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder),
                                 "-o", "addopts=", "--no-header", "--import-mode=importlib"]))
     finally:
+        settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
         sys.path.remove(str(folder))
         for name, module in list(sys.modules.items()):  # the student module and its tests, for the next run
             if str(getattr(module, "__file__", None) or "").startswith(str(folder)):

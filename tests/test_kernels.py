@@ -62,13 +62,22 @@ def test_a_replaced_field_is_reported(name):
 
 @pytest.mark.parametrize("name", KERNEL_NAMES)
 def test_a_wrapper_of_rtrefs_own_renders_the_same_image(scene, name):
-    """Each kernel replaced by a counting wrapper of rtref's own: called, and the image is the same, bit for bit."""
+    """Each kernel replaced by a counting wrapper of rtref's own: called, and the image is the same.
+
+    Bit for bit, except for ``phong`` and ``reflect``: with both of rtref's own, the shading
+    takes the hits' mirror directions once for all lights and folds the light received into
+    the Phong terms (``rtref.materials.phong.phong_terms``); through any other kernel it
+    multiplies the kernel's terms by it afterwards, which rounds differently (by an ulp).
+    """
     settings = SAMPLER.get(name, {})
     wrapper = counting(getattr(Kernels(), name))
     expected = rtref.render(scene, **settings).image
     image = rtref.render(scene, kernels=Kernels(**{name: wrapper}), **settings).image
     assert wrapper.calls > 0, f"{name} was not called"
-    np.testing.assert_array_equal(image, expected)
+    if name in ("phong", "reflect"):
+        np.testing.assert_allclose(image, expected, rtol=1e-13, atol=1e-15)
+    else:
+        np.testing.assert_array_equal(image, expected)
 
 
 def test_a_wrong_kernel_changes_the_image(scene):

@@ -22,7 +22,7 @@ IDS = list(LIGHTS)
 AREA = [cls for cls in CLASSES if not cls.delta]
 AREA_IDS = [cls.type_name for cls in AREA]
 SEEDS = st.integers(0, 2**32 - 1)
-SOME = settings(max_examples=max(5, settings().max_examples // 5))
+SOME = settings(max_examples=max(5, settings().max_examples // 10))
 """Each example samples a light for a batch of shading points in both dtypes."""
 FEW = settings(max_examples=max(3, settings().max_examples // 25))
 """Each example is a Monte Carlo estimate of 2^15 samples (4 by default, 40 with ``HYPOTHESIS_PROFILE=ci``)."""

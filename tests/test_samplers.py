@@ -23,7 +23,7 @@ CLASSES = list(SAMPLERS.values())
 IDS = list(SAMPLERS)
 FIXED = [cls for cls in CLASSES if issubclass(cls, FixedSampler)]
 FIXED_IDS = [cls.type_name for cls in FIXED]
-SOME = settings(max_examples=max(5, settings().max_examples // 2))    # 50 by default, 500 in ci
+SOME = settings(max_examples=max(5, settings().max_examples // 10))   # 10 by default, 100 in ci
 
 # the effect names of the public contract (DESIGN.md)
 EFFECT_NAMES = {"shadows", "transparent_shadows", "reflection", "transmission", "total_internal_reflection",

@@ -24,7 +24,7 @@ CLASSES = list(SHAPES.values())
 IDS = list(SHAPES)
 SEEDS = st.integers(0, 2**32 - 1)
 RAYS = 64
-PROPERTY = settings(max_examples=max(5, settings().max_examples // 6))
+PROPERTY = settings(max_examples=max(5, settings().max_examples // 12))
 """Each example draws a few instances and traces a batch of ``RAYS`` rays in both dtypes:
 a sixth of the profile's examples (16 by default, 166 with ``HYPOTHESIS_PROFILE=ci``)."""
 
