@@ -121,16 +121,18 @@ def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
     import sys
     import time
 
+    from pathlib import Path
+
     out = tmp_path / "x.png"
     films = _films()
     argv = [sys.executable, "-m", "rtref", "render", "bench_spheres", "--workers", "2", "--spp", "64",
             "--sampler", "jittered", "--quiet", "-o", str(out)]
     render = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
     workers = []
-    for _ in range(300):   # until both workers run (at most 30 s)
+    for _ in range(300):   # until both workers run and the tiles are being written (at most 30 s)
         time.sleep(0.1)
         workers = _children(render.pid)
-        if len(workers) >= 2:
+        if len(workers) >= 2 and (_films() != films or not Path("/dev/shm").is_dir()):
             break
     time.sleep(0.5)
     render.send_signal(signal.SIGINT)
