@@ -127,7 +127,11 @@ def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
     films = _films()
     argv = [sys.executable, "-m", "rtref", "render", "bench_spheres", "--workers", "2", "--spp", "64",
             "--sampler", "jittered", "--quiet", "-o", str(out)]
-    render = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
+    def as_from_a_terminal():   # Ctrl-C reaches the render whatever this process blocks or ignores
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+    render = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True, preexec_fn=as_from_a_terminal)
     workers = []
     for _ in range(300):   # until both workers run and the tiles are being written (at most 30 s)
         time.sleep(0.1)
