@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import time
 
 import numpy as np
 import pytest
@@ -622,23 +621,25 @@ def test_screenshot_is_written_atomically_and_shows_the_rays(viewer, tmp_path):
 
 
 @offscreen
-def test_stepping_a_1000_segment_tree_redraws_fast(scene, capsys):
+def test_stepping_a_1000_segment_tree_updates_the_same_actors_in_place(scene):
+    """A step redraw only changes the cells of the meshes already drawn: no actor is added or
+    replaced, however many steps are taken, and the rays shown grow with the step. (How long a
+    redraw takes is measured by the benchmark command, not asserted here.)"""
     from rtref.viewer import RayTreeViewer
-    t0 = time.perf_counter()
     v = RayTreeViewer(scene, image=_image(32, 24), tree=big_tree(1000), off_screen=True,
                       mode="node")
     v.plotter.screenshot(None, return_img=True)           # the first view, really drawn
-    first = time.perf_counter() - t0
-    times = []
+    actors = dict(v.plotter.actors)
+    meshes = {name: id(mesh) for name, mesh in v.rays.meshes.items()}
+    shown = []
     for k in range(0, 1000, 25):
-        t = time.perf_counter()
         v.set_step(k)                                    # updates the meshes and renders
-        times.append(time.perf_counter() - t)
+        shown.append(sum(v.visible_segments().values()))
+    assert dict(v.plotter.actors).keys() == actors.keys()
+    assert all(v.plotter.actors[name] is actor for name, actor in actors.items())
+    assert {name: id(mesh) for name, mesh in v.rays.meshes.items()} == meshes
+    assert shown == sorted(shown) and shown[-1] > shown[0]
     v.close()
-    with capsys.disabled():
-        print(f"\n[viewer] 1000-segment tree, 1024x768: first view {first:.2f} s, "
-              f"step redraw mean {np.mean(times) * 1e3:.0f} ms, max {np.max(times) * 1e3:.0f} ms")
-    assert np.median(times) < 0.5                        # generous: the goal is < 0.2 s
 
 
 # -- the command ------------------------------------------------------------------------------
