@@ -5,12 +5,27 @@ VENV   ?= .venv
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed-stamp
 
-.PHONY: demo test bench golden clean
+.PHONY: demo test bench golden notebooks lab clean
+
+NOTEBOOKS ?= notebooks
+LAB_PORT  ?= 8888
+CHROMIUM  ?= /usr/bin/chromium
 
 $(STAMP): pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[viewer,test,plots,dask]'
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[viewer,test,plots,dask,notebook]'
+	@$(MAKE) --no-print-directory chromium
 	touch $(STAMP)
+
+# The browser tests drive Debian's chromium (never a downloaded browser). As root with
+# apt-get it is installed; otherwise one line says so and those tests skip (fail under CI=true).
+.PHONY: chromium
+chromium:
+	@if [ -x $(CHROMIUM) ]; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  echo "installing Debian's chromium for the browser tests"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+	else echo "no $(CHROMIUM) (install Debian's chromium as root): the browser tests will skip"; fi
 
 ## demo: set up, then render the default scene (scenes/whitted.toml) to whitted.png
 demo: $(STAMP)
@@ -28,5 +43,14 @@ bench: $(STAMP)
 golden: $(STAMP)
 	$(BIN)/python -m tests.make_golden
 
+## notebooks: write every lecture and the viewer notebook as .ipynb into notebooks/ (not committed)
+notebooks: $(STAMP)
+	$(BIN)/python lectures/make_notebooks.py $(NOTEBOOKS)
+
+## lab: write the notebooks, then open JupyterLab on them (the lectures' helpers on the path)
+lab: notebooks
+	PYTHONPATH=$(CURDIR)/lectures PYVISTA_TRAME_SERVER_PROXY_PREFIX=/proxy/ \
+	  $(BIN)/jupyter lab --notebook-dir=$(NOTEBOOKS) --port=$(LAB_PORT) $(LAB_FLAGS)
+
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build *.egg-info $(NOTEBOOKS)

@@ -383,6 +383,27 @@ ax.set_title(f"Ray tree of image row {glass_row}: E eye, R reflection, T transmi
 lec.save(fig, "01_ray_tree.png")
 
 # %% [markdown]
+# ## The same tree in 3D
+#
+# Run as a notebook, the next cell shows this tree where the tracer computed it: the
+# camera, the image plane (the section rendered 61 columns wide, so that its centre
+# column is the one traced above), the spheres and every ray of the pixel. *next step*
+# reveals the tree one level at a time, as the wavefront tracer computes it: step 0 the eye
+# ray, step 1 what its hit on the glass spawns (the shadow ray, the reflection and the
+# transmission ray), and so on; the table beside the view gives the numbers of each ray.
+# Drag to turn the view. (Run as a script the cell only checks the tree;
+# `rtref view` opens the same viewer in a window.)
+
+# %%
+from rtref.display import in_notebook  # noqa: E402
+
+wide = {"width": ROWS, "height": ROWS}
+same = rtref.trace_pixel(scene, ROWS // 2, glass_row, **wide)
+assert len(same.nodes) == len(tree.nodes) and np.allclose(same.color, tree.color)
+if in_notebook():
+    tree_view = rtref.view(scene, pixel=(ROWS // 2, glass_row), step=1, size=(ROWS, ROWS))
+
+# %% [markdown]
 # ## No recursion, one bounce, two bounces
 #
 # `max_depth` cuts the tree. At depth 0 only eye rays and their shadow rays are traced: each

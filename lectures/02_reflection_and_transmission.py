@@ -369,6 +369,35 @@ lec.save(fig, "02_sections.png")
 print(f"rays of weight >= 0.2 totally reflected in the cross-sections: glass {tir_dense}, bubble {tir_rare}")
 
 # %% [markdown]
+# ## One ray tree through the glass sphere, in 3D
+#
+# Run as a notebook, the next cell shows the tree of one pixel of the glass sphere's
+# cross-section in 3D. In `node` mode each *next step* adds one ray; stop at the first
+# transmission ray, and the table beside the view gives the angle of incidence at its
+# parent's hit, the angle Snell's law predicts, and the angle the ray actually leaves at:
+# the last two agree. The cell checks the same numbers from the tree. (Run as a script it
+# only checks them; `rtref view` opens the viewer in a window.)
+
+# %%
+from rtref.display import in_notebook  # noqa: E402
+
+glass_scene = rtref.load_scene({**dense, "render": {**dense["render"], "width": SECTION_ROWS,
+                                                    "height": SECTION_ROWS}})
+row = SECTION_ROWS // 2 - 8
+glass_tree = rtref.trace_pixel(glass_scene, SECTION_ROWS // 2, row)
+t_ray = next(n for n in glass_tree.nodes if n.kind == "transmission")
+hit = glass_tree.nodes[t_ray.parent]
+sin_i = np.sqrt(1 - np.dot(hit.direction, hit.normal) ** 2)
+sin_t = np.sqrt(1 - np.dot(t_ray.direction, hit.normal) ** 2)
+print(f"pixel ({SECTION_ROWS // 2}, {row}): n1 sin(theta_i) = {hit.n1 * sin_i:.6f}, "
+      f"n2 sin(theta_t) = {hit.n2 * sin_t:.6f}")
+assert abs(hit.n1 * sin_i - hit.n2 * sin_t) < 1e-9
+if in_notebook():
+    glass_view = rtref.view(glass_scene, pixel=(SECTION_ROWS // 2, row), mode="node",
+                            size=(SECTION_ROWS, SECTION_ROWS))
+    glass_view.set_step(int(glass_view.state.plan.step_of_node[t_ray.index]))
+
+# %% [markdown]
 # ## The rendered spheres, and where total internal reflection is predicted
 #
 # For an eye ray with direction `D` from `E`, the distance of its line from the sphere centre

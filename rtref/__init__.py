@@ -9,6 +9,7 @@ The public contract::
     result.save("out.png")
     rtref.plan_effects(scene)
     rtref.trace_pixel(scene, x, y)
+    rtref.view(scene, pixel=(x, y))   # the ray-tree viewer: in a notebook inline, else a window
 
 Submodules are imported on first use, so ``import rtref`` stays fast and pulls in
 nothing heavier than NumPy.
@@ -27,6 +28,7 @@ _LAZY = {
     "plan_effects": "rtref.plan",
     "trace_pixel": "rtref.integrator.raytree",
     "SceneError": "rtref.scene",
+    "view": "rtref.viewer.notebook",
 }
 _SUBMODULES = {"optics", "scene", "camera", "film", "plan", "util", "shapes", "lights", "materials",
                "samplers", "integrator", "parallel"}

@@ -11,7 +11,6 @@ samples, :mod:`rtref.samplers.dimensions`), drawn only when the scene calls for 
 
 from __future__ import annotations
 
-import sys
 import time
 from dataclasses import dataclass, field
 from functools import partial
@@ -58,6 +57,18 @@ class RenderResult:
     def save(self, path) -> Path:
         """Write the image (PNG: 8-bit sRGB; ``.npy``/``.tiff``: linear floats), atomically."""
         return save_image(path, self.image)
+
+    def _repr_png_(self) -> bytes:
+        """In a notebook (or IPython's display), the image as 8-bit sRGB PNG."""
+        from rtref.display import render_png
+
+        return render_png(self.image)
+
+    def _repr_html_(self) -> str:
+        """In a notebook, the image with a caption: size, spp, seconds, rays by kind."""
+        from rtref.display import render_html
+
+        return render_html(self.image, self.stats)
 
 
 def resolve_settings(scene: Scene, **overrides):
@@ -197,11 +208,10 @@ def chunk_rows(settings) -> int:
 
 
 def _progress_bar(tiles: int, enabled: bool):
-    if not enabled or not sys.stderr.isatty():
-        return None
-    from tqdm import tqdm
+    """A bar of the tiles: in a notebook a notebook bar, on a terminal a terminal bar, else None."""
+    from rtref.display import progress_bar
 
-    return tqdm(total=tiles, desc="render", unit="tile", delay=1.0, file=sys.stderr, leave=False)
+    return progress_bar(tiles, "render", "tile", enabled, delay=1.0, leave=False)
 
 
 def trace_positions(scene, settings, tracer, xy, rows=None, select=None):

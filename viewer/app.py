@@ -221,6 +221,11 @@ class RayTreeViewer(Stepping):
             self._slider.SetEnabled(visible and self.n_steps > 1)
         self.render()
 
+    def show_panel(self, visible: bool = True) -> None:
+        """Show or hide the text panel alone (a notebook shows the numbers as HTML instead)."""
+        self._panel.SetVisibility(visible)
+        self.render()
+
     def _add_interaction(self) -> None:
         pl = self.plotter
         for key, fn in (("n", self.next_step), ("Right", self.next_step),

@@ -57,6 +57,13 @@ class StudyResult:
 
 
 def _progress(total: int, initial: int, enabled: bool):
+    from rtref.display import in_notebook
+
+    if in_notebook():
+        from tqdm.auto import tqdm
+
+        return tqdm(total=total, initial=initial, desc="study", unit="setting",
+                    disable=not enabled, leave=True)
     from tqdm import tqdm
 
     return tqdm(total=total, initial=initial, desc="study", unit="setting", file=sys.stderr,

@@ -1,0 +1,232 @@
+"""rtref in a notebook: renders that show themselves, the notebook viewer, the lectures as notebooks.
+
+- ``RenderResult`` shows its sRGB image (``_repr_png_``) and a caption (``_repr_html_``);
+- the notebook viewer (static back end, no front end needed) steps, traces, writes
+  screenshots and fills its HTML numbers panel;
+- every lecture ``lectures/NN_*.py`` and ``lectures/viewer.py``, made into a notebook with
+  jupytext, runs top to bottom in quick mode in a real Jupyter kernel (nbclient,
+  ``@pytest.mark.notebook``) and shows its figures inline.
+
+The browser tests are in ``tests/test_notebooks_browser.py``.
+"""
+
+import base64
+import importlib.util
+import io
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rtref
+
+ROOT = Path(__file__).resolve().parent.parent
+LECTURES = ROOT / "lectures"
+SCENE = ROOT / "scenes" / "whitted.toml"
+GLASS_PIXEL = (80, 60)         # at 160 x 120, its eye ray hits the glass sphere
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(f"lectures_{name}", LECTURES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+make_notebooks = _load("make_notebooks")
+common = _load("_common")
+
+
+def _png(data: bytes) -> np.ndarray:
+    import imageio.v3 as iio
+    return iio.imread(io.BytesIO(data), extension=".png")
+
+
+def _ray_pixels(img, color, tol=40) -> int:
+    """How many pixels of ``img`` are within ``tol`` (per channel) of ``color`` (0..1 RGB)."""
+    target = np.round(255 * np.asarray(color)).astype(int)
+    return int(np.all(np.abs(img[..., :3].astype(int) - target) <= tol, axis=-1).sum())
+
+
+# -- renders show themselves -----------------------------------------------------
+
+@pytest.fixture(scope="module")
+def small_render():
+    return rtref.render(SCENE, width=32, height=24)
+
+
+def test_a_render_shows_itself_as_its_srgb_image(small_render):
+    from rtref.film import encode_srgb
+
+    shown = _png(small_render._repr_png_())
+    assert shown.shape == (24, 32, 3)
+    np.testing.assert_array_equal(shown, encode_srgb(small_render.image))
+
+
+def test_a_render_s_html_caption_says_size_spp_seconds_and_rays(small_render):
+    text = small_render._repr_html_()
+    caption = re.search(r"<figcaption[^>]*>(.*)</figcaption>", text).group(1)
+    rays = small_render.stats["rays"]
+    assert caption.startswith("32 x 24 · 1 spp (center) · ")
+    assert re.search(r" · [0-9.e-]+ s · ", caption)
+    assert f"eye {rays['eye']:,}" in caption and f"shadow {rays['shadow']:,}" in caption
+    png = re.search(r'src="data:image/png;base64,([^"]+)"', text).group(1)
+    np.testing.assert_array_equal(_png(base64.b64decode(png)), _png(small_render._repr_png_()))
+
+
+def test_progress_bars_are_off_without_a_terminal_or_a_notebook(monkeypatch):
+    from rtref.display import in_notebook, progress_bar
+
+    monkeypatch.setattr("sys.stderr", io.StringIO())
+    assert not in_notebook()
+    assert progress_bar(3, "render", "tile") is None
+
+
+# -- the notebook viewer, static -------------------------------------------------
+
+@pytest.fixture(scope="module")
+def viewer():
+    pytest.importorskip("pyvista")
+    pytest.importorskip("ipywidgets")
+    v = rtref.view(SCENE, pixel=GLASS_PIXEL, step=0, backend="static", window=(320, 240))
+    yield v
+    v.close()
+
+
+def test_rtref_view_returns_a_viewer_of_the_glass_pixel(viewer):
+    from rtref.viewer.notebook import NotebookViewer
+
+    assert isinstance(viewer, NotebookViewer) and viewer.backend == "static"
+    glass = next(i for i, o in enumerate(viewer.viewer.scene.objects) if o.material == "glass")
+    assert (viewer.tree.x, viewer.tree.y) == GLASS_PIXEL
+    assert viewer.tree.nodes[0].object_index == glass
+    assert viewer.viewer.scene.render.width == 160 and viewer.viewer.scene.render.height == 120
+
+
+def test_steps_reveal_more_rays_and_the_controls_follow(viewer):
+    viewer.set_mode("level")
+    assert viewer.set_step(0) == 0 and viewer.state.visible().sum() == 1
+    assert viewer._prev.disabled and not viewer._next.disabled
+    frame0 = _png(viewer._view.value)
+    assert viewer.next_step() == 1
+    assert viewer.state.visible().sum() > 1 and viewer._slider.value == 1
+    frame1 = _png(viewer._view.value)
+    from rtref.viewer.ray_layers import STYLES
+    transmission = STYLES["transmission"].color
+    assert _ray_pixels(frame1, transmission) > _ray_pixels(frame0, transmission) + 20
+    assert viewer.prev_step() == 0 and viewer.prev_step() == 0
+    viewer._slider.value = 2                       # the slider drives the viewer
+    assert viewer.step == 2
+    viewer.set_step(10 ** 6)
+    assert viewer.step == viewer.n_steps - 1 and viewer._next.disabled
+
+
+def test_the_mode_control_and_set_mode_agree(viewer):
+    viewer.set_mode("node")
+    assert viewer._modes.value == "node" and viewer.n_steps == len(viewer.tree.nodes)
+    viewer._modes.value = "level"
+    assert viewer.mode == "level" and viewer.n_steps < len(viewer.tree.nodes)
+
+
+def test_the_numbers_panel_shows_the_selected_ray(viewer):
+    from rtref.viewer.panel import fmt_vec
+
+    viewer.set_mode("node")
+    t_ray = next(n for n in viewer.tree.nodes if n.kind == "transmission")
+    viewer.set_step(int(viewer.state.plan.step_of_node[t_ray.index]))
+    panel = viewer._panel.value
+    assert panel == viewer.panel_html
+    assert f"{t_ray.index}: transmission" in panel
+    assert fmt_vec(t_ray.direction) in panel and fmt_vec(t_ray.origin) in panel
+    hit = viewer.tree.nodes[t_ray.parent]
+    theta_t = np.degrees(np.arccos(abs(np.dot(t_ray.direction, hit.normal))))
+    assert f"{theta_t:.4f} deg from N" in panel
+    viewer.set_mode("level")
+
+
+def test_pick_pixel_traces_another_pixel_and_the_boxes_follow(viewer):
+    tree = viewer.pick_pixel(10, 100)
+    assert (tree.x, tree.y) == (10, 100) and (viewer._x.value, viewer._y.value) == (10, 100)
+    assert viewer.step == viewer.n_steps - 1
+    viewer._x.value, viewer._y.value = GLASS_PIXEL
+    viewer._trace.click()
+    assert (viewer.tree.x, viewer.tree.y) == GLASS_PIXEL
+    with pytest.raises(ValueError, match=r"pixel: expected 0 <= x < 160 and 0 <= y < 120, got \(160, 0\)"):
+        viewer.pick_pixel(160, 0)
+
+
+def test_screenshot_writes_the_view_with_the_ray_colours(viewer, tmp_path):
+    from rtref.viewer.ray_layers import STYLES
+
+    path = viewer.screenshot(tmp_path / "tree.png", step=viewer.n_steps - 1)
+    img = _png(Path(path).read_bytes())
+    assert img.shape[:2] == (240, 320)
+    for kind in ("eye", "reflection", "transmission"):
+        assert _ray_pixels(img, STYLES[kind].color) > 20, kind
+
+
+def test_the_output_carries_a_png_for_front_ends_without_widgets(viewer):
+    fresh = type(viewer).__new__(type(viewer))
+    fresh.__dict__.update(viewer.__dict__, _shown=False, _showing=False)
+    bundle = fresh._repr_mimebundle_()
+    assert {"application/vnd.jupyter.widget-view+json", "image/png"} <= set(bundle)
+    assert _png(bundle["image/png"]).shape[:2] == (240, 320)
+    assert set(fresh._repr_mimebundle_()) == {"text/plain"}      # shown once
+
+
+def test_bad_backend_and_size_are_one_line_errors():
+    from rtref.viewer.notebook import choose_backend
+
+    with pytest.raises(ValueError, match=r"backend: expected one of \('server', 'static'\), got 'vtkjs'"):
+        choose_backend("vtkjs")
+    with pytest.raises(ValueError, match=r"size: expected \(width, height\) in pixels, got 'big'"):
+        rtref.view(SCENE, size="big", backend="static")
+
+
+# -- the lectures as notebooks, in a real kernel ---------------------------------
+
+NOTEBOOK_SOURCES = make_notebooks.sources()
+
+
+def test_every_lecture_becomes_a_notebook(tmp_path):
+    lectures = sorted(LECTURES.glob("[0-9][0-9]_*.py"))
+    assert NOTEBOOK_SOURCES[:-1] == lectures and NOTEBOOK_SOURCES[-1].name == "viewer.py"
+    paths = make_notebooks.write_notebooks(tmp_path)
+    assert [p.name for p in paths] == [f"{s.stem}.ipynb" for s in NOTEBOOK_SOURCES]
+    import nbformat
+    nb = nbformat.read(paths[0], as_version=4)
+    assert nb.cells[0].cell_type == "markdown" and nb.cells[0].source.startswith("# Lecture 1:")
+    assert any(c.cell_type == "code" and "rtref.view(" in c.source for c in nb.cells)
+
+
+def notebook_env(out: Path) -> dict:
+    """The kernel's environment: quick mode, figures into ``out``, the lectures' helpers on the path."""
+    return {**os.environ, "RTREF_QUICK": "1", "RTREF_LECTURE_OUT": str(out),
+            "PYTHONPATH": os.pathsep.join([str(LECTURES), os.environ.get("PYTHONPATH", "")]),
+            "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
+
+
+@pytest.mark.notebook
+@pytest.mark.parametrize("source", NOTEBOOK_SOURCES, ids=lambda p: p.stem)
+def test_the_notebook_runs_in_a_kernel_and_shows_its_figures(source, tmp_path):
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    (path,) = [p for p in make_notebooks.write_notebooks(tmp_path / "nb") if p.stem == source.stem]
+    nb = nbformat.read(path, as_version=4)
+    out = tmp_path / "out"
+    client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                     resources={"metadata": {"path": str(tmp_path)}})
+    client.execute(env=notebook_env(out))          # raises CellExecutionError on any error
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    images = [o for o in outputs if "image/png" in o.get("data", {})]
+    figures = common.declared(source, "FIGURES")
+    assert sorted(p.name for p in out.iterdir()) == sorted(figures)
+    assert len(images) >= len(figures), f"{len(images)} inline images for {len(figures)} figures"
+    text = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
+    assert "[quick mode" in text and f"[{len(figures)} figures in" in text
+    views = [o for o in outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
+    if source.name.startswith(("01_", "02_")) or source.stem == "viewer":
+        assert views, "the lecture should show the ray-tree viewer"
