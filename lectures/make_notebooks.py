@@ -22,21 +22,23 @@ def sources() -> list[Path]:
     return sorted(LECTURES.glob("[0-9][0-9]_*.py")) + [LECTURES / "viewer.py"]
 
 
-def write_notebooks(out_dir) -> list[Path]:
-    """Convert each of :func:`sources` into ``out_dir/NAME.ipynb``; returns the paths written."""
+def write_notebook(source, out_dir) -> Path:
+    """Convert the percent script ``source`` into ``out_dir/NAME.ipynb`` (Python 3 kernel); returns its path."""
     import jupytext
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for source in sources():
-        notebook = jupytext.read(source, fmt="py:percent")
-        notebook.metadata.setdefault("kernelspec", {"name": "python3", "display_name": "Python 3",
-                                                    "language": "python"})
-        path = out / f"{source.stem}.ipynb"
-        jupytext.write(notebook, path, fmt="ipynb")
-        written.append(path)
-    return written
+    notebook = jupytext.read(source, fmt="py:percent")
+    notebook.metadata.setdefault("kernelspec", {"name": "python3", "display_name": "Python 3",
+                                                "language": "python"})
+    path = out / f"{Path(source).stem}.ipynb"
+    jupytext.write(notebook, path, fmt="ipynb")
+    return path
+
+
+def write_notebooks(out_dir) -> list[Path]:
+    """Convert each of :func:`sources` into ``out_dir/NAME.ipynb``; returns the paths written."""
+    return [write_notebook(source, out_dir) for source in sources()]
 
 
 if __name__ == "__main__":

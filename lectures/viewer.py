@@ -15,6 +15,8 @@
 #   (`level` mode: step `k` shows every ray of generation `<= k`) or one ray at a time
 #   (`node` mode, breadth first, the order of the wavefront tracer);
 # - *x*, *y* and *trace pixel* trace another pixel of the 160 x 120 render;
+# - *view* looks from close to the rays (the plane of incidence of the eye ray's hit), from
+#   afar (the whole scene, the camera and the image plane), or through the camera's pinhole;
 # - the table gives the numbers of the ray that appeared last: origin, direction, distance,
 #   hit point, normal, the refractive indices on both sides, the angles of incidence and
 #   refraction, its weight and its contribution to the pixel.
@@ -108,3 +110,9 @@ v.set_mode("level")
 v.set_step(v.n_steps - 1)
 lec.save_with("viewer_glass.png", v.screenshot)
 lec.finish()
+
+# %% [markdown]
+# Back to the eye ray alone: press *next step* to grow the tree again.
+
+# %%
+v.set_step(0)

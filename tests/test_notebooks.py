@@ -157,6 +157,21 @@ def test_pick_pixel_traces_another_pixel_and_the_boxes_follow(viewer):
         viewer.pick_pixel(160, 0)
 
 
+def test_the_view_control_moves_the_camera(viewer):
+    from rtref.viewer.views import first_hit_frame
+
+    v = viewer.viewer
+    viewer._look.value = "camera"
+    np.testing.assert_allclose(viewer.plotter.camera.position, v.image_plane.eye)
+    viewer.look("rays")
+    assert viewer._look.value == "rays"
+    center = first_hit_frame(v.tree, v.scene, v.extent, v.image_plane)[0]
+    np.testing.assert_allclose(viewer.plotter.camera.focal_point, center)
+    assert np.linalg.norm(np.subtract(viewer.plotter.camera.position, v.image_plane.eye)) > 0.5
+    with pytest.raises(ValueError, match=r"view: expected one of \('rays', 'overview', 'camera'\), got 'top'"):
+        viewer.look("top")
+
+
 def test_screenshot_writes_the_view_with_the_ray_colours(viewer, tmp_path):
     from rtref.viewer.ray_layers import STYLES
 
@@ -213,7 +228,7 @@ def notebook_env(out: Path) -> dict:
 def test_the_notebook_runs_in_a_kernel_and_shows_its_figures(source, tmp_path):
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
-    (path,) = [p for p in make_notebooks.write_notebooks(tmp_path / "nb") if p.stem == source.stem]
+    path = make_notebooks.write_notebook(source, tmp_path / "nb")
     nb = nbformat.read(path, as_version=4)
     out = tmp_path / "out"
     client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",

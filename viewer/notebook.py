@@ -30,8 +30,11 @@ shows instead.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import io
 import os
+import tempfile
 import warnings
 
 from rtref.viewer.panel_html import panel_html
@@ -40,6 +43,7 @@ from rtref.viewer.steps import MODES, Stepping
 __all__ = ["BACKENDS", "NotebookViewer", "choose_backend", "view"]
 
 BACKENDS = ("server", "static")
+LOOKS = {"rays": "view_rays", "overview": "overview", "camera": "look_through_camera"}
 VIEW_SIZE = (640, 480)
 
 
@@ -150,16 +154,19 @@ class NotebookViewer(Stepping):
     def pick_pixel(self, x: int, y: int):
         """Trace pixel ``(x, y)`` and show its tree, whole; returns the tree."""
         tree = self.viewer.pick_pixel(x, y)
-        self.viewer.view_rays()
-        self._refresh()
+        self.look(self._look.value)
         return tree
 
-    def overview(self) -> None:
-        self.viewer.overview()
-        self._refresh()
-
-    def view_rays(self) -> None:
-        self.viewer.view_rays()
+    def look(self, where: str) -> None:
+        """Look from ``"rays"`` (close to the eye ray's first hit), ``"overview"`` or ``"camera"``."""
+        if where not in LOOKS:
+            raise ValueError(f"view: expected one of {tuple(LOOKS)}, got {where!r}")
+        getattr(self.viewer, LOOKS[where])()
+        self._syncing = True
+        try:
+            self._look.value = where
+        finally:
+            self._syncing = False
         self._refresh()
 
     def screenshot(self, path, step=None, window_size=None) -> str:
@@ -191,10 +198,11 @@ class NotebookViewer(Stepping):
         self._slider = w.IntSlider(description="step", min=0, max=0, value=0,
                                    continuous_update=False)
         self._modes = w.ToggleButtons(options=list(MODES), value=self.mode, description="mode")
-        self._x = w.BoundedIntText(description="x", min=0, max=r.width - 1, value=r.width // 2,
-                                   layout=w.Layout(width="9em"))
-        self._y = w.BoundedIntText(description="y", min=0, max=r.height - 1, value=r.height // 2,
-                                   layout=w.Layout(width="9em"))
+        box = dict(layout=w.Layout(width="8em"), style={"description_width": "1.5em"})
+        self._x = w.BoundedIntText(description="x", min=0, max=r.width - 1, value=r.width // 2, **box)
+        self._y = w.BoundedIntText(description="y", min=0, max=r.height - 1, value=r.height // 2, **box)
+        self._look = w.Dropdown(options=list(LOOKS), value="rays", description="view",
+                                layout=w.Layout(width="16em"))
         self._trace = w.Button(description="trace pixel", tooltip="pick_pixel(x, y)", **button)
         self._panel = w.HTML()
         self._prev.on_click(lambda _: self.prev_step())
@@ -202,26 +210,38 @@ class NotebookViewer(Stepping):
         self._trace.on_click(lambda _: self.pick_pixel(self._x.value, self._y.value))
         self._slider.observe(self._on_slider, names="value")
         self._modes.observe(self._on_mode, names="value")
+        self._look.observe(self._on_look, names="value")
         for widget, name in ((self._prev, "prev"), (self._next, "next"), (self._slider, "slider"),
                              (self._trace, "trace"), (self._panel, "panel")):
             widget.add_class(f"rtref-{name}")
         self._view = self._view_widget(w)
         controls = w.VBox([w.HBox([self._prev, self._next]), self._slider, self._modes,
-                           w.HBox([self._x, self._y, self._trace]), self._panel],
-                          layout=w.Layout(min_width="22em"))
-        return w.HBox([self._view, controls], layout=w.Layout(flex_flow="row wrap"))
+                           w.HBox([self._x, self._y, self._trace]), self._look, self._panel],
+                          layout=w.Layout(min_width="24em"))
+        viewer = w.HBox([self._view, controls], layout=w.Layout(flex_flow="row wrap"))
+        viewer.add_class("rtref-viewer")
+        return viewer
 
     def _view_widget(self, w):
         width, height = self.plotter.window_size
         if self.backend == "static":
             return w.Image(format="png", width=width, height=height)
-        view = self.plotter.show(jupyter_backend="server", return_viewer=True)
+        # trame-vtklocal (installed with pyvista's trame back end, unused in server mode)
+        # would download VTK's wasm bundle at each launch: point it at an empty folder.
+        if "VTK_WASM_DIR_OVERRIDE" not in os.environ:
+            os.environ["VTK_WASM_DIR_OVERRIDE"] = tempfile.mkdtemp(prefix="rtref-no-vtk-wasm-")
+        with contextlib.redirect_stdout(io.StringIO()):      # its "Using wasm_dir" line
+            view = self.plotter.show(jupyter_backend="server", return_viewer=True)
         view.layout = w.Layout(width=f"{width + 4}px", height=f"{height + 4}px")
         return view
 
     def _on_slider(self, change) -> None:
         if not self._syncing:
             self.set_step(change["new"])
+
+    def _on_look(self, change) -> None:
+        if not self._syncing:
+            self.look(change["new"])
 
     def _on_mode(self, change) -> None:
         if not self._syncing:
