@@ -119,12 +119,16 @@ def lab(tmp_path_factory, pytestconfig):
     empty.mkdir()
     for source in (LECTURES / "01_recursive_ray_tracing.py", LECTURES / "viewer.py"):
         make_notebooks.write_notebook(source, root)
+    settings = work / "lab-settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True)
+    (settings / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
     port, token = _free_port(), secrets.token_hex(16)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(LECTURES), os.environ.get("PYTHONPATH", "")]),
            "RTREF_QUICK": "1", "RTREF_LECTURE_OUT": str(out),
            "PYVISTA_TRAME_SERVER_PROXY_PREFIX": "/proxy/", "VTK_WASM_DIR_OVERRIDE": str(empty),
            "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow",
-           "JUPYTER_RUNTIME_DIR": str(work / "runtime"), "TMPDIR": str(work)}
+           "JUPYTER_RUNTIME_DIR": str(work / "runtime"), "TMPDIR": str(work),
+           "JUPYTERLAB_SETTINGS_DIR": str(work / "lab-settings")}
     log = open(work / "jupyterlab.log", "w")
     server = subprocess.Popen(
         [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
@@ -180,9 +184,10 @@ def _poll(shoot, ok, timeout: float, what: str):
         time.sleep(0.5)
 
 
-def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab):
+def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab, pytestconfig):
     from rtref.viewer.ray_layers import STYLES
 
+    t0 = time.monotonic()
     eye, shadow = STYLES["eye"].color, STYLES["shadow:lit"].color
     reflection, transmission = STYLES["reflection"].color, STYLES["transmission"].color
     page = lab.open_and_run_all("viewer.ipynb")
@@ -191,6 +196,7 @@ def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab):
         next_button.wait_for(timeout=180_000)
         page.wait_for_function("() => [...document.querySelectorAll('.rtref-panel')]"
                                ".some(p => p.textContent.includes('step 0 of'))", timeout=180_000)
+        t_controls = time.monotonic()
         view = page.locator(".jp-OutputArea-output iframe").first
         view.wait_for(timeout=60_000)
         view.scroll_into_view_if_needed()
@@ -200,12 +206,17 @@ def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab):
         assert before[..., :3].std() > 10, "the 3D view is blank"
         new = (shadow, reflection, transmission)
         counts0 = [_ray_pixels(before, c) for c in new]
+        t_view = time.monotonic()
         next_button.click()
         after = _poll(view.screenshot,
                       lambda img: sum(_ray_pixels(img, c) for c in new) > sum(counts0) + 150, 60,
                       "next step did not add the shadow, reflection and transmission rays")
         (ARTEFACTS / "viewer_step1.png").write_bytes(view.screenshot())
         assert _ray_pixels(after, transmission) > counts0[2] + 30
+        t_step = time.monotonic()
+        _print_outside_capture(pytestconfig, f"\nviewer notebook: open and run all until the controls "
+                                             f"{t_controls - t0:.1f} s, the 3D view {t_view - t_controls:.1f} s, "
+                                             f"next step to the new frame {t_step - t_view:.1f} s")
         panel = page.locator(".rtref-panel").first
         page.wait_for_function("() => [...document.querySelectorAll('.rtref-panel')]"
                                ".some(p => p.textContent.includes('step 1 of'))", timeout=30_000)
@@ -213,15 +224,19 @@ def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab):
         assert "pixel (80, 60)" in text and "direction D" in text and "contribution" in text
         assert "origin O" in text and "distance t" in text
         page.screenshot(path=str(ARTEFACTS / "viewer_page.png"), full_page=False)
-        page.locator(".rtref-viewer").first.screenshot(path=str(ARTEFACTS / "viewer_widget.png"))
+        widget = page.locator(".rtref-viewer").first
+        widget.scroll_into_view_if_needed()
+        widget.screenshot(path=str(ARTEFACTS / "viewer_widget.png"))
     finally:
         page.screenshot(path=str(ARTEFACTS / "viewer_page_last.png"))
         page.close()
         lab.close_session("viewer.ipynb")
 
 
-def test_a_lecture_notebook_shows_its_figures_in_the_browser(lab):
+def test_a_lecture_notebook_shows_its_figures_in_the_browser(lab, pytestconfig):
+    t0 = time.monotonic()
     page = lab.open_and_run_all("01_recursive_ray_tracing.ipynb")
+    t_open = time.monotonic()
     try:
         page.wait_for_function("() => document.body.innerText.includes('[4 figures in')",
                                timeout=240_000)
@@ -230,6 +245,8 @@ def test_a_lecture_notebook_shows_its_figures_in_the_browser(lab):
                                ".filter(i => i.complete && i.naturalWidth > 100).length >= 4",
                                timeout=30_000)
         assert images.count() >= 4
+        _print_outside_capture(pytestconfig, f"\nlecture 1: open {t_open - t0:.1f} s, run all until its "
+                                             f"figures show {time.monotonic() - t_open:.1f} s")
         shot = _png(images.nth(images.count() - 1).screenshot())
         assert shot[..., :3].std() > 10, "the last figure is blank"
         assert page.locator(".rtref-next").count() >= 1, "lecture 1 should show the ray-tree viewer"

@@ -217,8 +217,9 @@ class NotebookViewer(Stepping):
         self._view = self._view_widget(w)
         controls = w.VBox([w.HBox([self._prev, self._next]), self._slider, self._modes,
                            w.HBox([self._x, self._y, self._trace]), self._look, self._panel],
-                          layout=w.Layout(min_width="24em"))
-        viewer = w.HBox([self._view, controls], layout=w.Layout(flex_flow="row wrap"))
+                          layout=w.Layout(width="30em", flex="0 0 auto"))
+        viewer = w.HBox([self._view, controls],
+                        layout=w.Layout(flex_flow="row wrap", align_items="flex-start"))
         viewer.add_class("rtref-viewer")
         return viewer
 

@@ -83,10 +83,11 @@ def panel_html(state, scene=None) -> str:
     if state.current is not None:
         node = tree.nodes[state.current]
         color = "#%02x%02x%02x" % tuple(int(round(255 * c)) for c in style_of(ray_layer_name(node)).color[:3])
-        cells = "".join(f"<tr><td>{html.escape(k)}</td><td><code>{html.escape(v)}</code></td></tr>"
+        td = 'style="padding:1px 6px;text-align:left"'
+        cells = "".join(f"<tr><td {td}>{html.escape(k)}</td><td {td}><code>{html.escape(v)}</code></td></tr>"
                         for k, v in node_rows(tree, state.current, scene))
-        parts.append(f'<table class="rtref-numbers" style="border-left:6px solid {color}">'
-                     f"{cells}</table>")
+        parts.append(f'<table class="rtref-numbers" style="border-left:6px solid {color};'
+                     f'border-collapse:collapse;line-height:1.25">{cells}</table>')
     parts.append("</div>")
     return "".join(parts)
 
