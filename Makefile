@@ -24,7 +24,8 @@ chromium:
 	@if [ -x $(CHROMIUM) ]; then :; \
 	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	  echo "installing Debian's chromium for the browser tests"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null) \
+	    || echo "could not install chromium: the browser tests will skip (and fail under CI=true)"; \
 	else echo "no $(CHROMIUM) (install Debian's chromium as root): the browser tests will skip"; fi
 
 ## demo: set up, then render the default scene (scenes/whitted.toml) to whitted.png
@@ -50,7 +51,8 @@ notebooks: $(STAMP)
 ## lab: write the notebooks, then open JupyterLab on them (the lectures' helpers on the path)
 lab: notebooks
 	PYTHONPATH=$(CURDIR)/lectures PYVISTA_TRAME_SERVER_PROXY_PREFIX=/proxy/ \
-	  $(BIN)/jupyter lab --notebook-dir=$(NOTEBOOKS) --port=$(LAB_PORT) $(LAB_FLAGS)
+	  $(BIN)/jupyter lab --notebook-dir=$(NOTEBOOKS) --port=$(LAB_PORT) \
+	  $$([ "$$(id -u)" = 0 ] && echo --allow-root) $(LAB_FLAGS)
 
 clean:
 	rm -rf $(VENV) build *.egg-info $(NOTEBOOKS)

@@ -199,6 +199,7 @@ def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab, p
         t_controls = time.monotonic()
         view = page.locator(".jp-OutputArea-output iframe").first
         view.wait_for(timeout=60_000)
+        assert "/proxy/" in (view.get_attribute("src") or ""), "the view should come through the server proxy"
         view.scroll_into_view_if_needed()
         before = _poll(view.screenshot, lambda img: _ray_pixels(img, eye) > 30, 90,
                        "the 3D view does not show the cyan eye ray")
