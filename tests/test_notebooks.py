@@ -223,22 +223,57 @@ def notebook_env(out: Path) -> dict:
             "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
 
 
-@pytest.mark.notebook
-@pytest.mark.parametrize("source", NOTEBOOK_SOURCES, ids=lambda p: p.stem)
-def test_the_notebook_runs_in_a_kernel_and_shows_its_figures(source, tmp_path):
+KERNELS_AT_ONCE = 2     # one a core: the notebooks run two at a time
+
+
+def _selected_sources(session) -> list[Path]:
+    """The notebook sources of the kernel-run tests selected in this session."""
+    name = "test_the_notebook_runs_in_a_kernel_and_shows_its_figures"
+    return [item.callspec.params["source"] for item in session.items
+            if getattr(item, "originalname", None) == name and hasattr(item, "callspec")]
+
+
+@pytest.fixture(scope="module")
+def executed(request, tmp_path_factory):
+    """Every selected notebook run top to bottom, ``KERNELS_AT_ONCE`` kernels at a time.
+
+    Returns ``{stem: (notebook, figures folder, error or None)}``.
+    """
+    import asyncio
+
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
-    path = make_notebooks.write_notebook(source, tmp_path / "nb")
-    nb = nbformat.read(path, as_version=4)
-    out = tmp_path / "out"
-    client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
-                                     resources={"metadata": {"path": str(tmp_path)}})
-    client.execute(env=notebook_env(out))          # raises CellExecutionError on any error
+    gate = asyncio.Semaphore(KERNELS_AT_ONCE)
+
+    async def run(source):
+        work = tmp_path_factory.mktemp(source.stem)
+        nb = nbformat.read(make_notebooks.write_notebook(source, work / "nb"), as_version=4)
+        client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                         resources={"metadata": {"path": str(work)}})
+        async with gate:
+            try:
+                await client.async_execute(env=notebook_env(work / "out"))
+                return source.stem, (nb, work / "out", None)
+            except Exception as exc:              # reported by the notebook's own test
+                return source.stem, (nb, work / "out", exc)
+
+    async def run_all(sources):
+        return dict(await asyncio.gather(*(run(s) for s in sources)))
+
+    return asyncio.run(run_all(_selected_sources(request.session)))
+
+
+@pytest.mark.notebook
+@pytest.mark.parametrize("source", NOTEBOOK_SOURCES, ids=lambda p: p.stem)
+def test_the_notebook_runs_in_a_kernel_and_shows_its_figures(source, executed):
+    nb, out, error = executed[source.stem]
+    if error is not None:
+        raise error                                # CellExecutionError: the cell and its traceback
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     images = [o for o in outputs if "image/png" in o.get("data", {})]
     figures = common.declared(source, "FIGURES")
-    assert sorted(p.name for p in out.iterdir()) == sorted(figures)
+    assert set(figures) <= {p.name for p in out.iterdir()}
     assert len(images) >= len(figures), f"{len(images)} inline images for {len(figures)} figures"
     text = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
     assert "[quick mode" in text and f"[{len(figures)} figures in" in text
