@@ -118,7 +118,8 @@ class NotebookViewer(Stepping):
             self.pick_pixel(*pixel)
         if step is not None:
             self.set_step(step)
-        self._refresh()
+        if pixel is None and step is None:
+            self._refresh()
 
     # -- the state, read through ------------------------------------------------
 

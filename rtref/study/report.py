@@ -1,6 +1,7 @@
 """The study's report: a Markdown table, the error-against-time plot and the cost plot.
 
-matplotlib is imported inside the plotting functions (Agg backend, files only).
+matplotlib is imported inside the plotting functions (a ``Figure`` without pyplot, written to
+a file: no backend is chosen, so a notebook's inline figures stay inline).
 """
 
 from __future__ import annotations
@@ -125,12 +126,10 @@ def plot_error_vs_time(rows: Sequence[dict], path, title: str = "", time: str = 
     cutoff, dtype, samples) as grey points on the left; the Pareto front (by time on the
     left, by samples on the right) as a black step line with circled points.
     """
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5), constrained_layout=True)
+    fig = Figure(figsize=(12, 5), constrained_layout=True)
+    axes = fig.subplots(1, 2)
     lines = _sampler_lines(rows)
     for ax, x, xlabel in ((axes[0], time, f"{_TIME_NAMES[time]} per render, s (median)"),
                           (axes[1], "mean_spp", "samples per pixel (mean)")):
@@ -171,7 +170,6 @@ def plot_error_vs_time(rows: Sequence[dict], path, title: str = "", time: str = 
     fig.suptitle(title)
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -184,15 +182,13 @@ def plot_costs(rows: Sequence[dict], path, title: str = "", time: str = "seconds
     measured by switching it off; likewise float64 over float32, supersampling over one
     sample per pixel, and an effect's largest sample count over one sample.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     depth = sorted((r for r in rows if "depth" in r["groups"].split("+")), key=lambda r: r["max_depth"])
     costs = effect_costs(rows, time)
     panels = 1 + bool(depth) + bool(costs)
-    fig, axes = plt.subplots(1, panels, figsize=(5.5 * panels, 4.8), constrained_layout=True, squeeze=False)
+    fig = Figure(figsize=(5.5 * panels, 4.8), constrained_layout=True)
+    axes = fig.subplots(1, panels, squeeze=False)
     axes = list(axes[0])
 
     ax = axes.pop(0)
@@ -250,7 +246,6 @@ def plot_costs(rows: Sequence[dict], path, title: str = "", time: str = "seconds
     fig.suptitle(title)
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
