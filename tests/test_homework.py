@@ -478,18 +478,65 @@ def test_homework_render_command_renders_with_the_folder(tmp_path, capsys, monke
 
 
 @pytest.mark.parametrize("name", list(assignments.ASSIGNMENTS))
-def test_rtrefs_own_functions_score_full_marks(tmp_path, name):
-    report = grader.grade(write_student(tmp_path / name, name, reference_source(name)), **FAST)
+def test_the_solution_scores_full_marks(tmp_path, name):
+    folder = tmp_path / name
+    scaffold.new_folder(name, folder, solution=True)
+    assert (folder / assignments.get_assignment(name).module).read_text() == scaffold.solution_path(name).read_text()
+    report = grader.grade(folder, **FAST)
     assert report.passed, report.table()
     assert report.total == report.max_total > 0
     assert len(report.rows) == len(assignments.get_assignment(name).checks())
 
 
-@pytest.mark.parametrize("name, source", [("optics", OPTICS), ("intersect", INTERSECT), ("shading", SHADING),
-                                          ("optics", DELEGATING)])
+def test_the_solution_is_not_in_a_student_folder(tmp_path):
+    for name in assignments.ASSIGNMENTS:
+        written = scaffold.new_folder(name, tmp_path / name)
+        assert not any("solution" in p.parts for p in written)
+        template = (scaffold.TEMPLATES / name / assignments.get_assignment(name).module).read_text()
+        assert (tmp_path / name / assignments.get_assignment(name).module).read_text() == template
+
+
+@pytest.mark.parametrize("name, source", [("optics", OPTICS), ("intersect", INTERSECT), ("shading", SHADING)])
 def test_a_correct_student_implementation_passes_every_check(tmp_path, name, source):
     rows = run_here(write_student(tmp_path / name, name, source))
     assert all(r["status"] == "pass" for r in rows.values()), rows
+    assert not any("borrowed" in r for r in rows.values())
+
+
+THROUGH_THE_PACKAGE = """
+import importlib
+from rtref.base.kernels import Kernels
+from optics_helpers import *  # noqa: F401,F403
+
+
+def reflect(d, n):  # rtref's own, reached through the kernels
+    return Kernels().reflect(d, n)
+
+
+def schlick(cos_i, n1, n2):  # reached by importlib, under another name
+    return getattr(importlib.import_module("rtref.util.optics"), "schl" + "ick")(cos_i, n1, n2)
+"""
+
+
+@pytest.mark.parametrize("source, borrowed", [
+    (reference_source("optics"), {"reflect", "refract", "fresnel_dielectric", "schlick"}),  # rtref's own, imported
+    (DELEGATING, {"reflect", "refract", "fresnel_dielectric", "schlick"}),                  # called through rtref
+    (THROUGH_THE_PACKAGE, {"reflect", "schlick"}),
+])
+def test_a_function_that_calls_rtrefs_own_formula_scores_zero(tmp_path, source, borrowed):
+    folder = write_student(tmp_path / "hw", "optics", source)
+    if "optics_helpers" in source:  # the student's own refract and fresnel_dielectric, in a module of theirs
+        (folder / "optics_helpers.py").write_text(OPTICS.split("def schlick")[0])
+    report = grader.grade(folder, **FAST)
+    flagged = {r.functions[0] for r in report.rows if r.message.startswith("not your own work")}
+    assert {f for r in report.rows if r.message.startswith("not your own work") for f in r.functions} >= borrowed
+    for row in report.rows:
+        if set(row.functions) & borrowed:
+            assert row.points == 0 and row.status == "fail" and row.message.startswith("not your own work"), row
+        else:
+            assert row.status == "pass", row
+    name = sorted(borrowed)[0]
+    assert any(f"not your own work: {name} calls rtref's own rtref." in r.message for r in report.rows), flagged
 
 
 @pytest.mark.parametrize("bug, fails, words", [

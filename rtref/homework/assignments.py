@@ -2,8 +2,10 @@
 
 Each :class:`Assignment` names the functions a student implements (:class:`Function`),
 the module file they live in, the field of :class:`rtref.base.kernels.Kernels` each one
-fills when rendering, the scenes that show them at work, and the module of checks that grades them (``rtref.homework.checks.NAME``). The templates of the student
-folder are in ``rtref/homework/templates/NAME/``.
+fills when rendering, the scenes that show them at work, and the module of checks that grades
+them (``rtref.homework.checks.NAME``). The templates of the student folder are in
+``rtref/homework/templates/NAME/``, and the instructor's solution in
+``rtref/homework/templates/NAME/solution/`` (never copied into a student folder).
 
 Examples
 --------
@@ -44,6 +46,10 @@ class Function:
         always takes whole arrays (no per-ray fallback).
     returns : str or tuple of str, or None
         The kind of each returned value (``"vec"``, ``"scalar"``, ``"bool"``), or None.
+    own : tuple of str
+        Dotted names of further rtref functions that compute the same formula, which the
+        student's function must not call (:mod:`rtref.homework.ownwork`); rtref's own version
+        and the ``Kernels`` default are always among them.
     """
 
     name: str
@@ -51,6 +57,7 @@ class Function:
     stands_for: str | None = None
     args: tuple[str, ...] | None = None
     returns: str | tuple[str, ...] | None = None
+    own: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -136,7 +143,8 @@ _register(Assignment(
     4, "sampling", "Jittered and adaptive pixel sampling", "sampling.py",
     (
         Function("jittered", "one random sample in each cell of a grid of strata per pixel",
-                 "jittered"),
+                 "jittered", own=("rtref.samplers.patterns.pixel_samples",
+                                  "rtref.samplers.patterns.jittered_offsets")),
         Function("adaptive_sample", "Whitted's adaptive supersampling: corners and centre, subdivide",
                  "adaptive_sample"),
     ),

@@ -6,6 +6,7 @@
     rtref homework new ASSIGNMENT DIR [--force] write a student folder
     rtref homework render DIR SCENE [flags]     render with the folder's functions (= rtref render --use DIR)
     rtref homework grade DIR [--json] [--hidden FOLDER] [--timeout S] [--examples N] [--only ID]
+    rtref homework autograder ASSIGNMENT -o autograder.zip [--hidden FOLDER] [--points FILE]
 
 The same commands run without it as ``python -m rtref.homework ...``. Every command is a
 function ``cmd_NAME(args) -> int``; bad input raises ``ValueError``, which the command line
@@ -38,6 +39,8 @@ def add_homework_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("assignment", help="an assignment's name or number (see `rtref homework list`)")
     p.add_argument("folder", metavar="DIR")
     p.add_argument("--force", action="store_true", help="overwrite the homework files of a folder that is not empty")
+    p.add_argument("--solution", action="store_true",
+                   help="(instructors) the module is the assignment's solution, not the template")
     p.set_defaults(func=cmd_new)
 
     p = sub.add_parser("render", help="render a scene with the functions of a student folder "
@@ -60,6 +63,16 @@ def add_homework_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--only", action="append", metavar="ID",
                    help="run only the checks whose id starts with ID (repeatable; ids: homework list -v)")
     p.set_defaults(func=cmd_grade)
+
+    p = sub.add_parser("autograder", help="(instructors) a Gradescope autograder zip of an assignment")
+    p.add_argument("assignment", help="an assignment's name or number")
+    p.add_argument("-o", "--output", required=True, metavar="ZIP", help="the zip to write, e.g. autograder.zip")
+    p.add_argument("--hidden", metavar="FOLDER", help="hidden pytest files to carry (never shown to students)")
+    p.add_argument("--points", metavar="FILE", help="a TOML file of points and visibility per check")
+    p.add_argument("--wheel", metavar="FILE", help="the rtref wheel to carry (default: built from the source tree)")
+    p.add_argument("--timeout", type=float, default=None, metavar="S", help="seconds each check may take (default 10)")
+    p.add_argument("--examples", type=int, default=60, metavar="N", help="hypothesis examples per property check")
+    p.set_defaults(func=cmd_autograder)
     return hw
 
 
@@ -85,9 +98,10 @@ def cmd_new(args) -> int:
     from rtref.homework.scaffold import new_folder
 
     a = get_assignment(args.assignment)
-    written = new_folder(a, args.folder, force=args.force)
+    written = new_folder(a, args.folder, force=args.force, solution=args.solution)
     folder = Path(args.folder)
-    print(f"wrote assignment {a.number} ({a.name}: {a.title}) to {folder}/:")
+    which = " with the solution" if args.solution else ""
+    print(f"wrote assignment {a.number} ({a.name}: {a.title}){which} to {folder}/:")
     for path in written:
         print(f"  {path.relative_to(folder)}")
     print(f"\nNext: open {folder / 'README.md'}, then write the functions in {folder / a.module}.")
@@ -142,6 +156,20 @@ def cmd_grade(args) -> int:
     else:
         print(report.table())
     return 0 if report.passed else 1
+
+
+def cmd_autograder(args) -> int:
+    from rtref.homework.gradescope import build_autograder
+
+    if args.examples < 1:
+        raise ValueError(f"--examples: expected a positive number, got {args.examples}")
+    if args.timeout is not None and not args.timeout > 0:
+        raise ValueError(f"--timeout: expected a positive number of seconds, got {args.timeout}")
+    path = build_autograder(args.assignment, args.output, hidden=args.hidden, points=args.points,
+                            wheel=args.wheel, timeout=args.timeout, examples=args.examples)
+    print(f"wrote {path}: upload it as the autograder of a Gradescope programming assignment "
+          "(docs/homework.md, For instructors)")
+    return 0
 
 
 def main(argv=None) -> int:

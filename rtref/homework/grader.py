@@ -10,7 +10,12 @@ does can bring the grader down:
   does not help within a grace period, the worker is killed; the check is ``timeout``;
 - a worker that dies (a crash, ``os._exit``) fails the check it was running (``crash``);
 
-and in both of the last cases a fresh worker goes on with the next check. The result is a
+and in both of the last cases a fresh worker goes on with the next check. Each check runs
+within limits of CPU time, memory, open files, output and processes
+(:mod:`rtref.homework.limits`); the grader's own files are put back after any check that
+changed them, and that check fails (:mod:`rtref.homework.tamper`); a function that calls
+rtref's own implementation of its formula scores 0 in every check of it
+(:mod:`rtref.homework.ownwork`). The result is a
 :class:`Report`: one row per check with its status, points, message and the first failing
 example (shrunk by hypothesis), and the total. ``--hidden FOLDER`` adds an instructor's
 pytest files (:mod:`rtref.homework.hidden`).
@@ -30,9 +35,11 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from rtref.homework.limits import WALL_FACTOR, Limits
+from rtref.homework.ownwork import verdict
 from rtref.homework.plugin import read_marker
 
-__all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT"]
+__all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT", "status_word"]
 
 DEFAULT_TIMEOUT = 10.0
 """Seconds each check may take."""
@@ -105,7 +112,7 @@ class Report:
         seen_notes = set()
         for i, r in enumerate(self.rows, 1):
             title = r.title if len(r.title) <= title_width else r.title[:title_width - 3] + "..."
-            word = r.status if r.status in ("pass", "todo") else r.status.upper()
+            word = status_word(r.status)
             lines.append(f"  {i:>2}  {title:<{title_width}}  {word:<7}  {_pts(r.points):>3}/{_pts(r.max_points)}")
             if r.status != "pass" and r.message:
                 lines += wrap.wrap(r.message)
@@ -124,12 +131,18 @@ class Report:
         return "\n".join(lines)
 
 
+def status_word(status: str) -> str:
+    """How the table shows a status: ``pass``, ``todo``, else in capitals (``FAIL``, ``TIMEOUT``)."""
+    return status if status in ("pass", "todo") else status.upper()
+
+
 def _pts(x: float) -> str:
     return f"{x:g}"
 
 
 def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: int = 60,
-          render_scale: float = 1.0, only=None, python: str | None = None) -> Report:
+          render_scale: float = 1.0, only=None, python: str | None = None, points=None,
+          limits: Limits | None = None, protect=()) -> Report:
     """Grade a student folder.
 
     Parameters
@@ -148,6 +161,13 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
         Run only the checks whose id starts with one of these (``refract``, ``render``).
     python : str, optional
         The interpreter of the worker (default: this one).
+    points : dict, optional
+        ``{check id: points}`` in place of the checks' own.
+    limits : Limits, optional
+        What each check may use (default: ``Limits(cpu=timeout)``).
+    protect : sequence of paths
+        Further files and folders of the grader's to keep as they are (besides rtref's
+        package and the hidden tests).
 
     Returns
     -------
@@ -164,6 +184,8 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
     if hidden is not None and not Path(hidden).is_dir():
         raise ValueError(f"--hidden: {hidden}: no such folder")
     checks = assignment.checks()
+    points = dict(points or {})
+    limits = limits or Limits(cpu=timeout)
     if only:
         checks = [c for c in checks if any(c.id.startswith(prefix) for prefix in only)]
     spec = {c.id: c for c in checks}
@@ -174,24 +196,27 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
     started = time.perf_counter()
     job = {"folder": str(folder), "module": str(path), "assignment": assignment.name, "timeout": timeout,
            "max_examples": max_examples, "render_scale": render_scale,
-           "hidden": str(Path(hidden).resolve()) if hidden else None}
+           "hidden": str(Path(hidden).resolve()) if hidden else None, "limits": limits.to_json()}
+    borrowed: dict[str, str] = {}
 
     def record(event: dict) -> None:
         cid = event["id"]
+        borrowed.update(event.get("borrowed") or {})
         if cid in spec:
             c = spec[cid]
             status = event.get("status", "error")
-            rows[cid] = Row(cid, c.title, list(c.functions), status, c.points if status == "pass" else 0,
-                            c.points, event.get("message") or "", event.get("example"),
+            worth = points.get(cid, c.points)
+            rows[cid] = Row(cid, c.title, list(c.functions), status, worth if status == "pass" else 0,
+                            worth, event.get("message") or "", event.get("example"),
                             event.get("seconds", 0.0), c.kind, event.get("notes") or [],
                             bool(event.get("shrunk")))
             if cid in pending:
                 pending.remove(cid)
         elif cid.startswith("hidden:"):
-            points = float(event.get("points", 1))
+            worth = float(event.get("points", 1))
             status = event.get("status", "error")
-            hidden_rows.append(Row(cid, event.get("title") or cid, [], status, points if status == "pass" else 0,
-                                   points, event.get("message") or "", event.get("example"),
+            hidden_rows.append(Row(cid, event.get("title") or cid, [], status, worth if status == "pass" else 0,
+                                   worth, event.get("message") or "", event.get("example"),
                                    event.get("seconds", 0.0), "hidden", [], event.get("example") is not None))
             hidden_done.append(cid)
 
@@ -199,21 +224,31 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
         record({"id": cid, "status": status, "message": message,
                 "example": None, "title": cid.removeprefix("hidden:")})
 
+    from rtref.homework.tamper import Protected, grader_roots
+
+    protected = Protected(grader_roots(hidden, *protect))
     while True:
         outcome = _run_worker(dict(job, checks=list(pending), hidden_skip=list(hidden_done)),
-                              python or sys.executable, timeout, record)
+                              python or sys.executable, timeout, record, protected)
         if outcome.import_error is not None:
             for cid in list(pending):
                 give_up(cid, "error", outcome.import_error)
             break
         if outcome.done:
             break
+        if outcome.restart:
+            continue
         if outcome.current is None or outcome.current == "import":
             reason = outcome.describe("the grader's worker stopped before it could run a check")
             for cid in list(pending):
                 give_up(cid, outcome.status, reason)
             break
         give_up(outcome.current, outcome.status, outcome.describe(""))
+    for row in rows.values():  # the functions that call rtref's own formula score nothing
+        mine = [f for f in row.functions if f in borrowed]
+        if mine:
+            row.status, row.points, row.example = "fail", 0, None
+            row.message = verdict(mine[0], borrowed[mine[0]])
     ordered = [rows[c.id] for c in checks if c.id in rows] + hidden_rows
     return Report(shown, assignment.name, assignment.number, path.name, ordered,
                   time.perf_counter() - started, timeout)
@@ -228,28 +263,56 @@ class _WorkerOutcome:
     stderr: str = ""
     import_error: str | None = None
     timeout: float = 0.0
+    restart: bool = False           # the worker was stopped after a check that changed the grader's files
 
     def describe(self, default: str) -> str:
         if self.status == "timeout":
-            return (f"did not finish within the time limit of {self.timeout:g} s and had to be stopped "
-                    f"(an infinite loop, or a very long computation)")
-        tail = [line for line in self.stderr.strip().splitlines() if line.strip()][-3:]
+            return (f"did not finish within the time limit of {self.timeout:g} s of CPU time "
+                    f"({WALL_FACTOR * self.timeout:g} s of wall-clock time) and had to be stopped (an infinite "
+                    f"loop, or a very long computation)")
+        tail = [line.strip()[:160] for line in self.stderr.strip().splitlines() if line.strip()][-3:]
         code = self.returncode
-        how = f"exit status {code}" if code is not None and code >= 0 else f"signal {-code}" if code else "?"
+        how = f"exit status {code}" if code is not None and code >= 0 else _signal_name(-code) if code else "?"
         text = f"the student's code ended the process ({how})"
         if tail:
             text += ": " + " | ".join(tail)
         return text if default == "" else f"{default}: {text}"
 
 
-def _run_worker(job: dict, python: str, timeout: float, record) -> _WorkerOutcome:
-    """Run one worker over ``job``; feed each result to ``record``; say how it ended."""
+def _signal_name(number: int) -> str:
+    """``signal 11 (SIGSEGV, a segmentation fault)``."""
+    import signal
+
+    try:
+        name = signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
+    what = {"SIGSEGV": ", a segmentation fault", "SIGKILL": ", killed", "SIGABRT": ", aborted",
+            "SIGBUS": ", a bus error", "SIGFPE": ", an arithmetic fault"}.get(name, "")
+    return f"signal {number} ({name}{what})"
+
+
+def _tampering(names: list[str]) -> str:
+    shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+    return (f"grader's files: the code deleted, changed or added {shown}; the grader does not allow it and "
+            "put them back")
+
+
+def _run_worker(job: dict, python: str, timeout: float, record, protected=None) -> _WorkerOutcome:
+    """Run one worker over ``job``; feed each result to ``record``; say how it ended.
+
+    After each result, ``protected`` (a :class:`rtref.homework.tamper.Protected`) puts back the
+    grader's files; if any had changed, the check fails and the worker is stopped
+    (``outcome.restart``), so that the next check starts in a fresh one.
+    """
     outcome = _WorkerOutcome(timeout=timeout)
     with tempfile.TemporaryDirectory(prefix="rtref-grade-") as tmp:
         job_file = Path(tmp) / "job.json"
         job_file.write_text(json.dumps(job))
         err_path = Path(tmp) / "stderr.txt"
-        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONUNBUFFERED="1")
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONUNBUFFERED="1",
+                   PYTHONPYCACHEPREFIX=str(Path(tmp) / "pycache"),  # no bytecode from the grader's folders
+                   OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
         env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).resolve().parents[2])]
                                             + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
         with open(err_path, "w") as err:
@@ -288,22 +351,39 @@ def _run_worker(job: dict, python: str, timeout: float, record) -> _WorkerOutcom
                 kind = event.get("event")
                 if kind == "start":
                     outcome.current = event["id"]
-                    deadline = time.monotonic() + timeout + GRACE
+                    deadline = time.monotonic() + WALL_FACTOR * timeout + GRACE
                 elif kind == "result":
+                    changed = protected.restore() if protected is not None else []
+                    if changed:
+                        event = dict(event, status="error", message=_tampering(changed), example=None)
                     if event["id"] == "import":
                         if event.get("status") != "pass":
                             outcome.import_error = event.get("message", "could not import the module")
                     else:
                         record(event)
                     outcome.current = None
-                    deadline = time.monotonic() + timeout + GRACE
+                    if changed and event["id"] != "import":
+                        outcome.restart = True
+                        break
+                    deadline = time.monotonic() + WALL_FACTOR * timeout + GRACE
                 elif kind == "done":
                     outcome.done = True
                     deadline = time.monotonic() + GRACE
-            if proc.poll() is None:
-                _kill(proc)
-        outcome.stderr = outcome.stderr or err_path.read_text(errors="replace")[-2000:]
+            _kill(proc)  # also whatever the student's code started and left running
+        if protected is not None and outcome.current is not None:
+            changed = protected.restore()
+            if changed:
+                outcome.status, outcome.stderr = "crash", _tampering(changed)
+                outcome.returncode = None
+        outcome.stderr = outcome.stderr or _tail(err_path)
     return outcome
+
+
+def _tail(path: Path, size: int = 2000) -> str:
+    """The last ``size`` bytes of a file, as text."""
+    with open(path, "rb") as f:
+        f.seek(max(0, f.seek(0, os.SEEK_END) - size))
+        return f.read().decode(errors="replace")
 
 
 def _kill(proc: subprocess.Popen) -> None:
@@ -313,5 +393,6 @@ def _kill(proc: subprocess.Popen) -> None:
     try:
         os.killpg(proc.pid, signal.SIGKILL)
     except (ProcessLookupError, PermissionError):
-        proc.kill()
+        if proc.poll() is None:
+            proc.kill()
     proc.wait()

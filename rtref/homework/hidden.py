@@ -68,7 +68,7 @@ class HiddenPlugin:
         if failed:
             report = failed[0]
             text = report.longreprtext or ""
-            status = "timeout" if "StudentTimeout" in text else "fail"
+            status = "timeout" if "StudentTimeout" in text or "CpuLimit" in text else "fail"
             if status == "fail" and report.when != "call":
                 status = "error"
             message = _crash_line(report)
@@ -91,7 +91,9 @@ def _install_alarm(plugin):
     class Alarm:
         @pytest.hookimpl(wrapper=True)
         def pytest_runtest_call(self, item):
-            with plugin.alarm(plugin.job["timeout"]):
+            from rtref.homework.limits import WALL_FACTOR
+
+            with plugin.alarm(WALL_FACTOR * plugin.job["timeout"]):
                 return (yield)
 
     return Alarm()

@@ -101,8 +101,10 @@ def student_kernels(folder, notify: Callable[[str], None] | None = _stderr) -> K
     return kernels_of(student, notify)
 
 
-def kernels_of(student: Student, notify: Callable[[str], None] | None = None) -> Kernels:
+def kernels_of(student: Student, notify: Callable[[str], None] | None = None, watch=None) -> Kernels:
     """The :class:`Kernels` of an imported student module (see the module notes).
+
+    ``watch`` is passed on to each :class:`StudentFunction` (the grader's own-work watch).
 
     Raises
     ------
@@ -130,7 +132,7 @@ def kernels_of(student: Student, notify: Callable[[str], None] | None = None) ->
             raise ValueError(f"assignment {student.assignment.name}: {spec.name} has neither argument kinds "
                              f"nor an output check, expected one of them")
         fields[spec.stands_for] = StudentFunction(spec, func, getattr(own, spec.stands_for), student.path, tell,
-                                                  OUTPUT_CHECKS.get(spec.name))
+                                                  OUTPUT_CHECKS.get(spec.name), watch)
     return Kernels(**fields)
 
 

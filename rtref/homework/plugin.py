@@ -249,6 +249,9 @@ class StudentFunction:
         Receives each notice (one line of text).
     check : callable, optional
         ``check(out, args, kwargs) -> out`` for functions without argument kinds.
+    watch : callable, optional
+        ``watch(name)``: a context manager around each call of ``func`` (the grader's
+        :meth:`rtref.homework.ownwork.OwnWork.watch`).
 
     Attributes
     ----------
@@ -265,6 +268,7 @@ class StudentFunction:
     path: Path | None = None
     notify: Callable[[str], None] = print
     check: Callable | None = None
+    watch: Callable | None = None
     mode: str = "batch"  # batch | rows | reference
     calls: int = 0
 
@@ -296,16 +300,17 @@ class StudentFunction:
         if self.mode == "rows" and n is not None:
             return self._per_row(args, kinds, n, dtype)
         try:
-            out = self.func(*_copy_args(args))
+            with self._watching():
+                out = self.func(*_copy_args(args))
             return check_returns(self.spec.returns, out, n, dtype, self.name)
-        except NotImplementedError:
+        except (NotImplementedError, MemoryError):
             raise
         except Exception as batch_error:
             if n is None:
                 raise self._error(batch_error) from None
             try:
                 result = self._per_row(args, kinds, n, dtype)
-            except NotImplementedError:
+            except (NotImplementedError, MemoryError):
                 raise
             except Exception:
                 raise self._error(batch_error, f" on a batch of {n} ray{'s' if n != 1 else ''}") from None
@@ -331,10 +336,14 @@ class StudentFunction:
         except ValueError as exc:
             raise _BadOutput(f"{self.name}: the results of single rays do not stack: {exc}") from None
 
+    def _watching(self):
+        return self.watch(self.name) if self.watch is not None else contextlib.nullcontext()
+
     def _run(self, func, args, kwargs):
         try:
-            return func(*args, **kwargs)
-        except NotImplementedError:
+            with self._watching():
+                return func(*args, **kwargs)
+        except (NotImplementedError, MemoryError):  # a MemoryError is the grader's memory limit: kept as it is
             raise
         except _BadOutput:
             raise

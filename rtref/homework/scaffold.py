@@ -10,7 +10,9 @@ The folder holds:
 - ``homework.toml``: the assignment and the module, read by the grader and ``--use``;
 - any extra files of the assignment (``show_samples.py`` for the disk assignment).
 
-The templates are the files in ``rtref/homework/templates/``.
+The templates are the files in ``rtref/homework/templates/``. With ``solution=True`` (the
+instructor's ``--solution``) the module is the assignment's solution,
+``templates/NAME/solution/MODULE``, which is never part of a student's folder.
 """
 
 from __future__ import annotations
@@ -62,7 +64,23 @@ def _readme(a: Assignment, files: list[str]) -> str:
         commands="\n".join(lines), timeout=f"{DEFAULT_TIMEOUT:g}", files="\n".join(listed))
 
 
-def new_folder(assignment, folder, force: bool = False) -> list[Path]:
+def solution_path(assignment) -> Path:
+    """The instructor's solution of ``assignment``: ``templates/NAME/solution/MODULE``.
+
+    Raises
+    ------
+    ValueError
+        If the assignment has none.
+    """
+    a = get_assignment(assignment)
+    path = TEMPLATES / a.name / "solution" / a.module
+    if not path.is_file():
+        raise ValueError(f"--solution: assignment {a.name!r} has no solution, expected the file "
+                         f"rtref/homework/templates/{a.name}/solution/{a.module}")
+    return path
+
+
+def new_folder(assignment, folder, force: bool = False, solution: bool = False) -> list[Path]:
     """Write the student folder of ``assignment`` (a name or number) into ``folder``.
 
     Parameters
@@ -72,6 +90,8 @@ def new_folder(assignment, folder, force: bool = False) -> list[Path]:
         Created if needed; it must be empty unless ``force``.
     force : bool
         Overwrite the files of an existing folder (other files are left alone).
+    solution : bool
+        Write the instructor's solution as the module (:func:`solution_path`).
 
     Returns
     -------
@@ -84,6 +104,7 @@ def new_folder(assignment, folder, force: bool = False) -> list[Path]:
         For an unknown assignment, or a folder that is not empty (without ``force``).
     """
     a = get_assignment(assignment)
+    answer = solution_path(a).read_text() if solution else None
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise ValueError(f"{folder}: exists and is not a folder")
@@ -94,6 +115,8 @@ def new_folder(assignment, folder, force: bool = False) -> list[Path]:
     for path in sorted(source.iterdir()):
         if path.is_file() and not path.name.startswith((".", "__")):
             files[path.name] = path.read_text()
+    if answer is not None:
+        files[a.module] = answer
     for scene in a.scenes:
         files[f"scenes/{scene}"] = (TEMPLATES / "scenes" / scene).read_text()
     files[MARKER] = (f"# Written by `rtref homework new`; the grader and `rtref render --use` read it.\n"

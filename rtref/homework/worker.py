@@ -10,13 +10,17 @@ may write to: the student's ``print`` goes to stderr instead.
 - ``{"event": "done"}`` at the end.
 
 Each check runs under an alarm (``SIGALRM``) of the job's time limit, which raises
-:class:`rtref.homework.checks.StudentTimeout` wherever the student's code is; a hang the
-alarm cannot break (inside a C routine) or a crash of the process is the parent's to
-handle: it kills the worker, records the check, and starts a new worker at the next one.
+:class:`rtref.homework.checks.StudentTimeout` wherever the student's code is, and within the
+limits of CPU time, memory, open files, output and processes of :mod:`rtref.homework.limits`;
+a hang the alarm cannot break (inside a C routine) or a crash of the process is the parent's
+to handle: it kills the worker, records the check, and starts a new worker at the next one.
+The first calls of each student function are watched for calls of rtref's own code of the
+same formula (:mod:`rtref.homework.ownwork`); each result carries what was found (``borrowed``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -25,6 +29,8 @@ import time
 import traceback
 import warnings
 from pathlib import Path
+
+from rtref.homework.limits import WALL_FACTOR
 
 __all__ = ["main", "run_check"]
 
@@ -38,8 +44,11 @@ class _Protocol:
         sys.stdout.flush()
         self.stream = os.fdopen(os.dup(1), "w", buffering=1)
         os.dup2(2, 1)
+        self.pid = os.getpid()
 
     def emit(self, **event):
+        if os.getpid() != self.pid:  # a process the student's code started: it never speaks for the worker
+            os._exit(0)
         self.stream.write(json.dumps(event, default=str) + "\n")
         self.stream.flush()
 
@@ -67,13 +76,19 @@ class _Alarm:
         return False
 
 
-def outcome(exc: BaseException | None, ctx, timeout: float, returned=None) -> dict:
+def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limits=None) -> dict:
     """The status, message and example of a check that returned or raised ``exc``."""
     from rtref.homework.checks import CheckFailed, StudentError, StudentTimeout, Unimplemented
+    from rtref.homework.limits import CpuLimit, Limits, limit_reason
 
     last = ctx.last_call_text() if ctx is not None else None
     if exc is None:
         return {"status": "pass", "message": returned if isinstance(returned, str) else ""}
+    if isinstance(exc, CpuLimit) and ctx is not None and ctx.latest_failure is not None:
+        exc = StudentTimeout()
+    reason = limit_reason(exc, limits or Limits())
+    if reason is not None:
+        return {"status": reason[0], "message": reason[1], "example": last}
     if isinstance(exc, Unimplemented):
         verb = "raise" if "," in exc.name else "raises"
         message = f"not implemented yet: {exc.name} {verb} NotImplementedError"
@@ -86,7 +101,8 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None) -> di
         return row
     if isinstance(exc, StudentTimeout):
         return {"status": "timeout", "example": last,
-                "message": f"did not finish within the time limit of {timeout:g} s (an infinite loop?)"
+                "message": f"did not finish within {WALL_FACTOR * timeout:g} s of wall-clock time (the time limit "
+                           f"of {timeout:g} s of CPU time, {WALL_FACTOR}x: does it wait or sleep?)"
                            + (" in the last call shown" if last else "")}
     if isinstance(exc, CheckFailed):
         return {"status": "fail", "message": exc.message, "example": exc.example or last}
@@ -110,18 +126,19 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None) -> di
                        "right, tell your instructor"}
 
 
-def run_check(check, assignment, module, path, job) -> dict:
-    """Run one check under its alarm; the result row (without points)."""
+def run_check(check, assignment, module, path, job, guard=None, own_work=None) -> dict:
+    """Run one check under its alarm and ``guard`` (a :class:`rtref.homework.limits.CheckLimits`);
+    the result row (without points)."""
     from rtref.homework.checks import _ACTIVE, Context, Submission
 
     ctx = Context(assignment, module, Path(path), max_examples=job.get("max_examples", 60),
-                  render_scale=job.get("render_scale", 1.0))
+                  render_scale=job.get("render_scale", 1.0), own_work=own_work)
     hw = Submission(assignment, module, path, ctx)
     start = time.perf_counter()
     returned, error = None, None
     _ACTIVE[:] = [ctx]
     try:
-        with _Alarm(job["timeout"]):
+        with guard or contextlib.nullcontext(), _Alarm(WALL_FACTOR * job["timeout"]):
             returned = check.run(hw, ctx)
     except KeyboardInterrupt:
         raise
@@ -129,7 +146,11 @@ def run_check(check, assignment, module, path, job) -> dict:
         error = exc
     finally:
         _ACTIVE.clear()
-    row = outcome(error, ctx, job["timeout"], returned)
+    row = outcome(error, ctx, job["timeout"], returned, guard.limits if guard else None)
+    if guard is not None and guard.violations:
+        row.update(status="error", message=guard.violations[0])
+    if own_work is not None and own_work.found:
+        row["borrowed"] = dict(own_work.found)
     row.update(id=check.id, seconds=round(time.perf_counter() - start, 3), shrunk=ctx.used_hypothesis)
     notes = [n.removeprefix("homework: ") for n in ctx.notes if "one ray at a time" in n]
     if notes:  # the same function, the same remedy: one note is enough
@@ -163,20 +184,29 @@ def main(argv=None) -> int:
     from rtref.homework.assignments import get_assignment
     from rtref.homework.plugin import describe_exception, import_path
 
+    from rtref.homework.limits import CpuLimit, Limits, apply_worker_limits, limit_reason
+    from rtref.homework.ownwork import OwnWork
+
     assignment = get_assignment(job["assignment"])
     path = Path(job["module"])
     _warm_up(assignment, job)
+    own_work = OwnWork(assignment)
+    guard = apply_worker_limits(Limits.from_json(job.get("limits")))
     protocol.emit(event="start", id="import")
     try:
-        with _Alarm(job["timeout"]):
+        with guard, _Alarm(WALL_FACTOR * job["timeout"]):
             module = import_path(path)
+        if guard.violations:
+            raise RuntimeError(guard.violations[0])
     except KeyboardInterrupt:
         raise
     except BaseException as exc:
         from rtref.homework.checks import StudentTimeout
 
+        limit = limit_reason(exc, guard.limits)
         message = (f"importing {path.name} did not finish within {job['timeout']:g} s"
-                   if isinstance(exc, StudentTimeout) else f"could not import {path.name}: {describe_exception(exc, path)}")
+                   if isinstance(exc, (StudentTimeout, CpuLimit)) else f"importing {path.name}: {limit[1]}" if limit
+                   else f"could not import {path.name}: {describe_exception(exc, path)}")
         protocol.emit(event="result", id="import", status="error", message=message)
         protocol.emit(event="done")
         return 0
@@ -185,11 +215,17 @@ def main(argv=None) -> int:
     checks = {c.id: c for c in assignment.checks()}
     for check_id in job["checks"]:
         protocol.emit(event="start", id=check_id)
-        protocol.emit(event="result", **run_check(checks[check_id], assignment, module, path, job))
+        protocol.emit(event="result", **run_check(checks[check_id], assignment, module, path, job, guard, own_work))
     if job.get("hidden"):
         from rtref.homework.hidden import run_hidden
 
-        run_hidden(job, protocol.emit, _Alarm)
+        def guarded(seconds):  # each hidden test under the alarm and the limits of a check
+            stack = contextlib.ExitStack()
+            stack.enter_context(guard)
+            stack.enter_context(_Alarm(seconds))
+            return stack
+
+        run_hidden(job, protocol.emit, guarded)
     protocol.emit(event="done")
     return 0
 

@@ -245,7 +245,7 @@ class Graded:
             from rtref.homework import plugin
 
             checker = plugin.OUTPUT_CHECKS.get(spec.name)
-        self.adapter = StudentFunction(spec, func, unimplemented, path, ctx.notes.append, checker)
+        self.adapter = StudentFunction(spec, func, unimplemented, path, ctx.notes.append, checker, ctx.watch)
 
     def __call__(self, *args, **kwargs):
         from rtref.homework.plugin import HomeworkError
@@ -305,6 +305,12 @@ class Context:
     last_call: tuple | None = None
     latest_failure: tuple | None = None
     used_hypothesis: bool = False
+    own_work: object = None  # rtref.homework.ownwork.OwnWork, in the grader's worker
+
+    @property
+    def watch(self):
+        """The watch of the student's calls for rtref's own code (None: not watched)."""
+        return self.own_work.watch if self.own_work is not None else None
 
     def settings(self, **overrides):
         """The hypothesis settings of the grader: derandomized (the same grade every run), quiet."""

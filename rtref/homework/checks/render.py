@@ -98,10 +98,13 @@ def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_
             raise StudentError(f"{ctx.path.name} has no function {name}")
     notes = []
     try:
-        kernels = kernels_of(Student(ctx.path.parent, ctx.assignment, ctx.path, ctx.module), notes.append)
+        kernels = kernels_of(Student(ctx.path.parent, ctx.assignment, ctx.path, ctx.module), notes.append,
+                             ctx.watch)
         result = rtref.render(loaded, width=width, height=height, kernels=kernels, **settings)
     except Exception as exc:  # rtref's own render of the scene worked: the failure is the student's
         text = str(exc)
+        if isinstance(exc, MemoryError) or "MemoryError" in text:  # the worker's memory limit
+            raise MemoryError(text) from None
         if not isinstance(exc, HomeworkError) and "HomeworkError: " in text:  # wrapped by the tile runner
             text = text.split("HomeworkError: ", 1)[1]
         elif not isinstance(exc, HomeworkError):
