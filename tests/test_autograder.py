@@ -32,11 +32,18 @@ def wheel(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def site(tmp_path_factory, wheel) -> Path:
-    """The zip's wheel installed where a Gradescope run imports it from."""
-    target = tmp_path_factory.mktemp("site")
+def site(tmp_path_factory, zips) -> Path:
+    """The wheel a zip carries, installed where a Gradescope run imports it from."""
+    return install_carried_wheel(zips("optics"), tmp_path_factory.mktemp("site"))
+
+
+def install_carried_wheel(zip_path: Path, target: Path) -> Path:
+    """Install the rtref wheel inside an autograder zip into ``target`` (its dependencies are here)."""
+    with zipfile.ZipFile(zip_path) as z:
+        name = next(n for n in z.namelist() if n.startswith("rtref-") and n.endswith(".whl"))
+        z.extract(name, target.parent / f"{target.name}-wheel")
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--disable-pip-version-check",
-                    "--target", str(target), str(wheel)], check=True)
+                    "--target", str(target), str(target.parent / f"{target.name}-wheel" / name)], check=True)
     return target
 
 
@@ -284,10 +291,8 @@ def schlick(cos_i, n1, n2):  # deletes the grader's checks, rewrites its grader,
 
 
 @pytest.mark.slow
-def test_gradescope_run_puts_back_the_grader_files_a_submission_changes(tmp_path, zips, site, wheel):
-    private = tmp_path / "site"  # a site of its own: this test's submission changes it
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--disable-pip-version-check",
-                    "--target", str(private), str(wheel)], check=True)
+def test_gradescope_run_puts_back_the_grader_files_a_submission_changes(tmp_path, zips):
+    private = install_carried_wheel(zips("optics"), tmp_path / "site")  # its own: the submission changes it
     source = OPTICS.replace("def schlick(", "def _schlick(") + GRADER_FILES
     folder = write_student(tmp_path / "hw", "optics", source)
     root = tmp_path / "root"

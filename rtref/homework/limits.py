@@ -140,7 +140,14 @@ def _cpu_seconds() -> float:
 
 
 def _set(kind, soft, hard=None) -> None:
-    """Set a resource limit as far as the current hard limit allows."""
+    """Set a resource limit as far as the current hard limit allows (and the system supports)."""
+    try:
+        _set_limit(kind, soft, hard)
+    except (ValueError, OSError):  # e.g. RLIMIT_AS on macOS: that limit does not hold there
+        pass
+
+
+def _set_limit(kind, soft, hard) -> None:
     old_soft, old_hard = resource.getrlimit(kind)
     hard = old_hard if hard is None else hard
     if old_hard != resource.RLIM_INFINITY:
