@@ -227,9 +227,9 @@ def test_a_submission_without_the_module_scores_zero_with_a_reason(tmp_path, zip
 
 # --------------------------------------------------------------------------- a grader that holds
 
-CORRECT_FRESNEL = OPTICS.split("def fresnel_dielectric(cos_i, n1, n2):\n")[1].split("\n\ndef schlick")[0]
 ABUSE = {  # the body put first in fresnel_dielectric: (what it does, status, words of the one-line reason)
-    "infinite loop": ("    while True:\n        pass\n", "timeout", "CPU time limit"),
+    "infinite loop": ("    while True:\n        pass\n", "timeout", "the time limit of 2 s"),  # of CPU time, or
+    # of wall-clock time on a machine so busy that the loop gets less than a quarter of a core
     "os._exit": ("    import os\n    os._exit(3)\n", "crash", "exit status 3"),
     "segfault": ("    import ctypes\n    ctypes.string_at(0)\n", "crash", "SIGSEGV, a segmentation fault"),
     "fork bomb": ("    import os\n    for _ in range(4):\n        if os.fork() == 0:\n            while True:\n"

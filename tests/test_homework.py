@@ -33,91 +33,9 @@ REFERENCE = """from rtref.homework.plugin import reference_functions as _referen
 globals().update({{k: v for k, v in _reference().items() if k in {names!r}}})
 """
 
-OPTICS = '''
-import numpy as np
-
-
-def _dot(a, b):
-    return np.sum(a * b, axis=-1)
-
-
-def reflect(d, n):
-    return d - 2 * _dot(d, n)[..., None] * n
-
-
-def refract(d, n, n1, n2):
-    dn = _dot(d, n)
-    n_in = np.where((dn > 0)[..., None], -n, n)
-    c1 = -_dot(d, n_in)
-    eta = np.asarray(n1, float) / np.asarray(n2, float)  # ETA
-    k = 1 - eta ** 2 * (1 - c1 ** 2)
-    tir = k < 0  # TIR
-    c2 = np.sqrt(np.where(tir, 0, k))  # SQRT
-    eta_v = eta[..., None] if np.ndim(eta) else eta
-    t = eta_v * d + (eta * c1 - c2)[..., None] * n_in  # NORMAL TERM
-    return np.where(tir[..., None], np.nan, t), tir
-
-
-def fresnel_dielectric(cos_i, n1, n2):
-    c1, n1, n2 = (np.asarray(x, float) for x in (cos_i, n1, n2))
-    k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
-    tir = k < 0
-    c2 = np.sqrt(np.where(tir, 0, k))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rs = (n1 * c1 - n2 * c2) / (n1 * c1 + n2 * c2)
-        rp = (n2 * c1 - n1 * c2) / (n2 * c1 + n1 * c2)
-    r = np.where(n1 * c1 + n2 * c2 == 0, 0, (rs ** 2 + rp ** 2) / 2)
-    return np.where(tir, 1.0, r)
-
-
-def schlick(cos_i, n1, n2):
-    c1, n1, n2 = (np.asarray(x, float) for x in (cos_i, n1, n2))
-    r0 = ((n1 - n2) / (n1 + n2)) ** 2
-    k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
-    tir = k < 0
-    c = np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)  # COSINE
-    return np.where(tir, 1.0, r0 + (1 - r0) * (1 - c) ** 5)
-'''
-
-INTERSECT = '''
-import numpy as np
-
-
-def intersect_sphere(origin, direction, center, radius):
-    f = origin - center
-    b = np.sum(f * direction, axis=1)
-    h = f - b[:, None] * direction
-    delta = radius ** 2 - np.sum(h * h, axis=1)
-    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        other = (np.sum(f * f, axis=1) - radius ** 2) / q
-    near, far = np.fmin(q, other), np.fmax(q, other)
-    t = np.where(near > 0, near, far)  # FIRST HIT
-    return np.where((delta >= 0) & (t > 0), t, np.inf)
-
-
-def intersect_plane(origin, direction, point, normal):
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = ((point - origin) @ normal) / (direction @ normal)
-    return np.where(t > 0, t, np.inf)
-'''
-
-SHADING = '''
-import numpy as np
-
-
-def phong(normal, to_light, to_eye, diffuse_color, specular, shininess):
-    nl = np.sum(normal * to_light, axis=1)
-    R = 2 * nl[:, None] * normal - to_light
-    rv = np.maximum(np.sum(R * to_eye, axis=1), 0)
-    out = diffuse_color * nl[:, None] + (specular * rv ** shininess)[:, None]
-    return np.where((nl > 0)[:, None], out, 0.0)
-
-
-def shadow_origin(point, normal):
-    scale = 64 * np.finfo(point.dtype).eps * (1 + np.abs(point).max(axis=1))
-    return point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET
-'''
+OPTICS, INTERSECT, SHADING = (scaffold.solution_path(name).read_text() for name in ("optics", "intersect", "shading"))
+"""The instructor's solutions: textbook implementations, written out on whole arrays; the classic
+mistakes are seeded into them at the lines their comments mark (``# TIR``, ``# OFFSET``, ...)."""
 
 DELEGATING = """
 import rtref.optics

@@ -2,6 +2,9 @@
 
 The instructor's answer key (``rtref homework new intersect DIR --solution``), written out
 on whole arrays without calling rtref's own.
+
+The comments in capitals (``# TIR``, ...) mark the lines where the grader's tests seed the
+classic mistakes into this solution (``tests/test_homework.py``).
 """
 
 import numpy as np
@@ -22,7 +25,7 @@ def intersect_sphere(origin, direction, center, radius):
     with np.errstate(divide="ignore", invalid="ignore"):
         other = (np.sum(f * f, axis=1) - radius ** 2) / q
     near, far = np.fmin(q, other), np.fmax(q, other)
-    t = np.where(near > 0, near, far)
+    t = np.where(near > 0, near, far)  # FIRST HIT
     return np.where((delta >= 0) & (t > 0), t, np.inf)
 
 

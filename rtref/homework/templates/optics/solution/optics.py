@@ -2,6 +2,9 @@
 
 The instructor's answer key (``rtref homework new optics DIR --solution``). Each function is
 written out here, on whole arrays, without calling rtref's own.
+
+The comments in capitals (``# TIR``, ...) mark the lines where the grader's tests seed the
+classic mistakes into this solution (``tests/test_homework.py``).
 """
 
 import numpy as np
@@ -26,12 +29,12 @@ def refract(d, n, n1, n2):
     dn = _dot(d, n)
     n_in = np.where((dn > 0)[..., None], -n, n)
     c1 = -_dot(d, n_in)
-    eta = np.asarray(n1, float) / np.asarray(n2, float)
+    eta = np.asarray(n1, float) / np.asarray(n2, float)  # ETA
     k = 1 - eta ** 2 * (1 - c1 ** 2)
-    tir = k < 0
-    c2 = np.sqrt(np.where(tir, 0, k))
+    tir = k < 0  # TIR
+    c2 = np.sqrt(np.where(tir, 0, k))  # SQRT
     eta_v = eta[..., None] if np.ndim(eta) else eta
-    t = eta_v * d + (eta * c1 - c2)[..., None] * n_in
+    t = eta_v * d + (eta * c1 - c2)[..., None] * n_in  # NORMAL TERM
     return np.where(tir[..., None], np.nan, t), tir
 
 
@@ -54,5 +57,5 @@ def schlick(cos_i, n1, n2):
     r0 = ((n1 - n2) / (n1 + n2)) ** 2
     k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
     tir = k < 0
-    c = np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)
+    c = np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)  # COSINE
     return np.where(tir, 1.0, r0 + (1 - r0) * (1 - c) ** 5)

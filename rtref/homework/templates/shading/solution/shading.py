@@ -2,6 +2,9 @@
 
 The instructor's answer key (``rtref homework new shading DIR --solution``), written out on
 whole arrays without calling rtref's own.
+
+The comments in capitals (``# TIR``, ...) mark the lines where the grader's tests seed the
+classic mistakes into this solution (``tests/test_homework.py``).
 """
 
 import numpy as np
@@ -19,4 +22,4 @@ def phong(normal, to_light, to_eye, diffuse_color, specular, shininess):
 def shadow_origin(point, normal):
     """The hit point moved off the surface along N, by a few ulps of its coordinates."""
     scale = 64 * np.finfo(point.dtype).eps * (1 + np.abs(point).max(axis=1))
-    return point + (scale[:, None] * normal).astype(point.dtype)
+    return point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET
