@@ -33,91 +33,9 @@ REFERENCE = """from rtref.homework.plugin import reference_functions as _referen
 globals().update({{k: v for k, v in _reference().items() if k in {names!r}}})
 """
 
-OPTICS = '''
-import numpy as np
-
-
-def _dot(a, b):
-    return np.sum(a * b, axis=-1)
-
-
-def reflect(d, n):
-    return d - 2 * _dot(d, n)[..., None] * n
-
-
-def refract(d, n, n1, n2):
-    dn = _dot(d, n)
-    n_in = np.where((dn > 0)[..., None], -n, n)
-    c1 = -_dot(d, n_in)
-    eta = np.asarray(n1, float) / np.asarray(n2, float)  # ETA
-    k = 1 - eta ** 2 * (1 - c1 ** 2)
-    tir = k < 0  # TIR
-    c2 = np.sqrt(np.where(tir, 0, k))  # SQRT
-    eta_v = eta[..., None] if np.ndim(eta) else eta
-    t = eta_v * d + (eta * c1 - c2)[..., None] * n_in  # NORMAL TERM
-    return np.where(tir[..., None], np.nan, t), tir
-
-
-def fresnel_dielectric(cos_i, n1, n2):
-    c1, n1, n2 = (np.asarray(x, float) for x in (cos_i, n1, n2))
-    k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
-    tir = k < 0
-    c2 = np.sqrt(np.where(tir, 0, k))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rs = (n1 * c1 - n2 * c2) / (n1 * c1 + n2 * c2)
-        rp = (n2 * c1 - n1 * c2) / (n2 * c1 + n1 * c2)
-    r = np.where(n1 * c1 + n2 * c2 == 0, 0, (rs ** 2 + rp ** 2) / 2)
-    return np.where(tir, 1.0, r)
-
-
-def schlick(cos_i, n1, n2):
-    c1, n1, n2 = (np.asarray(x, float) for x in (cos_i, n1, n2))
-    r0 = ((n1 - n2) / (n1 + n2)) ** 2
-    k = 1 - (n1 / n2) ** 2 * (1 - c1 ** 2)
-    tir = k < 0
-    c = np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)  # COSINE
-    return np.where(tir, 1.0, r0 + (1 - r0) * (1 - c) ** 5)
-'''
-
-INTERSECT = '''
-import numpy as np
-
-
-def intersect_sphere(origin, direction, center, radius):
-    f = origin - center
-    b = np.sum(f * direction, axis=1)
-    h = f - b[:, None] * direction
-    delta = radius ** 2 - np.sum(h * h, axis=1)
-    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        other = (np.sum(f * f, axis=1) - radius ** 2) / q
-    near, far = np.fmin(q, other), np.fmax(q, other)
-    t = np.where(near > 0, near, far)  # FIRST HIT
-    return np.where((delta >= 0) & (t > 0), t, np.inf)
-
-
-def intersect_plane(origin, direction, point, normal):
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = ((point - origin) @ normal) / (direction @ normal)
-    return np.where(t > 0, t, np.inf)
-'''
-
-SHADING = '''
-import numpy as np
-
-
-def phong(normal, to_light, to_eye, diffuse_color, specular, shininess):
-    nl = np.sum(normal * to_light, axis=1)
-    R = 2 * nl[:, None] * normal - to_light
-    rv = np.maximum(np.sum(R * to_eye, axis=1), 0)
-    out = diffuse_color * nl[:, None] + (specular * rv ** shininess)[:, None]
-    return np.where((nl > 0)[:, None], out, 0.0)
-
-
-def shadow_origin(point, normal):
-    scale = 64 * np.finfo(point.dtype).eps * (1 + np.abs(point).max(axis=1))
-    return point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET
-'''
+OPTICS, INTERSECT, SHADING = (scaffold.solution_path(name).read_text() for name in ("optics", "intersect", "shading"))
+"""The instructor's solutions: textbook implementations, written out on whole arrays; the classic
+mistakes are seeded into them at the lines their comments mark (``# TIR``, ``# OFFSET``, ...)."""
 
 DELEGATING = """
 import rtref.optics
@@ -478,18 +396,65 @@ def test_homework_render_command_renders_with_the_folder(tmp_path, capsys, monke
 
 
 @pytest.mark.parametrize("name", list(assignments.ASSIGNMENTS))
-def test_rtrefs_own_functions_score_full_marks(tmp_path, name):
-    report = grader.grade(write_student(tmp_path / name, name, reference_source(name)), **FAST)
+def test_the_solution_scores_full_marks(tmp_path, name):
+    folder = tmp_path / name
+    scaffold.new_folder(name, folder, solution=True)
+    assert (folder / assignments.get_assignment(name).module).read_text() == scaffold.solution_path(name).read_text()
+    report = grader.grade(folder, **FAST)
     assert report.passed, report.table()
     assert report.total == report.max_total > 0
     assert len(report.rows) == len(assignments.get_assignment(name).checks())
 
 
-@pytest.mark.parametrize("name, source", [("optics", OPTICS), ("intersect", INTERSECT), ("shading", SHADING),
-                                          ("optics", DELEGATING)])
+def test_the_solution_is_not_in_a_student_folder(tmp_path):
+    for name in assignments.ASSIGNMENTS:
+        written = scaffold.new_folder(name, tmp_path / name)
+        assert not any("solution" in p.parts for p in written)
+        template = (scaffold.TEMPLATES / name / assignments.get_assignment(name).module).read_text()
+        assert (tmp_path / name / assignments.get_assignment(name).module).read_text() == template
+
+
+@pytest.mark.parametrize("name, source", [("optics", OPTICS), ("intersect", INTERSECT), ("shading", SHADING)])
 def test_a_correct_student_implementation_passes_every_check(tmp_path, name, source):
     rows = run_here(write_student(tmp_path / name, name, source))
     assert all(r["status"] == "pass" for r in rows.values()), rows
+    assert not any("borrowed" in r for r in rows.values())
+
+
+THROUGH_THE_PACKAGE = """
+import importlib
+from rtref.base.kernels import Kernels
+from optics_helpers import *  # noqa: F401,F403
+
+
+def reflect(d, n):  # rtref's own, reached through the kernels
+    return Kernels().reflect(d, n)
+
+
+def schlick(cos_i, n1, n2):  # reached by importlib, under another name
+    return getattr(importlib.import_module("rtref.util.optics"), "schl" + "ick")(cos_i, n1, n2)
+"""
+
+
+@pytest.mark.parametrize("source, borrowed", [
+    (reference_source("optics"), {"reflect", "refract", "fresnel_dielectric", "schlick"}),  # rtref's own, imported
+    (DELEGATING, {"reflect", "refract", "fresnel_dielectric", "schlick"}),                  # called through rtref
+    (THROUGH_THE_PACKAGE, {"reflect", "schlick"}),
+])
+def test_a_function_that_calls_rtrefs_own_formula_scores_zero(tmp_path, source, borrowed):
+    folder = write_student(tmp_path / "hw", "optics", source)
+    if "optics_helpers" in source:  # the student's own refract and fresnel_dielectric, in a module of theirs
+        (folder / "optics_helpers.py").write_text(OPTICS.split("def schlick")[0])
+    report = grader.grade(folder, **FAST)
+    flagged = {r.functions[0] for r in report.rows if r.message.startswith("not your own work")}
+    assert {f for r in report.rows if r.message.startswith("not your own work") for f in r.functions} >= borrowed
+    for row in report.rows:
+        if set(row.functions) & borrowed:
+            assert row.points == 0 and row.status == "fail" and row.message.startswith("not your own work"), row
+        else:
+            assert row.status == "pass", row
+    name = sorted(borrowed)[0]
+    assert any(f"not your own work: {name} calls rtref's own rtref." in r.message for r in report.rows), flagged
 
 
 @pytest.mark.parametrize("bug, fails, words", [
