@@ -119,6 +119,25 @@ def shadow_origin(point, normal):
     return point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET
 '''
 
+TRIANGLE = '''
+import numpy as np
+
+
+def intersect_triangle(origin, direction, v0, v1, v2):
+    e1, e2 = v1 - v0, v2 - v0
+    p = np.cross(direction, e2)
+    det = np.sum(e1 * p, axis=1)
+    ok = det != 0  # PARALLEL
+    inv = 1 / np.where(ok, det, 1)
+    s = origin - v0
+    u = np.sum(s * p, axis=1) * inv
+    q = np.cross(s, e1)
+    v = np.sum(direction * q, axis=1) * inv
+    t = np.sum(e2 * q, axis=1) * inv
+    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)  # INSIDE
+    return np.where(hit, t, np.inf), u, v  # RESULT
+'''
+
 DELEGATING = """
 import rtref.optics
 
@@ -150,6 +169,16 @@ BUGS = {  # name: (assignment, source, [(find, replace)])
                                        ("np.sqrt(np.where(tir, 0, k))  # SQRT", "np.sqrt(np.abs(k))")]),
     "schlick_cos_i": ("optics", OPTICS, [("np.where(n1 > n2, np.sqrt(np.where(tir, 0, k)), c1)  # COSINE", "c1")]),
     "far_root": ("intersect", INTERSECT, [("np.where(near > 0, near, far)  # FIRST HIT", "np.where(far > 0, far, near)")]),
+    "strict_edges": ("triangle", TRIANGLE, [("(u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)  # INSIDE",
+                                             "(u > 0) & (v > 0) & (u + v < 1) & (t > 0)")]),
+    "back_face_culling": ("triangle", TRIANGLE, [("ok = det != 0  # PARALLEL", "ok = det > 0")]),
+    "fixed_epsilon": ("triangle", TRIANGLE, [("ok = det != 0  # PARALLEL", "ok = np.abs(det) > 1e-8")]),
+    "nan_on_parallel": ("triangle", TRIANGLE, [
+        ("inv = 1 / np.where(ok, det, 1)", "inv = 1 / det"),
+        ("hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)  # INSIDE",
+         "miss = (u < 0) | (v < 0) | (u + v > 1) | (t <= 0)"),
+        ("np.where(hit, t, np.inf), u, v  # RESULT", "np.where(miss, np.inf, t), u, v")]),
+    "uv_swapped": ("triangle", TRIANGLE, [("np.where(hit, t, np.inf), u, v  # RESULT", "np.where(hit, t, np.inf), v, u")]),
     "no_offset": ("shading", SHADING, [("point + (scale[:, None] * normal).astype(point.dtype)  # OFFSET", "point")]),
 }
 
@@ -221,11 +250,11 @@ def test_a_function_that_is_not_vectorized_fails_the_batch_check(tmp_path, bug):
 # --------------------------------------------------------------------------- the registry and the folders
 
 
-def test_the_registry_lists_five_assignments_with_their_checks(capsys):
+def test_the_registry_lists_six_assignments_with_their_checks(capsys):
     from rtref.homework.cli import main
 
     names = list(assignments.ASSIGNMENTS)
-    assert names == ["optics", "intersect", "shading", "sampling", "disk"]
+    assert names == ["optics", "intersect", "shading", "sampling", "disk", "triangle"]
     assert [f.name for f in assignments.get_assignment(1).functions] == [
         "reflect", "refract", "fresnel_dielectric", "schlick"]
     for a in assignments.ASSIGNMENTS.values():
@@ -264,7 +293,7 @@ def test_new_writes_a_student_folder(tmp_path, name):
     scaffold.new_folder(name, folder, force=True)
 
 
-@pytest.mark.parametrize("name", ["optics", "intersect", "shading", "sampling", "disk"])
+@pytest.mark.parametrize("name", ["optics", "intersect", "shading", "sampling", "disk", "triangle"])
 def test_visible_tests_pass_for_rtrefs_functions(tmp_path, name):
     a = assignments.get_assignment(name)
     folder = tmp_path / name
@@ -308,6 +337,7 @@ def render(scene, **kwargs):
     ("optics", "glass_ball.toml", {}), ("optics", "bubble.toml", {}), ("intersect", "spheres.toml", {}),
     ("shading", "shadows.toml", {}), ("sampling", "jaggies.toml", {"sampler": "jittered", "spp": 4}),
     ("sampling", "jaggies.toml", {"sampler": "adaptive"}), ("disk", "soft_focus.toml", {"spp": 4}),
+    ("triangle", "triangles.toml", {}),
 ])
 def test_rtrefs_own_functions_as_kernels_render_the_same_image(tmp_path, name, scene, settings):
     folder = write_student(tmp_path / name, name, reference_source(name))
@@ -486,7 +516,7 @@ def test_rtrefs_own_functions_score_full_marks(tmp_path, name):
 
 
 @pytest.mark.parametrize("name, source", [("optics", OPTICS), ("intersect", INTERSECT), ("shading", SHADING),
-                                          ("optics", DELEGATING)])
+                                          ("triangle", TRIANGLE), ("optics", DELEGATING)])
 def test_a_correct_student_implementation_passes_every_check(tmp_path, name, source):
     rows = run_here(write_student(tmp_path / name, name, source))
     assert all(r["status"] == "pass" for r in rows.values()), rows
@@ -502,6 +532,12 @@ def test_a_correct_student_implementation_passes_every_check(tmp_path, name, sou
     ("far_root", ["sphere.first_hit", "render.spheres"], ["far root", "smaller root that is > 0"]),
     ("no_offset", ["shadow.acne", "shadow.offset", "render.shadows"], ["shadow acne", "hit the surface they start on",
                                                                       "eps_rel"]),
+    ("strict_edges", ["triangle.edges"], ["edge or corner", "u >= 0", "slip through"]),
+    ("back_face_culling", ["triangle.back_faces", "triangle.batch", "render.triangles"],
+     ["back of the triangle", "do not cull back faces"]),
+    ("fixed_epsilon", ["triangle.parallel"], ["small because the triangle is small", "fixed number"]),
+    ("nan_on_parallel", ["triangle.parallel"], ["never NaN", "np.where(det != 0, det, 1)"]),
+    ("uv_swapped", ["triangle.hits", "triangle.batch", "render.triangles"], ["u and v are swapped", "u goes with V1"]),
 ])
 def test_seeded_bugs_fail_the_checks_they_should(tmp_path, bug, fails, words):
     rows = run_here(buggy(tmp_path, bug))
@@ -528,6 +564,8 @@ WRONG_KERNELS = {  # render check: a student function that is wrong only in the 
     "render.jittered": ("sampling", "def jittered(*args, **kwargs):\n    xy, pixel = _mine(*args, **kwargs)\n"
                                     "    return 0.5 * xy, pixel\n"),  # every sample in the top left quarter
     "render.soft_focus": ("disk", "def concentric_disk(u):\n    return 3 * _mine(u)\n"),  # lens and light 3 times as wide
+    "render.triangles": ("triangle", "def intersect_triangle(*args):\n    t, u, v = _mine(*args)\n"
+                                     "    return 1.02 * t, u, v\n"),  # every hit a little too far
 }
 
 

@@ -124,6 +124,7 @@ class RayTreeViewer(Stepping):
         from rtref.viewer import scene_meshes as sm
         from rtref.viewer.ray_layers import STYLES, Lengths
         from rtref.viewer.ray_meshes import RayMeshes
+        from rtref.viewer.bvh_layer import BVHBoxes
 
         state = ViewerState(mode)
         if image is not None:
@@ -155,6 +156,8 @@ class RayTreeViewer(Stepping):
         self.lengths = Lengths.for_scale(self.extent.radius)
         self.scene_actors = self._add_scene(sm)
         self.rays = RayMeshes(plotter, STYLES)
+        self.boxes = BVHBoxes(plotter)
+        self._bvhs = None                         # the meshes' BVHs, found when first shown
         self._panel = plotter.add_text("", position="upper_left", font_size=10,
                                        font="courier", color="white", name="rtref:panel")
         text_prop = self._panel.GetTextProperty()
@@ -227,7 +230,7 @@ class RayTreeViewer(Stepping):
                         ("p", self.prev_step), ("Left", self.prev_step),
                         ("Home", self.first_step), ("End", self.last_step),
                         ("m", self.toggle_mode), ("o", self.overview), ("z", self.view_rays),
-                        ("i", self.look_through_camera),
+                        ("i", self.look_through_camera), ("b", self.toggle_bvh),
                         ("bracketright", self.next_node), ("bracketleft", self.prev_node)):
             pl.add_key_event(key, lambda fn=fn: fn())
         self._slider = pl.add_slider_widget(
@@ -393,6 +396,46 @@ class RayTreeViewer(Stepping):
             self._update_panel()
             self.render()
 
+    # -- one ray's BVH traversal ------------------------------------------------
+
+    def show_bvh(self, node: int | None = None, step: int | None = None) -> int:
+        """Step through the BVH boxes that ray ``node`` of the tree visited, level by level.
+
+        ``node`` defaults to the first ray of the tree that hits a mesh (else the selected
+        ray); the slider and the step keys then move through its depth levels, and
+        :meth:`hide_bvh` (or ``b``) returns to the tree's steps. Returns the number of levels.
+        """
+        from rtref.viewer.bvh_steps import first_mesh_ray, visited_boxes
+        if self.tree is None:
+            raise ValueError("show_bvh: no ray tree shown yet (trace a pixel first)")
+        if self._bvhs is None:
+            from rtref.viewer.bvh_steps import mesh_bvhs
+            self._bvhs = mesh_bvhs(self.scene)
+        if node is None:
+            node = first_mesh_ray(self.tree, self._bvhs)
+            node = self.current if node is None else node
+        ray = self.tree.nodes[node]
+        self.state.set_bvh(visited_boxes(self.scene, ray.origin, ray.direction, self._bvhs), node, step)
+        self._update_slider_range()
+        self._draw_step()
+        return self.state.bvh.n_levels
+
+    def hide_bvh(self) -> None:
+        """Back to the tree's own steps."""
+        self.state.clear_bvh()
+        self._update_slider_range()
+        self._draw_step()
+
+    def toggle_bvh(self) -> None:
+        if self.state.bvh is None:
+            self.show_bvh()
+        else:
+            self.hide_bvh()
+
+    def visible_boxes(self) -> tuple[int, int]:
+        """The BVH boxes drawn: all levels so far, and those of the current level."""
+        return self.boxes.shown, self.boxes.bold
+
     def visible_segments(self) -> dict[str, int]:
         """The number of items shown per layer (ray segments, normals, markers)."""
         return self.rays.shown()
@@ -407,8 +450,12 @@ class RayTreeViewer(Stepping):
         self._draw_step()
 
     def _draw_step(self) -> None:
-        """The rays, the panel and the slider of the state's step."""
-        self.rays.show_step(self.state.step)
+        """The rays, the BVH boxes, the panel and the slider of the state's step."""
+        self.rays.show_step(self.state.tree_step())
+        if self.state.bvh is not None:
+            self.boxes.show(self.state.bvh, self.state.boxes_shown(), self.state.boxes_highlighted())
+        else:
+            self.boxes.clear()
         self._update_panel()
         if self._slider is not None:
             self._slider.GetRepresentation().SetValue(self.state.step)
@@ -486,7 +533,7 @@ class RayTreeViewer(Stepping):
 # -- opening a view ------------------------------------------------------------
 
 def open_view(scene, *, size=(160, 120), pixel=None, step=None, mode="level", view="overview",
-              window=(1024, 768), screenshot=None):
+              window=(1024, 768), screenshot=None, bvh=None):
     """Render ``scene`` at ``size``, and show it with the ray tree of ``pixel``.
 
     Parameters
@@ -505,6 +552,9 @@ def open_view(scene, *, size=(160, 120), pixel=None, step=None, mode="level", vi
         Window or screenshot size in screen pixels.
     screenshot : str or os.PathLike, optional
         Render off screen to this PNG instead of opening a window.
+    bvh : int or "auto", optional
+        Step through the BVH boxes that this ray of the pixel's tree visited (``"auto"``:
+        the first ray that hits a mesh); ``step`` is then a BVH level.
 
     Returns
     -------
@@ -520,6 +570,12 @@ def open_view(scene, *, size=(160, 120), pixel=None, step=None, mode="level", vi
     image = rtref.render(scene, width=width, height=height).image
     viewer = RayTreeViewer(scene, image=image, pixel=pixel, off_screen=screenshot is not None,
                            mode=mode, window_size=window)
+    if bvh is not None:
+        if viewer.tree is None:
+            raise ValueError("bvh: expected a pixel to trace (its ray tree holds the ray)")
+        if bvh != "auto" and not 0 <= int(bvh) < len(viewer.tree.nodes):
+            raise ValueError(f"bvh: expected a ray of the pixel's tree, 0 .. {len(viewer.tree.nodes) - 1}, got {bvh}")
+        viewer.show_bvh(None if bvh == "auto" else int(bvh))
     if step is not None:
         viewer.set_step(step)
     if view == "rays":

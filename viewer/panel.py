@@ -139,3 +139,22 @@ def summary_text(tree, mode: str, step: int, n_steps: int, current: int | None,
     if current is not None and n_in_step > 1:
         line += f"   ray {current} ({n_in_step} in this step)"
     return line + f"\npixel value {fmt_vec(tree.color)} = sum of contributions"
+
+
+def bvh_text(tree, node: int, boxes, step: int) -> str:
+    """The panel while one ray's BVH traversal is shown: the ray, the level, boxes and triangles.
+
+    ``boxes`` is a :class:`rtref.viewer.bvh_steps.BoxLevels`; its counts at the levels up to
+    ``step`` are the work the ray's traversal has done so far.
+    """
+    ray = tree.nodes[node]
+    line = f"pixel ({tree.x}, {tree.y})   BVH of ray {node} ({ray.kind})"
+    if boxes.n_levels == 0:
+        return line + "\nthe ray misses the root box of every mesh: no triangle is tested"
+    n, tested = boxes.counts(step)
+    shown = boxes.shown(step)
+    total_boxes, total_tested = int(shown.sum()), int(boxes.triangles[shown].sum())
+    return (line + f"   level {step} of {boxes.n_levels - 1}\n"
+            f"this level: {n} box{'es' if n != 1 else ''} entered, {tested} triangles tested in its leaves\n"
+            f"levels 0..{step}: {total_boxes} boxes, {total_tested} triangles tested"
+            f" (of {len(boxes)} boxes and {int(boxes.triangles.sum())} triangles in all)")

@@ -14,7 +14,7 @@ from rtref.lights import LIGHTS
 from rtref.shapes import SHAPES
 
 __all__ = ["shape_of", "emitter_of", "shape_bounds", "light_anchor", "shape_frame", "is_curved",
-           "surface_grid"]
+           "is_smooth", "shape_triangles", "surface_grid"]
 
 
 def shape_of(record):
@@ -62,6 +62,29 @@ def shape_frame(shape) -> tuple[np.ndarray, float] | None:
 def is_curved(shape) -> bool:
     """True for the shapes drawn with smooth (interpolated) shading (``Shape.curved``)."""
     return bool(SHAPES[shape.type].curved)
+
+
+def is_smooth(shape) -> bool:
+    """True for a shape drawn with smooth shading: a curved one, or a mesh whose normals are interpolated."""
+    return is_curved(shape) or bool(getattr(shape, "smooth", False))
+
+
+def shape_triangles(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The corners ``(v0, v1, v2)``, each (F, 3), of a shape made of triangles (its ``triangles``);
+    None for the others, which are meshed from their ``sample`` map instead.
+
+    Examples
+    --------
+    >>> from rtref.scene import Sphere
+    >>> shape_triangles(Sphere((0.0, 0.0, 0.0), 1.0, "m")) is None
+    True
+    """
+    triangles = getattr(shape_of(shape), "triangles", None)
+    if triangles is None:
+        return None
+    if callable(triangles):
+        triangles = triangles()
+    return tuple(np.asarray(v, dtype=np.float64) for v in triangles)
 
 
 def surface_grid(surface, resolution: tuple[int, int]):

@@ -15,11 +15,11 @@ import pyvista as pv
 
 from rtref.film import encode_srgb
 from rtref.viewer.geometry import ImagePlane
-from rtref.viewer.scene_kinds import (emitter_of, is_curved, light_anchor, shape_bounds, shape_of,
-                                      surface_grid)
+from rtref.viewer.scene_kinds import (emitter_of, is_curved, is_smooth, light_anchor, shape_bounds, shape_of,
+                                      shape_triangles, surface_grid)
 
-__all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style",
-           "light_meshes", "camera_meshes", "image_plane_mesh", "image_texture"]
+__all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style", "triangle_mesh",
+           "box_wireframes", "light_meshes", "camera_meshes", "image_plane_mesh", "image_texture"]
 
 _DEFAULT_COLOR = (0.8, 0.8, 0.8)
 
@@ -98,6 +98,39 @@ def surface_mesh(surface, resolution: tuple[int, int]) -> pv.PolyData:
     return pv.PolyData(points, faces=np.column_stack([np.full(len(quads), 4), quads]).ravel()).clean()
 
 
+def triangle_mesh(v0, v1, v2) -> pv.PolyData:
+    """The triangles ``(v0[i], v1[i], v2[i])`` (each (F, 3)) as one surface, shared corners merged.
+
+    Corners that are the same point become one vertex (``clean``), so that smooth shading
+    averages the normals of the triangles around it.
+    """
+    f = len(v0)
+    points = np.stack([v0, v1, v2], axis=1).reshape(-1, 3)
+    faces = np.column_stack([np.full(f, 3), np.arange(3 * f).reshape(f, 3)]).ravel()
+    return pv.PolyData(points, faces=faces).clean()
+
+
+#: The 12 edges of a box, as pairs of its 8 corners numbered by the bits (x, y, z) of ``i``.
+_BOX_EDGES = np.array([(i, i | bit) for i in range(8) for bit in (1, 2, 4) if not i & bit])
+
+
+def box_wireframes(lower, upper, values=None) -> pv.PolyData:
+    """The edges of axis-aligned boxes (each (M, 3) corners) as lines; ``values`` (M,) per box as cell data.
+
+    Corner ``i`` of a box takes ``upper`` on the axes whose bit is set in ``i`` (1: x, 2: y,
+    4: z) and ``lower`` on the others; an edge joins two corners that differ in one bit.
+    """
+    lower, upper = np.asarray(lower, np.float64), np.asarray(upper, np.float64)
+    m = len(lower)
+    bits = (np.arange(8)[:, None] >> np.arange(3)) & 1                    # (8, 3)
+    corners = np.where(bits[None] == 1, upper[:, None], lower[:, None])    # (M, 8, 3)
+    ends = (8 * np.arange(m)[:, None, None] + _BOX_EDGES[None]).reshape(-1, 2)  # (12 M, 2)
+    mesh = pv.PolyData(corners.reshape(-1, 3), lines=np.column_stack([np.full(len(ends), 2), ends]).ravel())
+    if values is not None:
+        mesh.cell_data["level"] = np.repeat(np.asarray(values), len(_BOX_EDGES))
+    return mesh
+
+
 def _unbounded_square(shape, extent: Extent, checker_size: float | None) -> pv.PolyData:
     """An infinite plane, drawn as a square 5 scene radii wide around the scene's centre."""
     n = _unit(shape.normal)
@@ -119,8 +152,9 @@ def _unbounded_square(shape, extent: Extent, checker_size: float | None) -> pv.P
 def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.PolyData:
     """The surface of one scene object.
 
-    A bounded shape is meshed from its own ``sample`` map (curved shapes finer, and
-    everything finer under a checkerboard); an unbounded one (the plane) is drawn as a square.
+    A triangle mesh is drawn as its triangles; another bounded shape is meshed from its own
+    ``sample`` map (curved shapes finer, and everything finer under a checkerboard); an
+    unbounded one (the plane) is drawn as a square.
 
     Parameters
     ----------
@@ -135,6 +169,9 @@ def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.P
     -------
     pyvista.PolyData
     """
+    triangles = shape_triangles(shape)
+    if triangles is not None:
+        return triangle_mesh(*triangles)
     surface = shape_of(shape)
     if not np.isfinite(surface.area()[0]):
         return _unbounded_square(shape, extent, checker_size)
@@ -172,7 +209,7 @@ def shape_item(shape, material, extent: Extent) -> tuple[pv.PolyData, dict]:
         mesh.cell_data["rgb"] = _checker_colors(mesh, material.color, checker)
         style.pop("color")
         style.update(scalars="rgb", rgb=True)
-    style["smooth_shading"] = is_curved(shape)
+    style["smooth_shading"] = is_smooth(shape)
     return mesh, style
 
 

@@ -6,13 +6,19 @@ and the ray whose numbers the panel shows. Every front end (the pyvista window o
 :mod:`rtref.viewer.app`, a notebook, a test) drives the same methods and then draws what
 the state says: :meth:`ViewerState.visible` rays, the :meth:`ViewerState.highlighted` ones
 in bold, and :meth:`ViewerState.panel_text`.
+
+With :meth:`ViewerState.set_bvh` the steps become those of one ray's traversal of the
+meshes' bounding volume hierarchies (:mod:`rtref.viewer.bvh_steps`): step ``k`` shows the
+boxes that ray visited at depth levels ``0 .. k`` (:meth:`ViewerState.boxes_shown`), the
+tree stays drawn up to that ray, and :meth:`ViewerState.clear_bvh` returns to the tree's
+own steps where they were.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from rtref.viewer.panel import node_text, summary_text
+from rtref.viewer.panel import bvh_text, node_text, summary_text
 from rtref.viewer.steps import MODES, Stepping, step_plan
 
 __all__ = ["ViewerState"]
@@ -58,16 +64,22 @@ class ViewerState(Stepping):
         self.plan = None
         self.step = 0
         self.current: int | None = None
+        self.bvh = None          # the BoxLevels of one ray, while its traversal is stepped through
+        self.bvh_node: int | None = None
+        self._tree_step = 0      # the tree's step, kept while the BVH's levels are shown
 
     @property
     def n_steps(self) -> int:
-        """Number of steps of the current tree in the current mode (0 without a tree)."""
+        """Number of steps: the tree's in the current mode, or the BVH's levels (0 without either)."""
+        if self.bvh is not None:
+            return self.bvh.n_levels
         return self.plan.n_steps if self.plan is not None else 0
 
     # -- the tree and the mode ----------------------------------------------------
 
     def set_tree(self, tree, step: int | None = None) -> int:
         """Show ``tree`` at ``step`` (default: the last, the whole tree); returns the step."""
+        self.bvh, self.bvh_node = None, None
         self.tree = tree
         self.plan = step_plan(tree, self.mode)
         return self.set_step(self.n_steps - 1 if step is None else step)
@@ -75,6 +87,7 @@ class ViewerState(Stepping):
     def set_mode(self, mode: str) -> int:
         """Step by ``"level"`` or by ``"node"``, at the step that shows the current ray."""
         _check_mode(mode)
+        self.clear_bvh()
         self.mode = mode
         if self.tree is None:
             return 0
@@ -89,13 +102,52 @@ class ViewerState(Stepping):
     # -- stepping ----------------------------------------------------------------
 
     def set_step(self, k: int) -> int:
-        """Go to step ``k`` (clamped); the panel's ray becomes the step's first. Returns the step."""
+        """Go to step ``k`` (clamped); the panel's ray becomes the step's first. Returns the step.
+
+        While a BVH is shown, step ``k`` is its depth level ``k`` and the panel keeps its ray.
+        """
+        if self.bvh is not None:
+            self.step = int(min(max(int(k), 0), max(self.bvh.n_levels - 1, 0)))
+            return self.step
         if self.plan is None:
             return 0
         self.step = self.plan.clamp(k)
         at = self.plan.nodes_at(self.step)
         self.current = int(at[0]) if len(at) else None
         return self.step
+
+    # -- one ray's BVH traversal ----------------------------------------------------
+
+    def set_bvh(self, boxes, node: int, step: int | None = None) -> int:
+        """Step through the BVH boxes ``boxes`` (a :class:`rtref.viewer.bvh_steps.BoxLevels`)
+        that node ``node`` of the tree visited, at level ``step`` (default: the last). Returns the step."""
+        if self.tree is None or not 0 <= node < len(self.tree.nodes):
+            raise ValueError(f"node: expected a ray of the tree, got {node}")
+        if self.bvh is None:
+            self._tree_step = self.step
+        self.bvh, self.bvh_node, self.current = boxes, int(node), int(node)
+        return self.set_step(self.bvh.n_levels - 1 if step is None else step)
+
+    def clear_bvh(self) -> int:
+        """Back to the tree's own steps, at the step it was at. Returns the step."""
+        if self.bvh is None:
+            return self.step
+        self.bvh, self.bvh_node = None, None
+        return self.set_step(self._tree_step)
+
+    def tree_step(self) -> int:
+        """The step of the tree to draw: the current one, or while a BVH is shown the step of its ray."""
+        if self.bvh is not None and self.plan is not None:
+            return int(self.plan.step_of_node[self.bvh_node])
+        return self.step
+
+    def boxes_shown(self) -> np.ndarray:
+        """Boolean mask over the BVH's boxes: those of levels ``<= step`` (empty without a BVH)."""
+        return self.bvh.shown(self.step) if self.bvh is not None else np.zeros(0, dtype=bool)
+
+    def boxes_highlighted(self) -> np.ndarray:
+        """Boolean mask over the BVH's boxes: those of the current level (drawn in bold)."""
+        return self.bvh.at(self.step) if self.bvh is not None else np.zeros(0, dtype=bool)
 
     # -- the selected ray -------------------------------------------------------
 
@@ -106,8 +158,9 @@ class ViewerState(Stepping):
         self.current = int(index)
 
     def cycle_node(self, delta: int) -> bool:
-        """Select the ray ``delta`` places on among the current step's; False if there is none."""
-        if self.plan is None:
+        """Select the ray ``delta`` places on among the current step's; False if there is none
+        (or while a BVH is shown: its ray stays selected)."""
+        if self.plan is None or self.bvh is not None:
             return False
         at = [int(i) for i in self.plan.nodes_at(self.step)]
         if not at:
@@ -122,18 +175,20 @@ class ViewerState(Stepping):
         """Boolean mask, shape (N,): the nodes shown at the current step (empty without a tree)."""
         if self.plan is None:
             return np.zeros(0, dtype=bool)
-        return self.plan.visible(self.step)
+        return self.plan.visible(self.tree_step())
 
     def highlighted(self) -> np.ndarray:
         """The nodes that appear at the current step (drawn in bold), in order."""
         if self.plan is None:
             return np.zeros(0, dtype=np.int64)
-        return self.plan.nodes_at(self.step)
+        return self.plan.nodes_at(self.tree_step())
 
     def panel_text(self, scene=None) -> str:
         """The panel: the pixel, the step and mode, and the selected ray's numbers."""
         if self.tree is None:
             return "no pixel traced yet"
+        if self.bvh is not None:
+            return bvh_text(self.tree, self.bvh_node, self.bvh, self.step)
         text = summary_text(self.tree, self.mode, self.step, self.n_steps, self.current,
                             len(self.highlighted()))
         if self.current is not None:

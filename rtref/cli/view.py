@@ -39,6 +39,9 @@ def add_view_parser(sub) -> None:
     p.add_argument("--view", choices=VIEWS, default="overview",
                    help="where to look from: the whole scene, close to the rays, or"
                         " through the camera's pinhole (default overview)")
+    p.add_argument("--bvh", type=int, nargs="?", const=-1, metavar="RAY",
+                   help="step through the BVH boxes that ray RAY of the pixel's tree visited, level by"
+                        " level (default: the first ray that hits a mesh); --step K is then level K")
     p.add_argument("--window", type=size, default=(1024, 768), metavar="WxH",
                    help="window or screenshot size in screen pixels (default 1024x768)")
     p.set_defaults(func=cmd_view)
@@ -59,6 +62,10 @@ def cmd_view(args) -> int:
         import_pyvista()
     except ImportError:
         raise UsageError(INSTALL_HINT) from None
+    if args.bvh is not None and args.pixel is None:
+        raise _error("--bvh: expected --pixel X,Y too (the BVH boxes are those of a ray of that pixel's tree)")
+    if args.bvh is not None and args.bvh < -1:
+        raise _error(f"--bvh: expected a ray index >= 0, got {args.bvh}")
     if args.step is not None and args.step < 0:
         raise _error(f"--step: expected K >= 0, got {args.step}")
     width, height = args.size
@@ -74,6 +81,10 @@ def cmd_view(args) -> int:
         scene = rtref.load_scene(resolve_scene_path(args.scene))
     except (OSError, ValueError) as exc:
         raise _error(str(exc)) from None
-    open_view(scene, size=args.size, pixel=args.pixel, step=args.step, mode=args.mode,
-              view=args.view, window=args.window, screenshot=args.screenshot)
+    bvh = None if args.bvh is None else (args.bvh if args.bvh >= 0 else "auto")
+    try:
+        open_view(scene, size=args.size, pixel=args.pixel, step=args.step, mode=args.mode,
+                  view=args.view, window=args.window, screenshot=args.screenshot, bvh=bvh)
+    except ValueError as exc:       # a --bvh ray that the pixel's tree does not have
+        raise _error(str(exc)) from None
     return 0

@@ -156,6 +156,17 @@ _register(Assignment(
     "checked against exact statistics. Lens and disk-light samples come from your map.",
 ))
 
+_register(Assignment(
+    6, "triangle", "Ray-triangle intersection (Moller-Trumbore)", "triangle.py",
+    (
+        Function("intersect_triangle", "t and barycentrics (u, v) of N rays, each with its own triangle",
+                 "intersect_triangle", ("vec", "vec", "vec", "vec", "vec"), ("scalar", "scalar", "scalar")),
+    ),
+    ("triangles.toml",),
+    "Every triangle of every mesh: the tracer's BVH finds the few triangles each ray may hit and "
+    "tests them with your intersect_triangle, for eye, shadow, mirror and glass rays.",
+))
+
 
 def get_assignment(key) -> Assignment:
     """An assignment by name (``"optics"``) or number (``1`` or ``"1"``).

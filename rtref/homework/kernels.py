@@ -21,6 +21,7 @@ intersect    ``intersect_sphere``, ``intersect_plane`` (planes, rects and disks)
 shading      ``phong``, ``shadow_origin``
 sampling     ``jittered``, ``adaptive_sample``
 disk         ``concentric_disk`` (the lens and disk lights; ``disk_points`` is graded only)
+triangle     ``intersect_triangle`` (every (ray, triangle) pair the BVH of a mesh leads to)
 ===========  =====================================================================
 
 Each function's signature is checked against the way the tracer calls it
@@ -48,6 +49,7 @@ TRACER_CALLS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "fresnel_dielectric": (("cos_i", "n1", "n2"), ()),
     "intersect_sphere": (("origin", "direction", "center", "radius"), ()),
     "intersect_plane": (("origin", "direction", "point", "normal"), ()),
+    "intersect_triangle": (("origin", "direction", "v0", "v1", "v2"), ()),
     "phong": (("normal", "to_light", "to_eye", "diffuse_color", "specular", "shininess"), ()),
     "shadow_origin": (("point", "normal"), ()),
     "jittered": (("width", "height", "spp", "rng"), ("rows", "dtype")),

@@ -407,6 +407,7 @@ def reference_functions() -> dict[str, Callable]:
         "schlick": optics.schlick,
         "intersect_sphere": reference_intersect_sphere,
         "intersect_plane": reference_intersect_plane,
+        "intersect_triangle": reference_intersect_triangle,
         "phong": reference_phong,
         "shadow_origin": reference_shadow_origin,
         "jittered": samplers.jittered,
@@ -438,6 +439,21 @@ def reference_intersect_plane(origin, direction, point, normal):
     from rtref.shapes.planar import intersect_plane
 
     return _one_or_many(intersect_plane, origin, direction, point, normal)
+
+
+def reference_intersect_triangle(origin, direction, v0, v1, v2):
+    """rtref's ray-triangle intersection (:func:`rtref.shapes.triangle.intersect_triangle`), also for one ray.
+
+    Returns ``(t, u, v)``, each of shape (N,), or numbers for one ray of shape (3,).
+    """
+    from rtref.shapes.triangle import intersect_triangle
+
+    origin = np.asarray(origin)
+    dtype = np.float32 if origin.dtype == np.float32 else np.float64
+    single = origin.ndim == 1
+    args = [np.atleast_2d(np.asarray(a)).astype(dtype) for a in (origin, direction, v0, v1, v2)]
+    t, u, v = intersect_triangle(*args)
+    return (t[0], u[0], v[0]) if single else (t, u, v)
 
 
 def reference_phong(normal, to_light, to_eye, diffuse_color, specular, shininess):

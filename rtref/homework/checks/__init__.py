@@ -345,6 +345,7 @@ ARG_NAMES = {
     "schlick": ["cos_i", "n1", "n2"],
     "intersect_sphere": ["origin", "direction", "center", "radius"],
     "intersect_plane": ["origin", "direction", "point", "normal"],
+    "intersect_triangle": ["origin", "direction", "v0", "v1", "v2"],
     "phong": ["normal", "to_light", "to_eye", "diffuse_color", "specular", "shininess"],
     "shadow_origin": ["point", "normal"],
     "jittered": ["width", "height", "spp", "rng"],
