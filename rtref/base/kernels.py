@@ -14,6 +14,9 @@ refract                ``(d, n, n1 (N,), n2 (N,)) -> (t (N, 3), tir (N,) bool)``
 fresnel_dielectric     ``(cos_i (N,), n1, n2) -> (N,)`` reflectance, 1 under TIR
 intersect_sphere       ``(origin (N, 3), direction (N, 3), center (3,), radius) -> t (N,)``, inf on a miss
 intersect_plane        ``(origin, direction, point (3,), normal (3,)) -> t (N,)``, inf on a miss
+intersect_triangle     ``(origin (N, 3), direction (N, 3), v0 (N, 3), v1, v2) -> (t, u, v)`` (N,) each:
+                       ray ``i`` against triangle ``i``, ``t`` inf on a miss, ``u``, ``v`` the
+                       barycentrics of ``v1`` and ``v2`` (Möller-Trumbore)
 phong                  ``(normal, to_light, to_eye, diffuse_color (N, 3), specular (N,), shininess (N,))
                        -> (N, 3)``: ``kd C max(0, N.L) + ks max(0, R.V)^n`` per unit of light
 shadow_origin          ``(point (N, 3), normal (N, 3)) -> (N, 3)``: where shadow rays start
@@ -36,6 +39,7 @@ from rtref.materials.phong import phong
 from rtref.samplers import adaptive_sample, concentric_disk, jittered
 from rtref.shapes.planar import intersect_plane
 from rtref.shapes.sphere import intersect_sphere
+from rtref.shapes.triangle import intersect_triangle
 from rtref.util.optics import fresnel_dielectric, reflect, refract
 
 __all__ = ["Kernels", "KERNEL_NAMES"]
@@ -50,6 +54,7 @@ class Kernels:
     fresnel_dielectric: Callable = fresnel_dielectric
     intersect_sphere: Callable = intersect_sphere
     intersect_plane: Callable = intersect_plane
+    intersect_triangle: Callable = intersect_triangle
     phong: Callable = phong
     shadow_origin: Callable = shadow_origin
     jittered: Callable = jittered
