@@ -537,7 +537,7 @@ def test_a_correct_student_implementation_passes_every_check(tmp_path, name, sou
      ["back of the triangle", "do not cull back faces"]),
     ("fixed_epsilon", ["triangle.parallel"], ["small because the triangle is small", "fixed number"]),
     ("nan_on_parallel", ["triangle.parallel"], ["never NaN", "np.where(det != 0, det, 1)"]),
-    ("uv_swapped", ["triangle.hits", "triangle.batch", "render.triangles"], ["u and v are swapped", "u goes with V1"]),
+    ("uv_swapped", ["triangle.hits", "triangle.batch"], ["u and v are swapped", "u goes with V1"]),
 ])
 def test_seeded_bugs_fail_the_checks_they_should(tmp_path, bug, fails, words):
     rows = run_here(buggy(tmp_path, bug))

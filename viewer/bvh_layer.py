@@ -23,6 +23,7 @@ class BVHBoxes:
         self.shown = 0          # boxes drawn (all levels so far)
         self.bold = 0           # boxes drawn in bold (the current level)
         self._names = ("bvh:levels", "bvh:current")
+        self._drawn = False
 
     def show(self, boxes, shown, bold) -> None:
         """Draw the boxes ``boxes`` (a :class:`rtref.viewer.bvh_steps.BoxLevels`) where ``shown``,
@@ -41,9 +42,13 @@ class BVHBoxes:
             self.plotter.add_mesh(box_wireframes(boxes.lower[bold], boxes.upper[bold], boxes.level[bold]),
                                   line_width=4, name=self._names[1], show_scalar_bar=False, **style)
         self.shown, self.bold = int(shown.sum()), int(bold.sum())
+        self._drawn = True
 
     def clear(self) -> None:
-        """Remove the boxes (and the colour bar)."""
+        """Remove the boxes (and the colour bar); nothing to do when none are drawn."""
+        if not self._drawn:
+            return
+        self._drawn = False
         for name in self._names:
             self.plotter.remove_actor(name, render=False)
         if "BVH level" in getattr(self.plotter, "scalar_bars", {}):

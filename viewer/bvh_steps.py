@@ -8,7 +8,9 @@ boxes with the level they were visited at, so that the viewer can reveal them on
 step: step ``k`` shows the boxes of levels ``0 .. k``, those of level ``k`` in bold.
 
 The meshes are found through the engine's interfaces: every scene object whose shape has a
-``bvh`` (:func:`rtref.viewer.scene_kinds.shape_of`), whatever its type name.
+``bvh`` (:func:`rtref.viewer.scene_kinds.shape_of`), whatever its type name. A mesh's BVH
+lives in a frame of its own, moved into the scene by the shape's ``offset``
+(:class:`rtref.shapes.mesh.Mesh`): rays are moved into that frame, boxes out of it.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rtref.viewer.ray_layers import is_shadow_kind
 from rtref.viewer.scene_kinds import shape_of
 
 __all__ = ["BoxLevels", "visited_boxes", "mesh_bvhs", "first_mesh_ray"]
@@ -70,13 +73,14 @@ class BoxLevels:
         return int(at.sum()), int(self.triangles[at].sum())
 
 
-def mesh_bvhs(scene) -> dict[int, object]:
-    """The BVH of every scene object that has one, by object index."""
+def mesh_bvhs(scene) -> dict[int, tuple[object, np.ndarray]]:
+    """The BVH of every scene object that has one, with the offset (3,) of its frame, by object index."""
     out = {}
     for i, record in enumerate(scene.objects):
-        bvh = getattr(shape_of(record), "bvh", None)
+        shape = shape_of(record)
+        bvh = getattr(shape, "bvh", None)
         if bvh is not None:
-            out[i] = bvh
+            out[i] = (bvh, np.asarray(getattr(shape, "offset", np.zeros((1, 3))), np.float64).reshape(-1, 3)[0])
     return out
 
 
@@ -98,10 +102,10 @@ def visited_boxes(scene, origin, direction, bvhs: dict | None = None) -> BoxLeve
     bvhs = mesh_bvhs(scene) if bvhs is None else bvhs
     o, d = np.asarray(origin, np.float64), np.asarray(direction, np.float64)
     parts = []
-    for index, bvh in bvhs.items():
-        for level, nodes in enumerate(bvh.visits(o, d)):
+    for index, (bvh, offset) in bvhs.items():
+        for level, nodes in enumerate(bvh.visits(o - offset, d)):
             nodes = np.asarray(nodes, dtype=np.int64)
-            parts.append((bvh.lower[nodes], bvh.upper[nodes], np.full(len(nodes), level),
+            parts.append((bvh.lower[nodes] + offset, bvh.upper[nodes] + offset, np.full(len(nodes), level),
                           np.full(len(nodes), index), nodes, leaf_sizes(bvh, nodes)))
     if not parts:
         empty = np.zeros((0, 3))
@@ -113,12 +117,16 @@ def visited_boxes(scene, origin, direction, bvhs: dict | None = None) -> BoxLeve
 
 def leaf_sizes(bvh, nodes) -> np.ndarray:
     """The number of triangles in each of ``nodes`` that is a leaf, 0 for inner nodes."""
-    return np.asarray(bvh.leaf_size()[nodes], dtype=np.int64)
+    return np.asarray(bvh.size[nodes], dtype=np.int64)  # a leaf's triangle count; 0 for inner nodes
 
 
 def first_mesh_ray(tree, bvhs) -> int | None:
-    """The first ray of ``tree`` (in its order) whose hit is on one of the objects of ``bvhs``; None if none."""
-    for node in tree.nodes:
-        if node.hit and node.object_index in bvhs:
-            return node.index
+    """The first ray of ``tree`` (in its order) whose hit is on one of the objects of ``bvhs``; None if none.
+
+    Eye, reflection and transmission rays come before shadow rays (whose "hit" is a blocker:
+    their traversal looks for any hit, not the nearest, so its boxes are not those drawn).
+    """
+    hits = [node for node in tree.nodes if node.hit and node.object_index in bvhs]
+    for node in sorted(hits, key=lambda n: (is_shadow_kind(n.kind), n.index)):
+        return node.index
     return None

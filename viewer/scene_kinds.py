@@ -55,7 +55,11 @@ def shape_frame(shape) -> tuple[np.ndarray, float] | None:
     shapes, which are framed around the rays' hits on them instead."""
     if not is_curved(shape):
         return None
-    center, radius = shape_of(shape).bounding_sphere(0)
+    try:
+        center, radius = shape_of(shape).bounding_sphere(0)
+    except NotImplementedError:     # a curved shape that emits no light: the sphere around its box
+        lo, hi = shape_bounds(shape)
+        center, radius = (lo + hi) / 2, float(np.linalg.norm(hi - lo)) / 2
     return np.asarray(center, float), 1.6 * float(radius)
 
 
@@ -65,8 +69,11 @@ def is_curved(shape) -> bool:
 
 
 def is_smooth(shape) -> bool:
-    """True for a shape drawn with smooth shading: a curved one, or a mesh whose normals are interpolated."""
-    return is_curved(shape) or bool(getattr(shape, "smooth", False))
+    """True for a shape drawn with smooth shading: a curved one, but of the shapes made of triangles
+    (:func:`shape_triangles`) only those whose record asks for interpolated normals (``smooth``)."""
+    if getattr(shape_of(shape), "triangles", None) is not None:
+        return bool(getattr(shape, "smooth", False))
+    return is_curved(shape)
 
 
 def shape_triangles(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:

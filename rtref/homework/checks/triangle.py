@@ -336,6 +336,6 @@ def vectorized(hw, ctx):
             "intersect_triangle", 3, kind="render")
 def render_triangles(hw, ctx):
     return compare_render(hw, ctx, "triangles.toml", ("intersect_triangle",), max_depth=4,
-                          hint="Holes along the edges of the mesh are rays that slip through (u > 0 instead of "
-                               "u >= 0); a glass mesh that looks opaque or dark inside has lost its back faces; "
-                               "wrong u, v give wrong smooth normals.")
+                          hint="A glass mesh that looks wrong inside has lost its back faces (the rays inside "
+                               "meet only those); hits behind the origin or at the wrong t show surfaces that "
+                               "are not there.")
