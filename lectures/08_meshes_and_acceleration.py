@@ -161,7 +161,7 @@ t, u, v = intersect_triangle(origin, direction, *(np.tile(c, (gx.size, 1)) for c
 hit = np.isfinite(t)
 print(f"{n_grid}x{n_grid} rays, {hit.sum():,} hit, all at t = 2: {np.allclose(t[hit], 2.0)}; "
       f"u + v <= 1 at every hit: {bool(np.all(u[hit] + v[hit] <= 1 + 1e-12))}")
-colors = np.where(hit[:, None], np.column_stack([1 - u - v, u, v]), 0.15).reshape(n_grid, n_grid, 3)
+colors = np.where(hit[:, None], np.clip(np.column_stack([1 - u - v, u, v]), 0, 1), 0.15).reshape(n_grid, n_grid, 3)
 
 # the barycentrics of every point of the plane (an affine map), for the signs
 E = np.column_stack([V[1, :2] - V[0, :2], V[2, :2] - V[0, :2]])
@@ -228,10 +228,10 @@ lec.save(fig, "08_smooth_normals.png")
 # and the triangles of the leaves it reaches, dropping every box farther than the nearest
 # hit found so far. Both find the same hits (checked below). Times are CPU seconds per ray,
 # the best of a few runs, with the fitted slope of `log time` against `log F` over the larger
-# meshes (where the fixed cost of a call no longer dominates): brute force grows at least as
-# `F` (faster once its arrays of pairs outgrow the caches), the BVH's cost grows slowly,
-# about as the depth of the tree. The third line is a whole render through the BVH,
-# shading and shadow rays included.
+# meshes (where the fixed cost of a call no longer dominates): brute force grows in
+# proportion to `F`, give or take what the caches and the other work of a shared machine do
+# to the timings, while the BVH's cost grows slowly, about as the depth of the tree. The
+# third line is a whole render through the BVH, shading and shadow rays included.
 
 # %%
 W, H = lec.pick(96, 24), lec.pick(72, 18)
