@@ -124,6 +124,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
     bands = _tiles(settings, tile_rows, workers, scheduler)
+    accelerators = prepare_shapes(scene)
     start = time.perf_counter()
     image, spp_image, totals = _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler,
                                              progress)
@@ -141,7 +142,26 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         "importance": settings.importance, "workers": workers, "tiles": len(bands),
         "kernels_replaced": kernels.replaced(),
     }
+    if accelerators:
+        stats["meshes"] = accelerators
     return RenderResult(image, stats, spp_image)
+
+
+def prepare_shapes(scene) -> dict:
+    """What the shapes build before the tiles (a mesh's BVH), once, so that every tile shares it; its stats.
+
+    A shape class with a ``prepare(records)`` classmethod builds there; the built structures
+    travel with the scene to the tiles and the worker processes. Nothing is built for a scene
+    without such shapes (spheres and planes need nothing).
+    """
+    from rtref.shapes import SHAPES
+
+    stats = {}
+    for name, cls in SHAPES.items():
+        records = [o for o in scene.objects if o.type == name]
+        if records and hasattr(cls, "prepare"):
+            stats.update(cls.prepare(records))
+    return stats
 
 
 def render_band(scene, settings, effects, kernels, band):

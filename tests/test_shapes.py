@@ -14,7 +14,8 @@ import pytest
 from hypothesis import assume, given, reject, settings, strategies as st
 
 import rtref
-from rtref.scene.schema import Array, Bool, Choice, Invalid, Name, Number, key_of, keys_of
+from rtref.scene.model import OptionalBool, Scale
+from rtref.scene.schema import LENGTH, Array, Bool, Choice, Invalid, Name, Number, key_of, keys_of
 from rtref.scene.types import record_types
 from rtref.shapes import SHAPES
 from rtref.shapes.sphere import Spheres
@@ -64,13 +65,36 @@ def values(check):
         return st.booleans()
     if isinstance(check, Name):
         return st.just("m")
+    if isinstance(check, Scale):
+        return st.one_of(numbers(LENGTH), st.tuples(*[numbers(LENGTH)] * 3).map(list))
+    if isinstance(check, OptionalBool):
+        return st.booleans()
     raise TypeError(f"no strategy for the checker {check!r}: add one to tests/test_shapes.py")
 
 
+def closed_meshes():
+    """``vertices`` and ``faces`` of a closed mesh: an icosahedron subdivided 0 to 2 times, or a box."""
+    import trimesh
+
+    def mesh(kind):
+        m = trimesh.creation.icosphere(subdivisions=kind) if kind < 3 else trimesh.creation.box()
+        return {"vertices": m.vertices.tolist(), "faces": m.faces.tolist()}
+
+    return st.integers(0, 3).map(mesh)
+
+
 def tables(record_cls, skip=("velocity",)):
-    """Scene-format tables of one record type; motion (``velocity``) belongs to the world, not the shape."""
-    return st.fixed_dictionaries({name: values(key_of(f).checker) for name, f in keys_of(record_cls).items()
-                                  if name not in skip})
+    """Scene-format tables of one record type; motion (``velocity``) belongs to the world, not the shape.
+
+    A mesh's geometry is drawn whole (:func:`closed_meshes`), not key by key.
+    """
+    keys = keys_of(record_cls)
+    geometry = {"file", "vertices", "faces"} if "vertices" in keys else set()
+    table = st.fixed_dictionaries({name: values(key_of(f).checker) for name, f in keys.items()
+                                   if name not in skip and name not in geometry})
+    if geometry:
+        return st.tuples(table, closed_meshes()).map(lambda pair: pair[0] | pair[1])
+    return table
 
 
 def load(kind: str, items: list[dict]) -> list:
@@ -83,13 +107,22 @@ def load(kind: str, items: list[dict]) -> list:
     records = []
     for k, item in enumerate(items):
         cls = record_types(kind)[item["type"]]
-        table = {name: unit_vector(v) if _is_direction(cls, name) else _as_value(v)
-                 for name, v in item.items() if name != "type"}
+        table = {name: _checked(cls, name, v) for name, v in item.items() if name != "type"}
         try:
             records.append(cls(**table).checked(f"{kind}[{k}]", item))
         except Invalid:              # e.g. a rectangle's up parallel to its normal
             reject()
     return records
+
+
+def _checked(cls, name, v):
+    """The value as the record holds it: directions unit, vectors tuples, other kinds through their checker."""
+    check = key_of(keys_of(cls)[name]).checker
+    if _is_direction(cls, name):
+        return unit_vector(v)
+    if isinstance(check, (Array, Number, Choice, Bool, Name)):
+        return _as_value(v)
+    return check.check(v, name)
 
 
 def _is_direction(cls, name) -> bool:
@@ -161,9 +194,14 @@ def _example(cls):
     """One fixed instance of ``cls``: each key's value taken as the middle of its strategy's range."""
     item = {}
     directions_seen = 0
+    if "vertices" in keys_of(cls.record):
+        import trimesh
+
+        m = trimesh.creation.icosphere(subdivisions=1)
+        item = {"vertices": m.vertices.tolist(), "faces": m.faces.tolist()}
     for name, f in keys_of(cls.record).items():
         check = key_of(f).checker
-        if name == "velocity":
+        if name == "velocity" or name in item:
             continue
         if isinstance(check, Array) and check.unit:
             item[name] = [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]][directions_seen % 3]

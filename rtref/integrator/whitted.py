@@ -190,14 +190,15 @@ class Tracer:
         """Radiance of each pixel sample, (n_samples, 3) float64, from the batch of eye rays."""
         radiance = np.zeros((n_samples, 3))
         for depth in range(self.max_depth + 1):
-            t, obj = self.world.nearest(rays.origin, rays.direction, rays.time)      # intersect
+            primitive = np.full(len(rays.origin), -1, np.intp) if self.world.primitives else None
+            t, obj = self.world.nearest(rays.origin, rays.direction, rays.time, primitive)  # intersect
             hit = np.isfinite(t)
             miss = np.flatnonzero(~hit)
             accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * self.background)
             self.recorder.misses(rays, miss, self.background)
             idx = np.flatnonzero(hit)                                                 # compact
             rays = rays.take(idx)
-            hits = self.surface(rays, t[idx], obj[idx])
+            hits = self.surface(rays, t[idx], obj[idx], None if primitive is None else primitive[idx])
             self.recorder.hits(rays, hits)
             contribution = rays.weight[:, None] * self.shading.shade(rays, hits)     # shade
             accumulate(radiance, rays.sample, contribution)
@@ -209,9 +210,13 @@ class Tracer:
                 break
         return radiance
 
-    def surface(self, rays: RayBatch, t, obj) -> Hits:
-        """Hit points ``P = O + t D``, their normals, mirror directions and offset origins."""
-        point, ng, ns = self.world.surface(rays.origin + t[:, None] * rays.direction, obj, rays.time)
+    def surface(self, rays: RayBatch, t, obj, primitive=None) -> Hits:
+        """Hit points ``P = O + t D``, their normals, mirror directions and offset origins.
+
+        ``primitive``: the triangle of each hit on a mesh (:meth:`rtref.shapes.world.World.nearest`).
+        """
+        point, ng, ns = self.world.surface(rays.origin + t[:, None] * rays.direction, obj, rays.time,
+                                           primitive)
         inside = dot(rays.direction, ng) > 0
         normal = np.where(inside[:, None], -ns, ns)
         offset = offset_scale(point)[:, None] * normal

@@ -15,6 +15,7 @@ from __future__ import annotations
 import difflib
 import os
 import tomllib
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
@@ -28,7 +29,7 @@ from rtref.scene.schema import (
 )
 from rtref.scene.types import record_types
 
-__all__ = ["load_scene", "type_keys", "error"]
+__all__ = ["load_scene", "type_keys", "error", "SceneWarning"]
 
 TOP_KEYS = ("render", "camera", "materials", "lights", "objects")
 
@@ -93,14 +94,17 @@ def _check_material(name: str, path: str, materials: Mapping[str, Material]) -> 
     raise Invalid(path, f"undefined material {name!r} ({hint}defined: {quoted(materials)})")
 
 
-def _object(raw: Any, path: str, materials: Mapping[str, Material]) -> Record:
+def _object(raw: Any, path: str, materials: Mapping[str, Material], base: str | None) -> Record:
     shape = _typed(raw, path, "objects")
     _check_material(shape.material, join(path, "material"), materials)
-    return shape
+    return shape.resolved(path, base)
 
 
-def _scene(data: Any, source: str | None) -> Scene:
-    """The whole scene from the top-level table; every table is optional."""
+def _scene(data: Any, source: str | None, base: str | None = None) -> Scene:
+    """The whole scene from the top-level table; every table is optional.
+
+    ``base``: the directory that the files a scene names (meshes) are relative to.
+    """
     top = expect_table(data, "")
     for name in top:
         if name not in TOP_KEYS:
@@ -112,7 +116,7 @@ def _scene(data: Any, source: str | None) -> Scene:
         materials=materials,
         lights=tuple(_typed(item, path, "lights")
                      for item, path in expect_array(top.get("lights", []), "lights")),
-        objects=tuple(_object(item, path, materials)
+        objects=tuple(_object(item, path, materials, base)
                       for item, path in expect_array(top.get("objects", []), "objects")),
         source=source,
     )
@@ -171,15 +175,32 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     rtref.scene.errors.SceneError: x.toml: camera: unknown key 'fvo' (did you mean 'fov'?)
     """
     if isinstance(path_or_dict, Mapping):
-        origin, source, data = name or "<scene>", name, path_or_dict
+        origin, source, data, base = name or "<scene>", name, path_or_dict, None
     elif isinstance(path_or_dict, (str, os.PathLike)):
         source = os.fspath(path_or_dict)
         origin = name or source
         data = _read_toml(path_or_dict, origin)
+        base = os.path.dirname(os.path.abspath(source))
     else:
         raise SceneError(f"{name or '<scene>'}: expected a TOML file path or a dict, "
                          f"{got(path_or_dict)}")
     try:
-        return _scene(data, name or source)
+        scene = _scene(data, name or source, base)
     except Invalid as problem:
         raise error(origin, problem) from None
+    _warn_open_glass(scene, origin)
+    return scene
+
+
+def _warn_open_glass(scene: Scene, origin: str) -> None:
+    """A transparent mesh that is not closed has no inside to refract into: say so (it still renders)."""
+    for i, shape in enumerate(scene.objects):
+        data = getattr(shape, "data", None)
+        if data is not None and not data.closed and scene.materials[shape.material].transmission > 0:
+            warnings.warn(f"{origin}: objects[{i}]: the mesh {data.origin} is not closed, so the "
+                          f"transparent material {shape.material!r} has no inside (it renders as a "
+                          f"thin sheet)", SceneWarning, stacklevel=3)
+
+
+class SceneWarning(UserWarning):
+    """A scene that loads and renders, but probably not as meant (an open glass mesh)."""

@@ -18,10 +18,13 @@ import dataclasses
 from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
+import numpy as np
+
 from rtref.samplers import SAMPLERS as PIXEL_SAMPLERS
+from rtref.scene.meshes import MeshData, Rows, mesh_from_arrays, read_mesh_file
 from rtref.scene.schema import (
     BOOLEAN, BRIGHTNESS, COEFFICIENT, COLOR, COORDINATE, DIRECTION, FRACTION, LENGTH, SIZE,
-    VECTOR, Array, Choice, Invalid, Key, Name, Number, Table, as_given, count, join,
+    VECTOR, Array, Choice, Invalid, Key, Name, Number, Table, as_given, count, got, join,
     orthogonal_up, parallel, show,
 )
 
@@ -30,7 +33,7 @@ Vec3 = tuple[float, float, float]
 __all__ = [
     "RenderSettings", "Camera", "Checker", "Material",
     "PointLight", "DirectionalLight", "RectLight", "DiskLight", "SphereLight", "LightRecord",
-    "Sphere", "Plane", "Rect", "Disk", "Shape", "Scene", "Record", "TypedSection",
+    "Sphere", "Plane", "Rect", "Disk", "MeshObject", "Shape", "Scene", "Record", "TypedSection",
     "typed_section", "replace",
 ]
 
@@ -38,9 +41,12 @@ _MISSING = dataclasses.MISSING
 WORLD = "world units"
 
 
-def key(default: Any = _MISSING, *, check, doc: str, unit: str | None = None):
-    """A dataclass field that is a key of the scene format (no ``default``: required)."""
-    return field(default=default, metadata={"key": Key(check, doc, unit)})
+def key(default: Any = _MISSING, *, check, doc: str, unit: str | None = None, compare: bool = True):
+    """A dataclass field that is a key of the scene format (no ``default``: required).
+
+    ``compare=False`` for keys whose values are arrays (a mesh's ``vertices``), which records do not compare.
+    """
+    return field(default=default, compare=compare, metadata={"key": Key(check, doc, unit)})
 
 
 class Record:
@@ -52,6 +58,10 @@ class Record:
         Raises :class:`rtref.scene.schema.Invalid`; may return a corrected copy (a
         rectangle's ``up`` made orthogonal to its ``normal``).
         """
+        return self
+
+    def resolved(self, path: str, base: str | None) -> Record:
+        """The record with the files it names read (``base``: the scene file's directory, or None)."""
         return self
 
 
@@ -384,7 +394,93 @@ class Disk(Record):
     type: str = field(default="disk", init=False)
 
 
-Shape = Sphere | Plane | Rect | Disk
+class Scale:
+    """A number (the same along every axis) or three, ``[sx, sy, sz]``; each > 0."""
+
+    def check(self, value: Any, path: str) -> tuple[float, float, float]:
+        if isinstance(value, (list, tuple, np.ndarray)):
+            return SCALES.check(value, path)
+        x = LENGTH.check(value, path)
+        return (x, x, x)
+
+    def describe(self) -> str:
+        return f"float or {SCALES.describe()}"
+
+
+SCALES = Array(("sx", "sy", "sz"), LENGTH)
+
+
+class OptionalBool:
+    """``true``, ``false``, or absent (None: decided by the data)."""
+
+    def check(self, value: Any, path: str) -> bool:
+        return BOOLEAN.check(value, path)
+
+    def describe(self) -> str:
+        return "boolean (default: true where the file has vertex normals)"
+
+
+class MeshFile:
+    """The path of a mesh file (a non-empty string)."""
+
+    def check(self, value: Any, path: str) -> str:
+        if not isinstance(value, str) or not value:
+            raise Invalid(path, f"expected the path of a mesh file, {got(value)}")
+        return value
+
+    def describe(self) -> str:
+        return "path (.obj, .ply, .stl, .off)"
+
+
+@dataclass(frozen=True)
+class MeshObject(Record):
+    """A triangle mesh from a file (OBJ, PLY, STL, OFF) or from arrays, scaled, rotated, then moved to ``position``.
+
+    A point ``v`` of the file is at ``position + R_z R_y R_x (s * v)`` in the scene, ``R_a``
+    the rotations by ``rotate`` degrees about the axes. The geometry is read and checked
+    when the scene is loaded (:mod:`rtref.scene.meshes`) and kept in ``data``.
+    """
+
+    material: str = _material()
+    file: str | None = key(None, check=MeshFile(), doc=(
+        "the mesh file, relative to the scene file; faces of more than three vertices are "
+        "triangulated, triangles of zero area dropped (counted in the render's stats)"))
+    vertices: Any = key(None, check=Rows(3), compare=False, doc=(
+        "instead of `file`, in a scene given as a dict: the vertices, (V, 3)"))
+    faces: Any = key(None, check=Rows(3, integer=True), compare=False, doc=(
+        "with `vertices`: the triangles as indices into them, (F, 3), counter-clockwise seen from outside"))
+    position: Vec3 = key((0.0, 0.0, 0.0), check=VECTOR, unit=WORLD,
+                         doc="translation, applied after the scale and the rotation")
+    scale: Vec3 = key((1.0, 1.0, 1.0), check=Scale(), doc="a number or [sx, sy, sz]")
+    rotate: Vec3 = key((0.0, 0.0, 0.0), check=Array(("x", "y", "z"), Number(finite=(-1e4, 1e4))),
+                       unit="degrees", doc="rotations about x, then y, then z")
+    smooth: bool | None = key(None, check=OptionalBool(), doc=(
+        "interpolate vertex normals (those of the file, else area-weighted ones); "
+        "default: true where the file has vertex normals"))
+    velocity: Vec3 = _velocity()
+    type: str = field(default="mesh", init=False)
+    data: MeshData | None = field(default=None, compare=False, repr=False)
+
+    def checked(self, path: str, table: Mapping) -> MeshObject:
+        """Exactly one of ``file`` and ``vertices`` with ``faces``."""
+        if (self.file is None) == (self.vertices is None):
+            raise Invalid(path, "expected either 'file' or 'vertices' with 'faces', "
+                                f"got {'both' if self.file is not None else 'neither'}")
+        if (self.vertices is None) != (self.faces is None):
+            missing = "faces" if self.faces is None else "vertices"
+            raise Invalid(path, f"missing required key {missing!r} ('vertices' and 'faces' go together)")
+        if self.vertices is not None:
+            return replace(self, data=mesh_from_arrays(self.vertices, self.faces, path))
+        return self
+
+    def resolved(self, path: str, base: str | None) -> MeshObject:
+        """The mesh file read, relative to ``base`` (see :func:`rtref.scene.meshes.read_mesh_file`)."""
+        if self.data is not None:
+            return self
+        return replace(self, data=read_mesh_file(self.file, base, join(path, "file")))
+
+
+Shape = Sphere | Plane | Rect | Disk | MeshObject
 
 
 # --------------------------------------------------------------------------- typed sections

@@ -5,9 +5,10 @@ instances of that type. The scene loader, the world, the viewer and the generate
 it; adding a shape is one new module here and one line below.
 """
 
+from rtref.shapes.mesh import Mesh
 from rtref.shapes.planar import Disks, Planes, Rects
 from rtref.shapes.sphere import Spheres
 
-__all__ = ["SHAPES", "Spheres", "Planes", "Rects", "Disks"]
+__all__ = ["SHAPES", "Spheres", "Planes", "Rects", "Disks", "Mesh"]
 
-SHAPES = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks}
+SHAPES = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks, "mesh": Mesh}

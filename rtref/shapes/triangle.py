@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["intersect_triangle", "intersect_watertight", "Shear", "shear_rays", "watertight_pairs"]
+__all__ = ["intersect_triangle", "intersect_watertight", "Shear", "watertight_pairs", "edge_functions_t"]
 
 
 def intersect_triangle(origin, direction, v0, v1, v2):
@@ -95,11 +95,6 @@ class Shear:
         self.kx, self.ky, self.kz = kx, ky, kz
 
 
-def shear_rays(direction) -> Shear:
-    """The :class:`Shear` of each ray of ``direction`` (N, 3)."""
-    return Shear(direction)
-
-
 def watertight_pairs(origin, shear: Shear, ray, v0, v1, v2):
     """The watertight test on pairs: ray ``ray[j]`` (of ``origin``, ``shear``) against triangle ``j``.
 
@@ -141,6 +136,11 @@ def watertight_pairs(origin, shear: Shear, ray, v0, v1, v2):
         return a[rows, k[0]] - sx * az, a[rows, k[1]] - sy * az, az
 
     (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(v0), sheared(v1), sheared(v2)
+    return edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz)
+
+
+def edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz):
+    """``(t, u, v)`` from the sheared vertices of :func:`watertight_pairs` (its notes give the formulas)."""
     U, V, W = cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax
     if U.dtype != np.float64:
         zero = (U == 0) | (V == 0) | (W == 0)

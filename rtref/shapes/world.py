@@ -52,7 +52,7 @@ def _moved(shape, t: float):
     """The object where it is at time ``t``: its position key moved by ``velocity * t``."""
     if not t or not any(shape.velocity):
         return shape
-    key = "point" if hasattr(shape, "point") else "center"
+    key = next(k for k in ("point", "center", "position") if hasattr(shape, k))
     return replace(shape, **{key: tuple(x + v * t for x, v in zip(getattr(shape, key), shape.velocity))})
 
 
@@ -86,6 +86,7 @@ class World:
                 self.group_of[ids] = len(self.groups)
                 self.local_index[ids] = np.arange(len(ids))
                 self.groups.append((cls([objects[i] for i in ids], self.dtype, kernels), np.asarray(ids)))
+        self.primitives = any(getattr(shapes, "primitives", False) for shapes, _ in self.groups)
 
     def _motion(self, ids, time):
         """The :class:`Motion` of the objects ``ids`` at the rays' times, or None."""
@@ -104,35 +105,40 @@ class World:
             return point - np.take(self.velocity, obj, axis=0) * self.instant
         return point - np.take(self.velocity, obj, axis=0) * time[:, None]
 
-    def nearest(self, origin: np.ndarray, direction: np.ndarray, time=None):
+    def nearest(self, origin: np.ndarray, direction: np.ndarray, time=None, primitive=None):
         """The nearest hit of each ray: ``t`` (N,), ``inf`` on a miss, and the object id (N,), -1 on a miss.
 
         ``time`` (N,): the rays' times, for moving objects (None: the scene at ``t = 0``).
+        ``primitive`` (N,) int, where given (when :attr:`primitives`), receives the part of the
+        object hit where the object has parts (the triangle of a mesh), for :meth:`surface`.
         """
         o, d = np.asfortranarray(origin), np.asfortranarray(direction)   # contiguous coordinates
         t_best = np.full(len(origin), np.inf, dtype=self.dtype)
         obj = np.full(len(origin), -1, dtype=np.intp)
         for shapes, ids in self.groups:
-            shapes.nearest(o, d, self._motion(ids, time), (t_best, obj, ids))
+            so_far = (t_best, obj, ids, primitive) if getattr(shapes, "primitives", False) else (t_best, obj, ids)
+            shapes.nearest(o, d, self._motion(ids, time), so_far)
         return t_best, obj
 
-    def surface(self, point: np.ndarray, obj: np.ndarray, time=None) -> Surface:
+    def surface(self, point: np.ndarray, obj: np.ndarray, time=None, primitive=None) -> Surface:
         """The surface at hit points ``point[i]`` on objects ``obj[i]`` (see :class:`rtref.base.shape.Surface`).
 
         With ``time``, each object is where it is at the ray's time (found at rest, moved back).
+        ``primitive``: the parts hit, as :meth:`nearest` gave them (meshes need them).
         """
         if time is not None:
             shift = np.take(self.velocity, obj, axis=0) * time[:, None]
-            s = self.surface(point - shift, obj)
+            s = self.surface(point - shift, obj, primitive=primitive)
             return Surface(s.point + shift, s.geometric_normal, s.shading_normal)
         if len(self.groups) == 1:
-            return self.groups[0][0].surface(point, self.local_index[obj])
+            return self._group_surface(self.groups[0][0], point, self.local_index[obj], primitive)
         refined, ng = np.empty_like(point), np.empty_like(point)
         own = []                      # the groups that shade with normals of their own (smooth meshes)
         group = self.group_of[obj]
         for k, (shapes, _) in enumerate(self.groups):
             rows = np.flatnonzero(group == k)
-            s = shapes.surface(np.take(point, rows, axis=0), self.local_index[obj[rows]])
+            s = self._group_surface(shapes, np.take(point, rows, axis=0), self.local_index[obj[rows]],
+                                    None if primitive is None else primitive[rows])
             refined[rows], ng[rows] = s.point, s.geometric_normal
             if s.shading_normal is not s.geometric_normal:
                 own.append((rows, s.shading_normal))
@@ -140,6 +146,12 @@ class World:
         for rows, normal in own:
             ns[rows] = normal
         return Surface(refined, ng, ns)
+
+    @staticmethod
+    def _group_surface(shapes, point, index, primitive):
+        if getattr(shapes, "primitives", False):
+            return shapes.surface(point, index, primitive)
+        return shapes.surface(point, index)
 
     def transmittance(self, origin, direction, tmax, kt: np.ndarray, time=None) -> np.ndarray:
         """Shadow-ray transmittance: the product of ``kt`` over every object met in ``(0, tmax)``.

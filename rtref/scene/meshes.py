@@ -1,0 +1,173 @@
+"""The geometry of a mesh object: read from a file (OBJ, PLY, STL, OFF) or given as arrays, and checked.
+
+A ``type = "mesh"`` object names a ``file`` (relative to the scene file) or, in a scene
+given as a dict, passes ``vertices`` (V, 3) and ``faces`` (F, 3). Either way the geometry
+becomes a :class:`MeshData`: vertices, triangles and (where the file has them) vertex normals,
+checked once, when the scene is loaded, with the scene format's one-line errors:
+
+- a file that is missing or that trimesh cannot read;
+- faces that index vertices that do not exist;
+- faces of more than three vertices are triangulated (by trimesh, as a fan), faces of fewer
+  refused;
+- triangles of zero area are dropped (their count is kept: ``MeshData.degenerate``, and the
+  render's stats report it), and a mesh with no triangle left is refused.
+
+Whether the mesh is closed (every edge shared by exactly two faces) is kept too: a glass
+mesh that is not closed has no inside, which the loader warns about.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rtref.scene.schema import Invalid, got
+
+__all__ = ["MeshData", "Rows", "read_mesh_file", "mesh_from_arrays"]
+
+FORMATS = ("obj", "ply", "stl", "off")
+
+
+@dataclass(frozen=True)
+class Rows:
+    """An array of rows of ``width`` numbers (a list of lists, or an ndarray), for ``vertices`` and ``faces``."""
+
+    width: int = 3
+    integer: bool = False
+
+    def check(self, value, path: str) -> np.ndarray:
+        kind = "integers" if self.integer else "numbers"
+        expected = f"expected an array of rows of {self.width} {kind}"
+        if not isinstance(value, (list, tuple, np.ndarray)):
+            raise Invalid(path, f"{expected}, {got(value)}")
+        try:
+            array = np.asarray(value)
+        except ValueError:
+            raise Invalid(path, f"{expected}, got rows of different lengths") from None
+        if array.ndim != 2 or array.shape[1] != self.width:
+            raise Invalid(path, f"{expected}, got an array of shape {array.shape}")
+        if self.integer:
+            if array.size and not np.issubdtype(array.dtype, np.integer):
+                raise Invalid(path, f"{expected}, got {array.dtype} values")
+            array = array.astype(np.int64)
+        else:
+            if array.size and not np.issubdtype(array.dtype, np.number) or np.issubdtype(array.dtype, np.bool_):
+                raise Invalid(path, f"{expected}, got {array.dtype} values")
+            array = array.astype(np.float64)
+            bad = ~np.isfinite(array)
+            if bad.any():
+                i, j = np.argwhere(bad)[0]
+                raise Invalid(f"{path}[{i}][{j}]", f"must be finite, got {array[i, j]!r}")
+        array.setflags(write=False)
+        return array
+
+    def describe(self) -> str:
+        return f"array of [{', '.join('abc' if self.integer else 'xyz')}] rows" if self.width == 3 else "array"
+
+
+@dataclass(eq=False)
+class MeshData:
+    """A checked triangle mesh in the coordinates of its file.
+
+    Attributes
+    ----------
+    vertices : ndarray, shape (V, 3), float64
+    faces : ndarray, shape (F, 3), int64
+        Counter-clockwise seen from outside (the outward normal is ``(v1 - v0) x (v2 - v0)``).
+    normals : ndarray, shape (V, 3), or None
+        Vertex normals from the file, if it has them.
+    degenerate : int
+        Triangles of zero area dropped.
+    closed : bool
+        Every edge is shared by exactly two faces (the mesh has an inside).
+    origin : str
+        Where it came from (the file's path, or "arrays"), for messages.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray | None
+    degenerate: int
+    closed: bool
+    origin: str
+    cache: dict = field(default_factory=dict, repr=False)   # BVHs by transform, built once
+
+
+def _closed(faces: np.ndarray) -> bool:
+    """Every undirected edge used by exactly two faces."""
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    return bool(np.all(counts == 2))
+
+
+def checked_mesh(vertices, faces, normals, path: str, origin: str) -> MeshData:
+    """The mesh after the checks of the module notes; raises :class:`Invalid` at ``path``."""
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    if len(faces) == 0 or len(vertices) == 0:
+        raise Invalid(path, f"the mesh {origin} has no triangles")
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        bad = int(np.flatnonzero((faces < 0).any(axis=1) | (faces >= len(vertices)).any(axis=1))[0])
+        raise Invalid(path, f"face {bad} of {origin} indexes vertices {faces[bad].tolist()}, "
+                            f"but there are {len(vertices)} vertices (indices 0 to {len(vertices) - 1})")
+    v0, v1, v2 = (vertices[faces[:, k]] for k in range(3))
+    area2 = np.linalg.norm(np.cross(v1 - v0, v2 - v0), axis=1)
+    keep = area2 > 0
+    if not keep.any():
+        raise Invalid(path, f"the mesh {origin} has no triangle of non-zero area "
+                            f"({len(faces)} degenerate)")
+    faces = faces[keep]
+    if normals is not None:
+        normals = np.asarray(normals, dtype=np.float64)
+        length = np.linalg.norm(normals, axis=1)
+        normals = normals / np.where(length > 0, length, 1)[:, None] if len(normals) == len(vertices) else None
+    return MeshData(vertices, faces, normals, int((~keep).sum()), _closed(faces), origin)
+
+
+def mesh_from_arrays(vertices: np.ndarray, faces: np.ndarray, path: str) -> MeshData:
+    """The :class:`MeshData` of arrays given in a scene dict."""
+    return checked_mesh(vertices, faces, None, path, "of the arrays given")
+
+
+def read_mesh_file(name: str, base: str | None, path: str) -> MeshData:
+    """Read and check the mesh file ``name`` (relative to the directory ``base``, the scene file's).
+
+    Faces of more than three vertices are triangulated by trimesh (a fan); trimesh is told
+    not to merge or reorder anything (``process=False``), so the triangles are the file's.
+    """
+    full = os.path.join(base, name) if base and not os.path.isabs(name) else name
+    extension = os.path.splitext(name)[1].lower().lstrip(".")
+    if extension not in FORMATS:
+        raise Invalid(path, f"expected a mesh file ending in {', '.join('.' + f for f in FORMATS)}, "
+                            f"got {name!r}")
+    if not os.path.isfile(full):
+        raise Invalid(path, f"mesh file not found: {full}")
+    import trimesh   # read only when a scene has a mesh file
+
+    try:
+        mesh = trimesh.load_mesh(full, file_type=extension, process=False)
+    except Exception as err:    # trimesh raises many kinds for a file it cannot parse
+        raise Invalid(path, f"cannot read the mesh file {full}: {type(err).__name__}: {err}") from None
+    if isinstance(mesh, trimesh.Scene):
+        geometries = list(mesh.geometry.values())
+        if not geometries:
+            raise Invalid(path, f"the mesh file {full} has no triangles")
+        mesh = trimesh.util.concatenate(geometries)
+    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))))
+    if faces.ndim != 2 or faces.shape[1:] != (3,):
+        raise Invalid(path, f"the mesh file {full} has faces of {faces.shape[1:]} vertices, expected triangles")
+    normals = None
+    if "vertex_normals" in mesh._cache or _file_has_normals(mesh):
+        normals = np.asarray(mesh.vertex_normals)
+    return checked_mesh(mesh.vertices, faces, normals, path, full)
+
+
+def _file_has_normals(mesh) -> bool:
+    """Whether trimesh read vertex normals from the file (rather than computing them)."""
+    cache = getattr(mesh, "_cache", None)
+    try:
+        return cache is not None and "vertex_normals" in cache.cache
+    except AttributeError:
+        return False

@@ -1,0 +1,409 @@
+"""A bounding volume hierarchy over the triangles of a mesh, built and traversed in NumPy.
+
+Testing every ray against every triangle costs ``N F`` tests. A BVH puts the triangles in a
+tree of axis-aligned boxes: a ray that misses a node's box misses every triangle below it,
+so a ray tests ``O(log F)`` boxes and a few triangles.
+
+Build: the surface-area heuristic (SAH). A ray that meets a box ``B`` meets its child box ``b``
+with probability ``A(b) / A(B)`` (for rays spread uniformly in direction and position,
+``A`` the surface area), so splitting a node into ``L`` and ``R`` costs about
+``A(L) n_L + A(R) n_R`` triangle tests; the build bins the triangles' centroids into
+``bins`` slabs along each axis and takes the cheapest of the ``3 (bins - 1)`` planes
+between bins. It runs level by level, every node of a level at once (sorts and
+``reduceat`` over segments), never a Python loop over nodes or triangles.
+
+Traversal: a wavefront of ``(ray, node)`` pairs. Each step tests the pairs' boxes (the slab
+test), replaces the pairs of inner nodes by pairs with the nodes' children, and tests the
+pairs of leaves against their triangles (the watertight test of
+:mod:`rtref.shapes.triangle`); a box farther than the nearest hit found so far is dropped.
+
+The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + 1``; a leaf has
+``first = -1`` and the triangles ``order[start[k] : start[k] + size[k]]``).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from rtref.shapes.triangle import Shear, edge_functions_t
+
+__all__ = ["BVH", "segment_ranges"]
+
+LEAF_SIZE = 4
+BINS = 16
+
+
+def segment_ranges(start: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The positions ``start[j] + 0 .. size[j] - 1`` of all segments, concatenated, and each one's segment ``j``."""
+    owner = np.repeat(np.arange(len(size)), size)
+    first = np.cumsum(size) - size
+    return np.repeat(start, size) + (np.arange(len(owner)) - first[owner]), owner
+
+
+def _area(lo, hi):
+    """Surface area of boxes ``2 (dx dy + dy dz + dz dx)`` (0 for empty boxes, ``lo > hi``)."""
+    e = np.maximum(hi - lo, 0)
+    return 2 * (e[..., 0] * e[..., 1] + e[..., 1] * e[..., 2] + e[..., 2] * e[..., 0])
+
+
+class BVH:
+    """A binary BVH of triangles ``v0, v1, v2`` (F, 3), float64.
+
+    Attributes
+    ----------
+    lower, upper : ndarray, shape (K, 3)
+        Each node's box; node 0 is the root.
+    depth : ndarray of int, shape (K,)
+        The root is at depth 0.
+    first : ndarray of int, shape (K,)
+        The first of a node's two children, -1 for a leaf (see :meth:`children`).
+    start, size : ndarray of int, shape (K,)
+        A leaf's triangles: ``order[start : start + size]`` (see :meth:`triangles`).
+    order : ndarray of int, shape (F,)
+        The triangles in leaf order.
+    build_seconds : float
+    """
+
+    def __init__(self, v0, v1, v2, leaf_size: int = LEAF_SIZE, bins: int = BINS):
+        start_time = time.perf_counter()
+        self.v0, self.v1, self.v2 = (np.ascontiguousarray(v, dtype=np.float64) for v in (v0, v1, v2))
+        if len(self.v0) == 0:
+            raise ValueError("a BVH needs at least one triangle")
+        self.leaf_size, self.bins = leaf_size, bins
+        self._build()
+        self._cache = {}
+        self.build_seconds = time.perf_counter() - start_time
+
+    # ------------------------------------------------------------------ build
+
+    def _build(self):
+        lo = np.minimum(np.minimum(self.v0, self.v1), self.v2)
+        hi = np.maximum(np.maximum(self.v0, self.v1), self.v2)
+        centroid = (lo + hi) / 2
+        n = len(lo)
+        order = np.arange(n)
+        levels = []      # per level: (lower, upper, first, start, size)
+        start, size = np.zeros(1, np.intp), np.full(1, n, np.intp)
+        count = 1        # nodes made so far
+        while len(start):
+            pos, owner = segment_ranges(start, size)
+            tri = order[pos]
+            bounds = np.cumsum(size) - size
+            lower = np.minimum.reduceat(lo[tri], bounds, axis=0)
+            upper = np.maximum.reduceat(hi[tri], bounds, axis=0)
+            split = size > self.leaf_size
+            first = np.full(len(start), -1, np.intp)
+            first[split] = count + 2 * np.arange(split.sum())
+            count += 2 * int(split.sum())
+            levels.append((lower, upper, first, start, size))
+            keep = split[owner]
+            if not keep.any():
+                break
+            left = self._sides(centroid, tri[keep], owner[keep], split)
+            # a stable partition of each splitting segment: its left triangles first
+            pos_k, tri_k, own_k = pos[keep], tri[keep], owner[keep]
+            perm = np.argsort(own_k * 2 + ~left, kind="stable")
+            order[pos_k] = tri_k[perm]
+            n_left = np.bincount(own_k, weights=left, minlength=len(start)).astype(np.intp)[split]
+            s0, sz = start[split], size[split]
+            start = np.stack([s0, s0 + n_left], axis=1).ravel()
+            size = np.stack([n_left, sz - n_left], axis=1).ravel()
+        self.order = order
+        self.lower, self.upper, self.first, self.start, self.size = (
+            np.concatenate([level[i] for level in levels]) for i in range(5))
+        self.depth = np.concatenate([np.full(len(level[0]), d, np.intp) for d, level in enumerate(levels)])
+        self.size = np.where(self.first < 0, self.size, 0)
+
+    def _sides(self, centroid, tri, owner, split):
+        """Which triangles go to the left child (bool, per triangle), by the binned SAH."""
+        nodes = np.flatnonzero(split)
+        local = np.searchsorted(nodes, owner)            # the splitting node, 0 .. S - 1
+        S, B = len(nodes), self.bins
+        c = centroid[tri]
+        boundaries = np.flatnonzero(np.r_[True, local[1:] != local[:-1]])
+        cmin = np.minimum.reduceat(c, boundaries, axis=0)
+        cmax = np.maximum.reduceat(c, boundaries, axis=0)
+        extent = cmax - cmin
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.where(extent > 0, B / extent, 0)
+        b = np.minimum(((c - cmin[local]) * scale[local]).astype(np.intp), B - 1)   # (M, 3) bins
+        lo_t = np.minimum(np.minimum(self.v0[tri], self.v1[tri]), self.v2[tri])
+        hi_t = np.maximum(np.maximum(self.v0[tri], self.v1[tri]), self.v2[tri])
+        best_cost = np.full(S, np.inf)
+        best_axis = np.zeros(S, np.intp)
+        best_bin = np.zeros(S, np.intp)
+        for axis in range(3):     # a loop over the three axes, not over nodes
+            key = local * B + b[:, axis]
+            counts = np.bincount(key, minlength=S * B).reshape(S, B)
+            lo_bin = np.full((S * B, 3), np.inf)
+            hi_bin = np.full((S * B, 3), -np.inf)
+            np.minimum.at(lo_bin, key, lo_t)
+            np.maximum.at(hi_bin, key, hi_t)
+            lo_bin, hi_bin = lo_bin.reshape(S, B, 3), hi_bin.reshape(S, B, 3)
+            left_lo = np.minimum.accumulate(lo_bin, axis=1)[:, :-1]
+            left_hi = np.maximum.accumulate(hi_bin, axis=1)[:, :-1]
+            right_lo = np.minimum.accumulate(lo_bin[:, ::-1], axis=1)[:, ::-1][:, 1:]
+            right_hi = np.maximum.accumulate(hi_bin[:, ::-1], axis=1)[:, ::-1][:, 1:]
+            n_left = np.cumsum(counts, axis=1)[:, :-1]
+            n_right = counts.sum(axis=1, keepdims=True) - n_left
+            cost = _area(left_lo, left_hi) * n_left + _area(right_lo, right_hi) * n_right
+            cost = np.where((n_left > 0) & (n_right > 0), cost, np.inf)
+            i = np.argmin(cost, axis=1)
+            c_axis = cost[np.arange(S), i]
+            better = c_axis < best_cost
+            best_cost[better], best_axis[better], best_bin[better] = c_axis[better], axis, i[better]
+        left = b[np.arange(len(tri)), best_axis[local]] <= best_bin[local]
+        # no plane separates the centroids (all in one bin): halve the segment as it stands
+        stuck = ~np.isfinite(best_cost)
+        if stuck.any():
+            rank = np.arange(len(tri)) - boundaries[local]
+            seg_size = np.diff(np.r_[boundaries, len(tri)])
+            halve = stuck[local]
+            left[halve] = rank[halve] < seg_size[local[halve]] // 2
+        return left
+
+    # ------------------------------------------------------------------ the tree
+
+    def __len__(self):
+        """The number of nodes ``K``."""
+        return len(self.first)
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.order)
+
+    def children(self, node: int) -> np.ndarray:
+        """The children of ``node`` (empty for a leaf)."""
+        f = self.first[node]
+        return np.arange(f, f + 2) if f >= 0 else np.zeros(0, np.intp)
+
+    def triangles(self, node: int) -> np.ndarray:
+        """The triangles of leaf ``node`` (empty for an inner node)."""
+        return self.order[self.start[node]:self.start[node] + self.size[node]]
+
+    def nbytes(self) -> int:
+        """Memory held by the tree's arrays (the triangles included), in bytes."""
+        arrays = (self.v0, self.v1, self.v2, self.order, self.lower, self.upper, self.first,
+                  self.start, self.size, self.depth)
+        extra = sum(a.nbytes for cached in self._cache.values() for a in cached)
+        return int(sum(a.nbytes for a in arrays)) + extra
+
+    def _arrays(self, dtype):
+        """The boxes (3, K) and the triangles' vertices in leaf order (3 vertices, 3 axes, F), in ``dtype``.
+
+        Component-major (one contiguous array per coordinate), so that gathering one
+        coordinate of many nodes is one ``take``. The boxes are widened by a few units in the
+        last place of their coordinates, so that the rounding of the slab test never drops a
+        box whose triangles the ray meets. Kept per dtype.
+        """
+        dtype = np.dtype(dtype)
+        if dtype not in self._cache:
+            pad = 8 * np.finfo(dtype).eps * (np.maximum(np.abs(self.lower), np.abs(self.upper)) + 1e-30)
+            lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
+            upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
+            w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
+            self._cache[dtype] = (lower, upper, w)
+        return self._cache[dtype]
+
+    # ------------------------------------------------------------------ traversal
+
+    def traverse(self, origin, direction, tmax=None, any_hit=False, intersect=None, record=None):
+        """Nearest (or any) hits of rays ``O + t D`` (N, 3) with the triangles, in ``(0, tmax)``.
+
+        The rays are traversed in groups of one direction octant and one dominant axis: in a
+        group, the near and far planes of every box are the same ones (``lower`` along an
+        axis the rays travel up, ``upper`` along one they travel down), and so is the axis
+        permutation of the watertight test.
+
+        Parameters
+        ----------
+        origin, direction : ndarray, shape (N, 3)
+            In the coordinates of the triangles; their dtype is the traversal's.
+        tmax : ndarray, shape (N,), optional
+            Hits at or beyond are not counted (default: inf).
+        any_hit : bool
+            Stop at a ray's first hit found (shadow rays): ``t`` is then a hit, not the nearest.
+        intersect : callable, optional
+            ``intersect(origin, direction, v0, v1, v2) -> (t, u, v)`` on pairs (a kernel);
+            default: the watertight test.
+        record : list, optional
+            Receives the array of nodes visited at each step (for one ray: its levels).
+
+        Returns
+        -------
+        t : ndarray, shape (N,)
+            ``inf`` where no hit.
+        triangle : ndarray of int, shape (N,)
+            The triangle hit (its index in the mesh), -1 on a miss (of triangles hit at the same
+            ``t``, as on a shared edge, the first found).
+        """
+        origin = np.asarray(origin)
+        dtype = origin.dtype
+        direction = np.asarray(direction, dtype=dtype)
+        n = len(origin)
+        t = np.full(n, np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
+        slot = np.full(n, len(self.order), np.intp)
+        shear = Shear(direction)
+        negative = np.signbit(direction)        # -0.0 counts as negative: its 1 / D is -inf
+        octant = negative[:, 0] * 1 + negative[:, 1] * 2 + negative[:, 2] * 4
+        group = octant * 3 + shear.kz
+        for g in np.unique(group):            # at most 24 groups: a loop over groups, not rays
+            rays = np.flatnonzero(group == g)
+            tg, sg = self._traverse_group(origin[rays], direction[rays], t[rays], any_hit, intersect, record)
+            t[rays], slot[rays] = tg, sg
+        found = slot < len(self.order)
+        triangle = np.where(found, self.order[np.minimum(slot, len(self.order) - 1)], -1)
+        return np.where(found, t, np.inf), triangle
+
+    def _traverse_group(self, origin, direction, t_best, any_hit, intersect, record):
+        """:meth:`traverse` for rays of one octant and one dominant axis; ``t_best`` (N,) updated in place.
+
+        Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
+        """
+        dtype = origin.dtype
+        lower, upper, w = self._arrays(dtype)
+        none = len(self.order)
+        slot = np.full(len(origin), none, np.intp)
+        down = np.signbit(direction[0])
+        near = [upper[k] if down[k] else lower[k] for k in range(3)]
+        far = [lower[k] if down[k] else upper[k] for k in range(3)]
+        o = [np.ascontiguousarray(origin[:, k]) for k in range(3)]
+        with np.errstate(divide="ignore"):
+            inv = [1.0 / direction[:, k] for k in range(3)]
+        shear = Shear(direction)
+        kx, ky, kz = int(shear.kx[0]), int(shear.ky[0]), int(shear.kz[0])
+
+        def enters(ray, node):
+            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``."""
+            with np.errstate(invalid="ignore"):
+                t0 = np.fmax((near[0][node] - o[0][ray]) * inv[0][ray], 0)
+                t1 = (far[0][node] - o[0][ray]) * inv[0][ray]
+                for k in (1, 2):
+                    np.fmax(t0, (near[k][node] - o[k][ray]) * inv[k][ray], out=t0)
+                    np.fmin(t1, (far[k][node] - o[k][ray]) * inv[k][ray], out=t1)
+                np.fmin(t1, t_best[ray], out=t1)
+            return (t0 <= t1) & (t0 < t_best[ray])
+
+        def triangles(ray, pos):
+            """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
+            if intersect is not None:
+                tt, _, _ = intersect(origin[ray], direction[ray], w[0][:, pos].T, w[1][:, pos].T, w[2][:, pos].T)
+                return np.asarray(tt, dtype=dtype)
+            return sheared_test(o, shear, (kx, ky, kz), ray, w, pos)
+
+        ray = np.arange(len(origin))
+        node = np.zeros(len(origin), np.intp)
+        alive = enters(ray, node)
+        ray, node = ray[alive], node[alive]
+        while len(ray):
+            if record is not None:
+                record.append(node)
+            first = self.first[node]
+            leaf = first < 0
+            if leaf.any():
+                pos, owner = segment_ranges(self.start[node[leaf]], self.size[node[leaf]])
+                r = ray[leaf][owner]
+                t = triangles(r, pos)
+                hit = t < t_best[r]
+                r, t, pos = r[hit], t[hit], pos[hit]
+                if any_hit:
+                    t_best[r], slot[r] = t, pos
+                else:
+                    np.minimum.at(t_best, r, t)
+                    win = t == t_best[r]
+                    r, pos = r[win], pos[win]
+                    slot[r] = pos
+                inner = ~leaf
+                ray, first = ray[inner], first[inner]
+            if any_hit:
+                undecided = slot[ray] == none
+                ray, first = ray[undecided], first[undecided]
+            ray = np.repeat(ray, 2)
+            node = (first[:, None] + np.arange(2)).ravel()
+            alive = enters(ray, node)
+            ray, node = ray[alive], node[alive]
+        return t_best, slot
+
+    def locate(self, point: np.ndarray) -> np.ndarray:
+        """The triangle each point (N, 3) lies on: of the triangles whose boxes hold it, the nearest (N,).
+
+        For points on the mesh whose triangle is not known (a hit point handed to
+        ``Shape.surface`` without it); the distance is that to the triangle's plane for points
+        whose projection falls inside the triangle (or on its edges, up to the rounding of the
+        points' dtype). A point that no box holds, within that rounding, is looked for again
+        with a slack a thousand times larger (at most four times), then given triangle 0.
+        """
+        point = np.asarray(point)
+        tol = 64 * np.finfo(point.dtype).eps if point.dtype.kind == "f" else 1e-12
+        triangle = np.full(len(point), -1, np.intp)
+        todo = np.arange(len(point))
+        for _ in range(4):
+            triangle[todo] = self._locate(point[todo].astype(np.float64), tol)
+            todo = todo[triangle[todo] < 0]
+            if not len(todo):
+                break
+            tol *= 1000
+        return np.maximum(triangle, 0)
+
+    def _locate(self, point, tol):
+        lower, upper = self.lower, self.upper
+        slack = tol * (1 + np.abs(point).max(axis=1))
+        best = np.full(len(point), np.inf)
+        slot = np.full(len(point), len(self.order), np.intp)
+        rows, node = np.arange(len(point)), np.zeros(len(point), np.intp)
+        while len(rows):
+            inside = np.all((point[rows] >= lower[node] - slack[rows, None])
+                            & (point[rows] <= upper[node] + slack[rows, None]), axis=1)
+            rows, node = rows[inside], node[inside]
+            leaf = self.first[node] < 0
+            pos, owner = segment_ranges(self.start[node[leaf]], self.size[node[leaf]])
+            r = rows[leaf][owner]
+            tri = self.order[pos]
+            v0, e1, e2 = self.v0[tri], self.v1[tri] - self.v0[tri], self.v2[tri] - self.v0[tri]
+            n = np.cross(e1, e2)
+            nn = np.einsum("ij,ij->i", n, n)
+            w = point[r] - v0
+            u = np.einsum("ij,ij->i", np.cross(w, e2), n) / nn
+            v = np.einsum("ij,ij->i", np.cross(e1, w), n) / nn
+            distance = np.abs(np.einsum("ij,ij->i", w, n)) / np.sqrt(nn)
+            distance = np.where((u >= -tol) & (v >= -tol) & (u + v <= 1 + tol), distance, np.inf)
+            np.minimum.at(best, r, distance)
+            win = (distance == best[r]) & np.isfinite(distance)
+            slot[r[win]] = pos[win]
+            inner = ~leaf
+            rows = np.repeat(rows[inner], 2)
+            node = (self.first[node[inner]][:, None] + np.arange(2)).ravel()
+        found = slot < len(self.order)
+        return np.where(found, self.order[np.minimum(slot, len(self.order) - 1)], -1)
+
+    def visits(self, origin, direction) -> list[np.ndarray]:
+        """The nodes that the traversal of one ray ``O + t D`` (each (3,)) visited, one array per depth.
+
+        The boxes a nearest-hit traversal entered, level by level from the root (empty if the
+        ray misses the root's box); the viewer and the lecture draw them.
+        """
+        record = []
+        o = np.asarray(origin, dtype=np.float64).reshape(1, 3)
+        d = np.asarray(direction, dtype=np.float64).reshape(1, 3)
+        self.traverse(o, d, record=record)
+        return [np.sort(nodes) for nodes in record]
+
+
+def sheared_test(o, shear: Shear, axes, ray, w, pos):
+    """The watertight test (:func:`rtref.shapes.triangle.watertight_pairs`) for rays of one permutation.
+
+    ``o`` the three coordinate arrays of the origins, ``axes = (kx, ky, kz)`` the rays' common
+    permutation, ``w`` (3, 3, F) the vertices, ``pos`` the triangle of each pair.
+    """
+    kx, ky, kz = axes
+    sx, sy, sz = shear.sx[ray], shear.sy[ray], shear.sz[ray]
+    ox, oy, oz = o[kx][ray], o[ky][ray], o[kz][ray]
+
+    def sheared(v):
+        az = v[kz][pos] - oz
+        return (v[kx][pos] - ox) - sx * az, (v[ky][pos] - oy) - sy * az, az
+
+    (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(w[0]), sheared(w[1]), sheared(w[2])
+    return edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz)[0]

@@ -1,0 +1,235 @@
+"""Triangle meshes: every mesh of a scene, each with its bounding volume hierarchy.
+
+A mesh object (``type = "mesh"``, :class:`rtref.scene.model.MeshObject`) is its file's
+triangles placed in the scene: ``P = position + R (s * v)`` for each vertex ``v``
+(:func:`rotation`). Each mesh is intersected in a frame of its own, centred on its bounding
+box (:class:`Placed`): ray origins are moved into it, ``O' = O - c``, and the triangles there
+have coordinates of the mesh's own size, so that a float32 render of a mesh far from the
+origin tests its triangles as accurately as one near it.
+
+The rays meet the triangles through the mesh's :class:`rtref.shapes.bvh.BVH` and the
+watertight ray-triangle test; with a student's ``Kernels.intersect_triangle`` the BVH
+calls that function on its (ray, triangle) pairs instead.
+
+Shading: the geometric normal ``N_g = normalize(e1 x e2)`` decides inside and outside and the
+side the secondary rays leave by; a smooth mesh shades with the vertex normals interpolated
+by the barycentric coordinates of the hit, ``N_s = normalize((1 - u - v) n0 + u n1 + v n2)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtref.base.shape import Shape, Surface
+from rtref.scene.model import MeshObject
+from rtref.shapes.bvh import BVH
+from rtref.shapes.triangle import intersect_triangle
+from rtref.util.vecmath import cross, dot, normalize
+
+__all__ = ["Mesh", "Placed", "rotation", "placed"]
+
+
+def rotation(degrees) -> np.ndarray:
+    """``R = R_z R_y R_x`` (3, 3): rotations by ``degrees = (x, y, z)`` about x, then y, then z."""
+    ax, ay, az = np.radians(degrees)
+    cx, sx, cy, sy, cz, sz = np.cos(ax), np.sin(ax), np.cos(ay), np.sin(ay), np.cos(az), np.sin(az)
+    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals: the sum of ``e1 x e2`` (twice the area times the unit normal) of each vertex's faces."""
+    v0, v1, v2 = (vertices[faces[:, k]] for k in range(3))
+    face = np.cross(v1 - v0, v2 - v0)
+    normals = np.zeros_like(vertices)
+    for k in range(3):
+        np.add.at(normals, faces[:, k], face)
+    length = np.linalg.norm(normals, axis=1)
+    return normals / np.where(length > 0, length, 1)[:, None]
+
+
+class Placed:
+    """One mesh scaled and rotated, in its own frame: ``P_world = P_local + centre + position``.
+
+    Attributes
+    ----------
+    vertices : ndarray, shape (V, 3), float64
+        ``R (s v) - centre``, centred on the bounding box.
+    faces : ndarray, shape (F, 3)
+    normals : ndarray, shape (V, 3), or None
+        Unit vertex normals in the same frame (None: a flat mesh).
+    centre : ndarray, shape (3,)
+        The bounding box's centre of ``R (s v)``.
+    bvh : BVH
+        Over the triangles in this frame; its build time and memory go into the render's stats.
+    """
+
+    def __init__(self, data, scale, rotate, smooth):
+        r = rotation(rotate)
+        world = (data.vertices * np.asarray(scale)) @ r.T
+        self.centre = (world.min(axis=0) + world.max(axis=0)) / 2
+        self.vertices = world - self.centre
+        self.faces = data.faces
+        use_smooth = data.normals is not None if smooth is None else smooth
+        if not use_smooth:
+            self.normals = None
+        elif data.normals is not None:
+            self.normals = normalize((data.normals / np.asarray(scale)) @ r.T)   # the inverse transpose of R S
+        else:
+            self.normals = vertex_normals(self.vertices, self.faces)
+        v0, v1, v2 = (self.vertices[self.faces[:, k]] for k in range(3))
+        self.bvh = BVH(v0, v1, v2)
+
+
+def placed(shape: MeshObject) -> Placed:
+    """The :class:`Placed` mesh of a mesh object, built once per geometry and transform and kept with its data."""
+    key = (shape.scale, shape.rotate, shape.smooth)
+    cache = shape.data.cache
+    if key not in cache:
+        cache[key] = Placed(shape.data, shape.scale, shape.rotate, shape.smooth)
+    return cache[key]
+
+
+class Mesh(Shape):
+    """All triangle meshes of a scene, each a :class:`Placed` mesh with its BVH.
+
+    ``bvh`` is the first mesh's BVH, :meth:`triangles` its triangles in scene coordinates.
+    """
+
+    type_name = "mesh"
+    record = MeshObject
+    curved = True
+    primitives = True      # a hit is on one triangle: the world passes its index to surface()
+
+    def __init__(self, objects: list[MeshObject], dtype, kernels=None):
+        own = kernels is None or kernels.intersect_triangle is intersect_triangle
+        self.intersect = None if own else kernels.intersect_triangle
+        self.dtype = np.dtype(dtype)
+        self.parts = [placed(o) for o in objects]
+        self.offset = np.asarray([np.add(p.centre, o.position) for p, o in zip(self.parts, objects)]).reshape(-1, 3)
+        self.degenerate = [o.data.degenerate for o in objects]
+
+    def __len__(self):
+        return len(self.parts)
+
+    @property
+    def bvh(self) -> BVH:
+        """The BVH of the first mesh (in its own frame: :attr:`offset` moves it into the scene)."""
+        return self.parts[0].bvh
+
+    def triangles(self, index: int = 0):
+        """The vertices ``(v0, v1, v2)``, each (F, 3) float64, of mesh ``index``'s triangles in scene coordinates."""
+        p = self.parts[index]
+        return tuple(p.vertices[p.faces[:, k]] + self.offset[index] for k in range(3))
+
+    def _local(self, origin, motion, i):
+        """The ray origins in mesh ``i``'s frame: ``O - v_i t - (centre + position)``."""
+        o = origin if motion is None else motion.origin(origin, i)
+        return np.subtract(o, self.offset[i].astype(self.dtype), dtype=self.dtype)
+
+    def nearest(self, origin, direction, motion=None, so_far=None):
+        """As :meth:`rtref.base.shape.Shape.nearest`; ``so_far`` may carry a 4th array, the triangle hit."""
+        if so_far is None:
+            so_far = (np.full(len(origin), np.inf, self.dtype), np.full(len(origin), -1, np.intp), None)
+        t_best, index, ids = so_far[:3]
+        triangle = so_far[3] if len(so_far) > 3 else None
+        for i, part in enumerate(self.parts):
+            t, tri = part.bvh.traverse(self._local(origin, motion, i), direction, tmax=t_best,
+                                       intersect=self.intersect)
+            closer = t < t_best
+            np.copyto(t_best, t, where=closer)
+            np.copyto(index, i if ids is None else ids[i], where=closer)
+            if triangle is not None:
+                np.copyto(triangle, tri, where=closer)
+        return t_best, index
+
+    def transmittance(self, origin, direction, tmax, kt, motion=None, out=None):
+        s = np.ones(len(origin), dtype=origin.dtype) if out is None else out
+        for i, part in enumerate(self.parts):
+            t, _ = part.bvh.traverse(self._local(origin, motion, i), direction, tmax=tmax, any_hit=True,
+                                     intersect=self.intersect)
+            np.multiply(s, kt[i], out=s, where=np.isfinite(t))
+        return s
+
+    def surface(self, point, index, triangle=None):
+        """The surface at ``point`` on triangle ``triangle`` of mesh ``index`` (all (N,)).
+
+        The world passes the triangle that :meth:`nearest` found; without it, the triangle is
+        located from the point (:meth:`rtref.shapes.bvh.BVH.locate`).
+
+        The point is moved back onto its triangle, as a sphere's hit point is projected back
+        onto the sphere: its barycentric coordinates ``u = ((P - v0) x e2).n / |n|^2`` and
+        ``v = (e1 x (P - v0)).n / |n|^2`` (``n = e1 x e2``) are clamped to the triangle
+        (``u, v >= 0``, ``u + v <= 1``: rounding can put a hit just outside) and the point is
+        ``P' = v0 + u e1 + v e2``. The clamp keeps ``P'`` inside by 16 units in the last place of
+        the barycentrics, so that a point on an edge stays on its triangle once rounded to scene
+        coordinates (a ray shot back at it along a face that meets the edge at a right angle,
+        as on a box, would otherwise graze past).
+        """
+        point = np.asarray(point)
+        if triangle is None:       # not given (the Shape interface's surface(point, index)): found
+            triangle = np.zeros(len(point), np.intp)
+            for i, part in enumerate(self.parts):
+                rows = np.flatnonzero(index == i)
+                triangle[rows] = part.bvh.locate(point[rows] - self.offset[i].astype(point.dtype))
+        out_p, out_ng = np.empty_like(point), np.empty_like(point)
+        out_ns = None
+        for i, part in enumerate(self.parts):
+            rows = np.flatnonzero(index == i) if len(self.parts) > 1 else slice(None)
+            p, ng, ns = self._surface(part, point[rows] - self.offset[i], triangle[rows])
+            out_p[rows], out_ng[rows] = p + self.offset[i], ng
+            if ns is not None:
+                if out_ns is None:
+                    out_ns = out_ng.copy()
+                out_ns[rows] = ns
+        return Surface(out_p, out_ng, out_ng if out_ns is None else out_ns)
+
+    def _surface(self, part: Placed, p, tri):
+        """Point, geometric and shading normal (None if flat) at points ``p`` of the triangles ``tri``, locally."""
+        f = part.faces[tri]
+        v0, v1, v2 = (part.vertices[f[:, k]].astype(p.dtype) for k in range(3))
+        e1, e2 = v1 - v0, v2 - v0
+        n = cross(e1, e2)
+        nn = dot(n, n)
+        w = p - v0
+        u = dot(cross(w, e2), n) / nn
+        v = dot(cross(e1, w), n) / nn
+        inset = 16 * np.finfo(p.dtype).eps     # strictly inside: see the docstring
+        u, v = np.clip(u, inset, 1), np.clip(v, inset, 1)
+        over = u + v > 1 - inset               # rounding put the point past the far edge
+        shrink = (1 - inset) / (u + v)
+        u, v = np.where(over, u * shrink, u), np.where(over, v * shrink, v)
+        p = v0 + u[:, None] * e1 + v[:, None] * e2
+        ng = normalize(n)
+        if part.normals is None:
+            return p, ng, None
+        n0, n1, n2 = (part.normals[f[:, k]].astype(p.dtype) for k in range(3))
+        ns = normalize((1 - u - v)[:, None] * n0 + u[:, None] * n1 + v[:, None] * n2)
+        return p, ng, ns
+
+    def bounds(self):
+        lo = np.asarray([p.bvh.lower[0] for p in self.parts]) + self.offset
+        hi = np.asarray([p.bvh.upper[0] for p in self.parts]) + self.offset
+        return lo, hi
+
+    def area(self):
+        """``inf``: a mesh does not emit light (the interface's answer for a shape that cannot be an area light)."""
+        return np.full(len(self), np.inf)
+
+    @classmethod
+    def prepare(cls, objects: list[MeshObject]) -> dict:
+        """Build the meshes' BVHs before a render (once, shared by its tiles); their stats.
+
+        Returns ``{"triangles", "degenerate_dropped", "bvh_nodes", "bvh_build_seconds", "bvh_bytes"}``,
+        summed over the meshes.
+        """
+        parts = [placed(o) for o in objects]
+        return {
+            "triangles": int(sum(p.bvh.triangle_count for p in parts)),
+            "degenerate_dropped": int(sum(o.data.degenerate for o in objects)),
+            "bvh_nodes": int(sum(len(p.bvh) for p in parts)),
+            "bvh_build_seconds": float(sum(p.bvh.build_seconds for p in parts)),
+            "bvh_bytes": int(sum(p.bvh.nbytes() for p in parts)),
+        }
