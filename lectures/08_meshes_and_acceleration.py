@@ -351,7 +351,7 @@ for k, level in enumerate(shown_levels + ["leaves"]):
     colors = cmap(bvh.depth[at] / max(deepest, 1))
     ax.add_collection3d(Line3DCollection(box_segments(bvh.lower[at], bvh.upper[at]),
                                          colors=np.repeat(colors, len(EDGES), axis=0), linewidths=0.7))
-    lo, hi = bvh.lower[0], bvh.upper[0]
+    lo, hi = bvh.lower[0] - 0.02 * (bvh.upper[0] - bvh.lower[0]), bvh.upper[0] + 0.02 * (bvh.upper[0] - bvh.lower[0])
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[2], hi[2])
     ax.set_zlim(lo[1], hi[1])
@@ -361,7 +361,7 @@ for k, level in enumerate(shown_levels + ["leaves"]):
     if level == "leaves":
         ax.set_title(f"the {at.sum()} leaves, on levels {bvh.depth[at].min()} to {deepest}", fontsize=9)
     else:
-        ax.set_title(f"level {level}: {at.sum()} boxes", fontsize=9)
+        ax.set_title(f"level {level}: {at.sum()} box{'es' if at.sum() != 1 else ''}", fontsize=9)
 fig.suptitle(f"the BVH of a torus of {len(ft):,} triangles, level by level (colour: the level, as in the viewer)",
              fontsize=10)
 lec.save(fig, "08_bvh_levels.png")
@@ -373,9 +373,8 @@ lec.save(fig, "08_bvh_levels.png")
 # triangles), from `BVH.visits`, the record of one ray's traversal that the viewer also
 # draws (`rtref view ... --bvh`). Rays that miss the root box enter no box at all; rays
 # through the hole of the torus enter a few boxes and test no triangle; a ray that hits
-# tests a dozen or so triangles where brute force would test them all, and the most where
-# it meets the torus twice (the near side of the ring in front of the far side), since both
-# sides' boxes lie across its path until the near hit is found.
+# tests a dozen or so triangles where brute force would test them all (the numbers below
+# the figure, by the kind of ray).
 # The counts are per ray, so they are gathered one ray at a time here: a picture of the
 # work, not the way to do it.
 

@@ -113,8 +113,9 @@ class RayTreeViewer(Stepping):
     Keys: ``n`` / ``Right`` next step, ``p`` / ``Left`` previous, ``Home`` / ``End``
     first / last, ``m`` switch level / node mode, ``]`` / ``[`` next / previous ray of
     the current step (for the panel); ``o`` the overview, ``z`` zoom to the rays, ``i``
-    look through the camera's pinhole at the image. Right-click on the image plane
-    traces that pixel.
+    look through the camera's pinhole at the image, ``b`` step through the BVH boxes
+    that a ray of the tree visited (:meth:`show_bvh`) and back. Right-click on the image
+    plane traces that pixel.
     """
 
     def __init__(self, scene, image=None, pixel=None, plotter=None, off_screen=False, *,

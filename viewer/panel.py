@@ -25,6 +25,7 @@ __all__ = ["fmt_vec", "incidence_angles", "node_text", "summary_text", "HELP"]
 HELP = ("n / Right: next step\np / Left: previous step\nHome / End: first / last step\n"
         "m: level / node mode\n] / [: next / previous ray of the step\n"
         "o: overview   z: zoom to the rays\ni: through the pinhole\n"
+        "b: a mesh's BVH boxes, by level\n"
         "right-click the image plane:\ntrace that pixel")
 
 
