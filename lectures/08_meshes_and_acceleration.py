@@ -208,7 +208,11 @@ lec.save(fig, "08_barycentrics.png")
 # (flat facets); on the right the normal is interpolated from the corners with the hit's
 # barycentrics (the scene's `smooth = true`), and the facets are gone from the shading, though
 # not from the silhouette, which is still a polygon. Shadow rays and the side a refracted
-# ray leaves by use the geometric normal in both.
+# ray leaves by use the geometric normal in both, and that shows where the light grazes the
+# sphere: the smooth normal still calls a point there lit, but its shadow ray starts on a
+# flat facet and meets the neighbouring facets, which stand above the sphere's true
+# surface. That jagged edge of the dark side is the "shadow terminator" of smooth meshes;
+# finer triangles make it narrower, not go away.
 
 # %%
 SMALL = dict(width=lec.pick(320, 64), height=lec.pick(240, 48))
