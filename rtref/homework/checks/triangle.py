@@ -176,7 +176,7 @@ def aimed_rays(draw, kind="inside", side=None, small=False):
 # --------------------------------------------------------------------------- checks
 
 
-@CHECKS.add("triangle.hits", "intersect_triangle: t and the barycentrics (u, v) of rays that hit",
+@CHECKS.add("triangle.hits", "intersect_triangle: t, u, v of rays that hit the triangle",
             "intersect_triangle", 3)
 def triangle_hits(hw, ctx):
     check_rows(hw, *rows(([0.25, 0.5, 2.0], [0, 0, -1], [0, 0, 0], [1, 0, 0], [0, 1, 0]),
@@ -189,7 +189,7 @@ def triangle_hits(hw, ctx):
     prop()
 
 
-@CHECKS.add("triangle.misses", "intersect_triangle: beside the triangle or behind the origin: inf, never NaN",
+@CHECKS.add("triangle.misses", "intersect_triangle: misses and hits behind: inf, never NaN",
             "intersect_triangle", 2)
 def triangle_misses(hw, ctx):
     check_rows(hw, *rows(([2.0, 2.0, 1.0], [0, 0, -1], [0, 0, 0], [1, 0, 0], [0, 1, 0]),
@@ -234,7 +234,7 @@ def edge_cases():
     return rows(*cases)
 
 
-@CHECKS.add("triangle.edges", "intersect_triangle: edges and corners are hit (no ray slips through a mesh)",
+@CHECKS.add("triangle.edges", "intersect_triangle: edges and corners hit (watertight meshes)",
             "intersect_triangle", 2)
 def triangle_edges(hw, ctx):
     o, d, a, b, c = edge_cases()
@@ -258,7 +258,7 @@ def triangle_edges(hw, ctx):
     near_edges()
 
 
-@CHECKS.add("triangle.back_faces", "intersect_triangle: rays from the back of a triangle (det < 0) hit it",
+@CHECKS.add("triangle.back_faces", "intersect_triangle: back faces (det < 0) are hit, not culled",
             "intersect_triangle", 2)
 def triangle_back_faces(hw, ctx):
     check_rows(hw, *rows(([0.25, 0.5, -3.0], [0, 0, 1], [0, 0, 0], [1, 0, 0], [0, 1, 0])))
@@ -280,7 +280,7 @@ def parallel_cases():
                 ([0.0, 0.0, 2.0], [0, 0, -1], [0, 0, 0], [0, 0, 0], [0, 0, 0]))   # a point
 
 
-@CHECKS.add("triangle.parallel", "intersect_triangle: parallel rays, degenerate and small triangles",
+@CHECKS.add("triangle.parallel", "intersect_triangle: parallel rays, degenerate, tiny triangles",
             "intersect_triangle", 2)
 def triangle_parallel(hw, ctx):
     o, d, a, b, c = parallel_cases()
@@ -308,7 +308,7 @@ def triangle_parallel(hw, ctx):
     prop()
 
 
-@CHECKS.add("triangle.batch", "intersect_triangle: a batch of 500 rays, each against its own triangle",
+@CHECKS.add("triangle.batch", "intersect_triangle: 500 rays, each with its own triangle",
             "intersect_triangle", 2)
 def triangle_batch(hw, ctx):
     rng = np.random.default_rng(6)
@@ -332,7 +332,7 @@ def vectorized(hw, ctx):
                 "np.cross(a, b) crosses row by row, and np.where(condition, a, b) chooses per ray.")
 
 
-@CHECKS.add("render.triangles", "render: a glass and a matte mesh over a floor (every ray through the BVH)",
+@CHECKS.add("render.triangles", "render: a glass mesh and a matte one over a floor",
             "intersect_triangle", 3, kind="render")
 def render_triangles(hw, ctx):
     return compare_render(hw, ctx, "triangles.toml", ("intersect_triangle",), max_depth=4,
