@@ -48,6 +48,12 @@ def test_the_wheel_holds_every_bundled_scene(names):
     assert {f"rtref/scenes/{s}" for s in scenes} <= names
 
 
+def test_the_wheel_holds_the_mesh_models(names):
+    models = sorted(p.name for p in (ROOT / "scenes" / "models").glob("*.ply"))
+    assert len(models) >= 2
+    assert {f"rtref/scenes/models/{m}" for m in models} <= names
+
+
 def test_the_wheel_holds_the_homework_templates(names):
     templates = ROOT / "rtref" / "homework" / "templates"
     files = [p.relative_to(ROOT).as_posix() for p in templates.rglob("*")
@@ -111,3 +117,6 @@ def test_rtref_scenes_and_render_work_from_an_empty_folder(installed, tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("wrote whitted.png (8x6") and (tmp_path / "whitted.png").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["whitted.png"]
+    r = _run(installed, tmp_path, "-m", "rtref", "render", "mesh_knot", "--size", "8x6", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "mesh_knot.png").exists()

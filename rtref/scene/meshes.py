@@ -7,8 +7,8 @@ checked once, when the scene is loaded, with the scene format's one-line errors:
 
 - a file that is missing or that trimesh cannot read;
 - faces that index vertices that do not exist;
-- faces of more than three vertices are triangulated (by trimesh, as a fan), faces of fewer
-  refused;
+- faces of more than three vertices are triangulated as fans (:func:`fan`: right for the
+  convex polygons that files hold), faces of fewer refused;
 - triangles of zero area are dropped (their count is kept: ``MeshData.degenerate``, and the
   render's stats report it), and a mesh with no triangle left is refused.
 
@@ -95,11 +95,20 @@ class MeshData:
     cache: dict = field(default_factory=dict, repr=False)   # BVHs by transform, built once
 
 
-def _closed(faces: np.ndarray) -> bool:
-    """Every undirected edge used by exactly two faces."""
-    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    _, counts = np.unique(edges, axis=0, return_counts=True)
+def _edges_paired(faces: np.ndarray, n_vertices: int) -> bool:
+    """Every undirected edge ``(a, b)`` used by exactly two faces."""
+    a, b = faces[:, [0, 1, 2]].ravel(), faces[:, [1, 2, 0]].ravel()
+    key = np.minimum(a, b) * n_vertices + np.maximum(a, b)
+    _, counts = np.unique(key, return_counts=True)
     return bool(np.all(counts == 2))
+
+
+def _closed(vertices: np.ndarray, faces: np.ndarray) -> bool:
+    """Every edge shared by exactly two faces, vertices at the same position counted as one (as in STL files)."""
+    if _edges_paired(faces, len(vertices)):
+        return True
+    _, same = np.unique(vertices, axis=0, return_inverse=True)
+    return _edges_paired(same.reshape(-1)[faces], len(vertices))
 
 
 def checked_mesh(vertices, faces, normals, path: str, origin: str) -> MeshData:
@@ -123,7 +132,16 @@ def checked_mesh(vertices, faces, normals, path: str, origin: str) -> MeshData:
         normals = np.asarray(normals, dtype=np.float64)
         length = np.linalg.norm(normals, axis=1)
         normals = normals / np.where(length > 0, length, 1)[:, None] if len(normals) == len(vertices) else None
-    return MeshData(vertices, faces, normals, int((~keep).sum()), _closed(faces), origin)
+    return MeshData(vertices, faces, normals, int((~keep).sum()), _closed(vertices, faces), origin)
+
+
+def fan(faces: np.ndarray) -> np.ndarray:
+    """Faces of ``k >= 3`` vertices (F, k) as triangles ``(a_0, a_i, a_{i+1})``, ``i = 1 .. k - 2`` (a fan)."""
+    k = faces.shape[1]
+    if k == 3:
+        return faces
+    i = np.arange(1, k - 1)
+    return np.stack([np.repeat(faces[:, :1], k - 2, axis=1), faces[:, i], faces[:, i + 1]], axis=-1).reshape(-1, 3)
 
 
 def mesh_from_arrays(vertices: np.ndarray, faces: np.ndarray, path: str) -> MeshData:
@@ -134,8 +152,9 @@ def mesh_from_arrays(vertices: np.ndarray, faces: np.ndarray, path: str) -> Mesh
 def read_mesh_file(name: str, base: str | None, path: str) -> MeshData:
     """Read and check the mesh file ``name`` (relative to the directory ``base``, the scene file's).
 
-    Faces of more than three vertices are triangulated by trimesh (a fan); trimesh is told
-    not to merge or reorder anything (``process=False``), so the triangles are the file's.
+    The file is parsed by trimesh's loader of its format, which triangulates faces of more
+    than three vertices; nothing is merged or reordered, so the triangles are the file's, and
+    the vertex normals are kept where the file has them.
     """
     full = os.path.join(base, name) if base and not os.path.isabs(name) else name
     extension = os.path.splitext(name)[1].lower().lstrip(".")
@@ -144,30 +163,30 @@ def read_mesh_file(name: str, base: str | None, path: str) -> MeshData:
                             f"got {name!r}")
     if not os.path.isfile(full):
         raise Invalid(path, f"mesh file not found: {full}")
-    import trimesh   # read only when a scene has a mesh file
+    from trimesh.exchange.load import mesh_loaders   # read only when a scene has a mesh file
 
     try:
-        mesh = trimesh.load_mesh(full, file_type=extension, process=False)
+        with open(full, "rb") as file:
+            loaded = mesh_loaders[extension](file, file_type=extension)
+        parts = list(loaded["geometry"].values()) if "geometry" in loaded else [loaded]
+        parts = [part for part in parts if len(part.get("faces", ())) and len(part.get("vertices", ()))]
     except Exception as err:    # trimesh raises many kinds for a file it cannot parse
         raise Invalid(path, f"cannot read the mesh file {full}: {type(err).__name__}: {err}") from None
-    if isinstance(mesh, trimesh.Scene):
-        geometries = list(mesh.geometry.values())
-        if not geometries:
-            raise Invalid(path, f"the mesh file {full} has no triangles")
-        mesh = trimesh.util.concatenate(geometries)
-    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))))
-    if faces.ndim != 2 or faces.shape[1:] != (3,):
-        raise Invalid(path, f"the mesh file {full} has faces of {faces.shape[1:]} vertices, expected triangles")
-    normals = None
-    if "vertex_normals" in mesh._cache or _file_has_normals(mesh):
-        normals = np.asarray(mesh.vertex_normals)
-    return checked_mesh(mesh.vertices, faces, normals, path, full)
-
-
-def _file_has_normals(mesh) -> bool:
-    """Whether trimesh read vertex normals from the file (rather than computing them)."""
-    cache = getattr(mesh, "_cache", None)
-    try:
-        return cache is not None and "vertex_normals" in cache.cache
-    except AttributeError:
-        return False
+    if not parts:
+        raise Invalid(path, f"the mesh {full} has no triangles")
+    vertices, faces, normals, offset = [], [], [], 0
+    for part in parts:
+        f = np.asarray(part["faces"])
+        if f.ndim != 2 or f.shape[1] < 3:
+            raise Invalid(path, f"the mesh file {full} has faces of fewer than 3 vertices (or of mixed "
+                                f"sizes that cannot be read as an array), expected triangles or polygons")
+        f = fan(f)
+        v = np.asarray(part["vertices"], dtype=np.float64)
+        vertices.append(v)
+        faces.append(f + offset)
+        offset += len(v)
+        n = part.get("vertex_normals")
+        normals.append(None if n is None or np.shape(n) != v.shape else np.asarray(n, dtype=np.float64))
+    has_normals = all(n is not None for n in normals)
+    return checked_mesh(np.concatenate(vertices), np.concatenate(faces),
+                        np.concatenate(normals) if has_normals else None, path, full)

@@ -137,10 +137,13 @@ class BVH:
         for axis in range(3):     # a loop over the three axes, not over nodes
             key = local * B + b[:, axis]
             counts = np.bincount(key, minlength=S * B).reshape(S, B)
+            order = np.argsort(key, kind="stable")        # the triangles bin by bin
+            sorted_key = key[order]
+            first = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
             lo_bin = np.full((S * B, 3), np.inf)
             hi_bin = np.full((S * B, 3), -np.inf)
-            np.minimum.at(lo_bin, key, lo_t)
-            np.maximum.at(hi_bin, key, hi_t)
+            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t[order], first, axis=0)
+            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t[order], first, axis=0)
             lo_bin, hi_bin = lo_bin.reshape(S, B, 3), hi_bin.reshape(S, B, 3)
             left_lo = np.minimum.accumulate(lo_bin, axis=1)[:, :-1]
             left_hi = np.maximum.accumulate(hi_bin, axis=1)[:, :-1]
