@@ -57,6 +57,9 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--quick", action="store_true", help="small sizes, for a smoke test")
     p.add_argument("--profile", action="store_true", help="also print the time per tracer stage")
     p.add_argument("--only", metavar="NAME", help="run only the cases whose name contains NAME")
+    p.add_argument("--meshes", action="store_true", help=(
+        "instead: ray-mesh intersection, cost against triangle count (1k to 1M) and rtref's BVH "
+        "beside trimesh and VTK on 100k triangles"))
     p.set_defaults(func=cmd_bench)
 
 
@@ -119,6 +122,13 @@ def cmd_optics(args) -> int:
 def cmd_bench(args) -> int:
     from rtref.bench import run_bench
 
+    if args.meshes:
+        from rtref.bench.meshes import run_mesh_bench
+
+        report = run_mesh_bench(quick=args.quick, echo=not args.json)
+        if args.json:
+            print(json.dumps(report, indent=2))
+        return 0
     report = run_bench(repeat=args.repeat, quick=args.quick, profile=args.profile, only=args.only,
                        echo=not args.json)
     if args.json:
