@@ -270,3 +270,51 @@ def test_open_glass_is_warned_about():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         load_mesh(vertices=m.vertices, faces=m.faces[1:])        # open, but opaque: no warning
+
+
+# --------------------------------------------------------------------------- against trimesh and the sphere
+
+
+def test_nearest_hits_agree_with_trimesh():
+    """Same triangle and distance (1e-9 relative) as trimesh's own intersector, on random rays and rays at edges."""
+    pytest.importorskip("rtree")          # trimesh's intersector needs its r-tree
+    from trimesh.ray.ray_triangle import RayMeshIntersector
+
+    m, v0, v1, v2 = icosphere(3)
+    rng = np.random.default_rng(5)
+    o = 3 * unit(rng.normal(size=(400, 3)))
+    d = unit(rng.uniform(-1.2, 1.2, (400, 3)) - o)
+    edge_at = np.einsum("eij,i->ej", m.vertices[m.edges_unique[:200]], [0.4, 0.6])
+    edge_o = edge_at + 2 * unit(unit(edge_at) + 0.5 * rng.uniform(-1, 1, (200, 3)))   # in front of the edge
+    edge_d = unit(edge_at - edge_o)
+    origin, direction = np.concatenate([o, edge_o]), np.concatenate([d, edge_d])
+    t, tri = BVH(v0, v1, v2).traverse(origin, direction)
+    points, ray, theirs = RayMeshIntersector(m).intersects_location(origin, direction, multiple_hits=False)
+    random = ray < 400
+    assert np.array_equal(np.sort(ray[random]), np.flatnonzero(np.isfinite(t[:400])))   # the same rays hit
+    assert np.array_equal(tri[ray[random]], theirs[random])                           # the same triangle
+    np.testing.assert_allclose(t[ray], np.linalg.norm(points - origin[ray], axis=1), rtol=1e-9)
+    # every ray aimed at an edge hits (trimesh's own test, not watertight, lets a few through)
+    assert np.isfinite(t[400:]).all()
+    edge_faces = [set(np.flatnonzero((np.sort(m.faces, axis=1)[:, :, None] == e).any(1).all(1)))
+                  for e in np.sort(m.edges_unique[:200], axis=1)]
+    assert all(tri[400 + i] in faces for i, faces in enumerate(edge_faces))          # one of the edge's two faces
+
+
+def psnr(a, b) -> float:
+    return float(10 * np.log10(1.0 / np.mean((np.clip(a, 0, 1) - np.clip(b, 0, 1)) ** 2)))
+
+
+@pytest.mark.parametrize("material", ["red", "glass"])
+def test_an_icosphere_converges_to_the_sphere(material):
+    """Silhouette, Lambert shading and the refracted image converge to the analytic sphere's as subdivision grows."""
+    sphere = mesh_scene(material=material)
+    sphere["objects"][0] = {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": material}
+    reference = rtref.render(sphere, width=64, height=48).image
+    scores = [psnr(rtref.render(mesh_scene(level, material=material, smooth=True), width=64, height=48).image,
+                   reference) for level in (1, 2, 3, 4)]
+    print(material, "PSNR per subdivision level 1-4:", [round(s, 1) for s in scores])
+    # measured: opaque 31.8, 39.2, 44.7, 44.7 dB; glass 24.2, 29.0, 53.1, 62.7 dB (the opaque
+    # one levels off at the shadow terminator of the facets, which a mesh casts on itself)
+    assert all(b > a - 0.5 for a, b in zip(scores, scores[1:])), scores
+    assert scores[-1] > max(30, scores[0] + 10), scores
