@@ -31,7 +31,10 @@
 # **rtref functions introduced.** `rtref.shapes.triangle.intersect_triangle` (the kernel of
 # homework 6, `rtref homework new triangle`), the scene's `type = "mesh"` objects, the
 # mesh's `bvh` (`rtref.shapes.bvh.BVH`: `lower`, `upper`, `depth`, `size`, `traverse`,
-# `visits`), and `rtref view SCENE --pixel X,Y --bvh` to step through one ray's boxes.
+# `visits`), and `rtref view SCENE --pixel X,Y --bvh` to step through one ray's boxes. The
+# same cost curve, up to a million triangles and beside other libraries' intersectors, is
+# `rtref bench --meshes`; the bundled scenes `mesh_knot` and `mesh_glass` are meshes of about
+# 80,000 triangles.
 
 # %%
 FIGURES = [
