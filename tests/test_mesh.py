@@ -318,3 +318,15 @@ def test_an_icosphere_converges_to_the_sphere(material):
     # one levels off at the shadow terminator of the facets, which a mesh casts on itself)
     assert all(b > a - 0.5 for a, b in zip(scores, scores[1:])), scores
     assert scores[-1] > max(30, scores[0] + 10), scores
+
+
+def test_workers_and_the_ray_tree_see_the_mesh():
+    """Two worker processes render the image of one, bit for bit; trace_pixel records the mesh's hits."""
+    scene = rtref.load_scene(mesh_scene(material="glass", smooth=True))
+    one = rtref.render(scene, width=24, height=18)
+    two = rtref.render(scene, width=24, height=18, workers=2, tile_rows=3)
+    np.testing.assert_array_equal(one.image, two.image)
+    tree = rtref.trace_pixel(scene, 24, 18)
+    hits = [ray for ray in tree.nodes if ray.hit and ray.object_index == 0]
+    assert hits and any(ray.kind == "transmission" for ray in hits)
+    np.testing.assert_allclose(tree.color, rtref.render(scene).image[18, 24], rtol=1e-9)

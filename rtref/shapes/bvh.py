@@ -207,7 +207,10 @@ class BVH:
             lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
             upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
             w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
-            self._cache[dtype] = (lower, upper, w)
+            # the children of a node are nodes 1 + 2j and 2 + 2j: block j holds both boxes, (lower, upper)
+            boxes = np.concatenate([lower, upper])[:, 1:]                       # (6, K - 1)
+            siblings = np.ascontiguousarray(boxes.reshape(6, -1, 2))            # (6, J, 2)
+            self._cache[dtype] = (lower, upper, w, siblings)
         return self._cache[dtype]
 
     # ------------------------------------------------------------------ traversal
@@ -266,7 +269,7 @@ class BVH:
         Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
         """
         dtype = origin.dtype
-        lower, upper, w = self._arrays(dtype)
+        lower, upper, w, siblings = self._arrays(dtype)
         none = len(self.order)
         slot = np.full(len(origin), none, np.intp)
         down = np.signbit(direction[0])
@@ -277,6 +280,25 @@ class BVH:
             inv = [1.0 / direction[:, k] for k in range(3)]
         shear = Shear(direction)
         kx, ky, kz = int(shear.kx[0]), int(shear.ky[0]), int(shear.kz[0])
+        near_col = [3 * int(down[k]) + k for k in range(3)]     # columns of the sibling blocks
+        far_col = [3 - 3 * int(down[k]) + k for k in range(3)]
+        rays6 = [*o, *inv]                                       # gathered once per parent, for both children
+
+        def children_entered(ray, first):
+            """The slab test of both children of each pair's node at once: (M, 2) bool.
+
+            The children's boxes are gathered as (M, 2) blocks, the ray's values once for both.
+            """
+            block = (first - 1) >> 1
+            r = [rays6[c][ray][:, None] for c in range(6)]
+            tb = t_best[ray][:, None]
+            with np.errstate(invalid="ignore"):
+                t0 = np.fmax((siblings[near_col[0]][block] - r[0]) * r[3], 0)
+                t1 = np.fmin((siblings[far_col[0]][block] - r[0]) * r[3], tb)
+                for k in (1, 2):
+                    np.fmax(t0, (siblings[near_col[k]][block] - r[k]) * r[3 + k], out=t0)
+                    np.fmin(t1, (siblings[far_col[k]][block] - r[k]) * r[3 + k], out=t1)
+            return (t0 <= t1) & (t0 < tb)
 
         def enters(ray, node):
             """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``."""
@@ -323,10 +345,9 @@ class BVH:
             if any_hit:
                 undecided = slot[ray] == none
                 ray, first = ray[undecided], first[undecided]
-            ray = np.repeat(ray, 2)
-            node = (first[:, None] + np.arange(2)).ravel()
-            alive = enters(ray, node)
-            ray, node = ray[alive], node[alive]
+            alive = children_entered(ray, first)
+            ray = np.broadcast_to(ray[:, None], alive.shape)[alive]
+            node = (first[:, None] + np.arange(2))[alive]
         return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
