@@ -235,10 +235,11 @@ lec.save(fig, "08_smooth_normals.png")
 # and the triangles of the leaves it reaches, dropping every box farther than the nearest
 # hit found so far. Both find the same hits (checked below). Times are CPU seconds per ray,
 # the best of a few runs, with the fitted slope of `log time` against `log F` over the larger
-# meshes (where the fixed cost of a call no longer dominates): brute force grows in
-# proportion to `F`, give or take what the caches and the other work of a shared machine do
-# to the timings, while the BVH's cost grows slowly, about as the depth of the tree. The
-# third line is a whole render through the BVH, shading and shadow rays included.
+# meshes (where the fixed cost of a call no longer dominates): brute force grows close to in
+# proportion to `F` (timings on a shared machine move its fitted slope by a few tenths, and
+# it can only afford the smaller meshes), while the BVH's cost grows slowly, about as the
+# depth of the tree. The third line is a whole render through the BVH, shading and shadow
+# rays included.
 
 # %%
 W, H = lec.pick(96, 24), lec.pick(72, 18)
@@ -254,10 +255,10 @@ def brute_force(origin, direction, v0, v1, v2, pairs=1 << 21):
     step = max(1, pairs // n)
     for k in range(0, len(v0), step):  # a loop over chunks of triangles, each chunk against all rays
         m = min(step, len(v0) - k)
-        ray = np.repeat(np.arange(n), m)
+        ray = np.repeat(np.arange(n), m)           # ray i against triangles k .. k + m - 1, in a row
         tri = np.tile(np.arange(k, k + m), n)
         t, _, _ = intersect_triangle(origin[ray], direction[ray], v0[tri], v1[tri], v2[tri])
-        np.minimum.at(best, ray, t)
+        best = np.minimum(best, t.reshape(n, m).min(axis=1))
     return best
 
 
