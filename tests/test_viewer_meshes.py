@@ -101,6 +101,11 @@ def mesh_scene(width=32, height=24):
     })
 
 
+def _bundled(name):
+    from rtref.resources import resolve_scene_path
+    return resolve_scene_path(name)
+
+
 def slab(o, d, lo, hi):
     """The stretch ``(near, far)`` of the ray ``o + t d`` inside the box (near > far: outside)."""
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -144,6 +149,10 @@ def test_a_mesh_is_drawn_as_its_triangles():
     assert style["smooth_shading"] is False
     assert np.allclose(np.sort(mesh.points, axis=0), np.sort(np.unique(np.vstack([v0, v1, v2]), axis=0), axis=0))
     assert shape_triangles(scene.objects[1]) is None                   # a plane is not made of triangles
+    import rtref
+    from rtref.viewer.scene_kinds import is_smooth
+    knot = rtref.load_scene(_bundled("mesh_knot")).objects
+    assert [is_smooth(o) for o in knot if shape_triangles(o) is not None] == [True]   # normals from its file
 
 
 @offscreen

@@ -70,9 +70,13 @@ def is_curved(shape) -> bool:
 
 def is_smooth(shape) -> bool:
     """True for a shape drawn with smooth shading: a curved one, but of the shapes made of triangles
-    (:func:`shape_triangles`) only those whose record asks for interpolated normals (``smooth``)."""
+    (:func:`shape_triangles`) only those whose normals are interpolated (``smooth``, by default
+    where the mesh's file has vertex normals)."""
     if getattr(shape_of(shape), "triangles", None) is not None:
-        return bool(getattr(shape, "smooth", False))
+        smooth = getattr(shape, "smooth", None)
+        if smooth is None:  # the scene format's default: smooth where the file has vertex normals
+            smooth = getattr(getattr(shape, "data", None), "normals", None) is not None
+        return bool(smooth)
     return is_curved(shape)
 
 
