@@ -330,3 +330,17 @@ def test_workers_and_the_ray_tree_see_the_mesh():
     hits = [ray for ray in tree.nodes if ray.hit and ray.object_index == 0]
     assert hits and any(ray.kind == "transmission" for ray in hits)
     np.testing.assert_allclose(tree.color, rtref.render(scene).image[18, 24], rtol=1e-9)
+
+
+def test_a_mesh_scene_written_back_loads_again_from_anywhere(tmp_path, monkeypatch):
+    from rtref.resources import SCENES_DIR
+    from rtref.scene import scene_to_dict
+
+    scene = rtref.load_scene(SCENES_DIR / "mesh_knot.toml")
+    monkeypatch.chdir(tmp_path)
+    again = rtref.load_scene(scene_to_dict(scene))
+    assert again.objects[0].file == scene.objects[0].file
+    assert np.array_equal(again.objects[0].data.faces, scene.objects[0].data.faces)
+    m = trimesh.creation.icosphere(subdivisions=1)
+    arrays = rtref.load_scene(scene_to_dict(load_mesh(vertices=m.vertices, faces=m.faces)))
+    assert np.array_equal(arrays.objects[0].data.vertices, m.vertices)

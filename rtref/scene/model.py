@@ -474,10 +474,15 @@ class MeshObject(Record):
         return self
 
     def resolved(self, path: str, base: str | None) -> MeshObject:
-        """The mesh file read, relative to ``base`` (see :func:`rtref.scene.meshes.read_mesh_file`)."""
+        """The mesh file read, relative to ``base`` (see :func:`rtref.scene.meshes.read_mesh_file`).
+
+        ``file`` becomes the path it was read from, so that the scene written back
+        (:func:`rtref.scene.dump.scene_to_dict`) loads from anywhere.
+        """
         if self.data is not None:
             return self
-        return replace(self, data=read_mesh_file(self.file, base, join(path, "file")))
+        data = read_mesh_file(self.file, base, join(path, "file"))
+        return replace(self, file=data.origin, data=data)
 
 
 Shape = Sphere | Plane | Rect | Disk | MeshObject
