@@ -101,7 +101,7 @@ class BVH:
             keep = split[owner]
             if not keep.any():
                 break
-            left = self._sides(centroid, tri[keep], owner[keep], split)
+            left = self._sides(centroid, lo, hi, tri[keep], owner[keep], split)
             # a stable partition of each splitting segment: its left triangles first
             pos_k, tri_k, own_k = pos[keep], tri[keep], owner[keep]
             perm = np.argsort(own_k * 2 + ~left, kind="stable")
@@ -116,11 +116,14 @@ class BVH:
         self.depth = np.concatenate([np.full(len(level[0]), d, np.intp) for d, level in enumerate(levels)])
         self.size = np.where(self.first < 0, self.size, 0)
 
-    def _sides(self, centroid, tri, owner, split):
+    def _sides(self, centroid, lo, hi, tri, owner, split):
         """Which triangles go to the left child (bool, per triangle), by the binned SAH."""
         nodes = np.flatnonzero(split)
         local = np.searchsorted(nodes, owner)            # the splitting node, 0 .. S - 1
-        S, B = len(nodes), self.bins
+        S = len(nodes)
+        # as many bins as a level's nodes have triangles on average, up to ``bins``: small nodes
+        # have few candidate planes worth telling apart, and the bins' arrays are S B long
+        B = int(min(self.bins, max(4, 2 ** np.ceil(np.log2(max(len(tri) / S, 1))))))
         c = centroid[tri]
         boundaries = np.flatnonzero(np.r_[True, local[1:] != local[:-1]])
         cmin = np.minimum.reduceat(c, boundaries, axis=0)
@@ -129,8 +132,7 @@ class BVH:
         with np.errstate(divide="ignore", invalid="ignore"):
             scale = np.where(extent > 0, B / extent, 0)
         b = np.minimum(((c - cmin[local]) * scale[local]).astype(np.intp), B - 1)   # (M, 3) bins
-        lo_t = np.minimum(np.minimum(self.v0[tri], self.v1[tri]), self.v2[tri])
-        hi_t = np.maximum(np.maximum(self.v0[tri], self.v1[tri]), self.v2[tri])
+        lo_t, hi_t = lo[tri], hi[tri]                    # the triangles' own boxes
         best_cost = np.full(S, np.inf)
         best_axis = np.zeros(S, np.intp)
         best_bin = np.zeros(S, np.intp)
