@@ -44,6 +44,7 @@ class Shape(ABC):
     type_name: ClassVar[str]
     record: ClassVar[type]
     curved: ClassVar[bool] = False
+    primitives: ClassVar[bool] = False
 
     @abstractmethod
     def __len__(self) -> int:
@@ -56,6 +57,10 @@ class Shape(ABC):
         ``so_far = (t, hit, ids)``: the nearest hits of the shapes asked before, updated in
         place where this shape is nearer, ``hit`` then holding ``ids[instance]`` (the world's
         object ids); the world passes them so that no second pass merges the answers.
+
+        A shape whose instances are made of parts (a mesh's triangles) sets the class
+        attribute ``primitives = True``; the world then passes a fourth array in ``so_far``,
+        to receive the part hit, and hands it back to ``surface(point, index, primitive)``.
         """
 
     @abstractmethod

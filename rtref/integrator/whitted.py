@@ -198,7 +198,8 @@ class Tracer:
             self.recorder.misses(rays, miss, self.background)
             idx = np.flatnonzero(hit)                                                 # compact
             rays = rays.take(idx)
-            hits = self.surface(rays, t[idx], obj[idx], None if primitive is None else primitive[idx])
+            hits = (self.surface(rays, t[idx], obj[idx]) if primitive is None
+                    else self.surface(rays, t[idx], obj[idx], primitive[idx]))
             self.recorder.hits(rays, hits)
             contribution = rays.weight[:, None] * self.shading.shade(rays, hits)     # shade
             accumulate(radiance, rays.sample, contribution)

@@ -86,7 +86,7 @@ class World:
                 self.group_of[ids] = len(self.groups)
                 self.local_index[ids] = np.arange(len(ids))
                 self.groups.append((cls([objects[i] for i in ids], self.dtype, kernels), np.asarray(ids)))
-        self.primitives = any(getattr(shapes, "primitives", False) for shapes, _ in self.groups)
+        self.primitives = any(shapes.primitives for shapes, _ in self.groups)
 
     def _motion(self, ids, time):
         """The :class:`Motion` of the objects ``ids`` at the rays' times, or None."""
@@ -116,7 +116,7 @@ class World:
         t_best = np.full(len(origin), np.inf, dtype=self.dtype)
         obj = np.full(len(origin), -1, dtype=np.intp)
         for shapes, ids in self.groups:
-            so_far = (t_best, obj, ids, primitive) if getattr(shapes, "primitives", False) else (t_best, obj, ids)
+            so_far = (t_best, obj, ids, primitive) if shapes.primitives else (t_best, obj, ids)
             shapes.nearest(o, d, self._motion(ids, time), so_far)
         return t_best, obj
 
@@ -149,7 +149,7 @@ class World:
 
     @staticmethod
     def _group_surface(shapes, point, index, primitive):
-        if getattr(shapes, "primitives", False):
+        if shapes.primitives:
             return shapes.surface(point, index, primitive)
         return shapes.surface(point, index)
 
