@@ -344,3 +344,17 @@ def test_a_mesh_scene_written_back_loads_again_from_anywhere(tmp_path, monkeypat
     m = trimesh.creation.icosphere(subdivisions=1)
     arrays = rtref.load_scene(scene_to_dict(load_mesh(vertices=m.vertices, faces=m.faces)))
     assert np.array_equal(arrays.objects[0].data.vertices, m.vertices)
+
+
+def test_the_mesh_speaks_scene_coordinates():
+    from rtref.shapes.mesh import Mesh
+
+    scene = rtref.load_scene(mesh_scene(level=2, position=[5.0, 1.0, 0.0], scale=2.0))
+    mesh = Mesh([scene.objects[0]], np.float64)
+    v0, v1, v2 = mesh.triangles()
+    np.testing.assert_allclose(np.linalg.norm(v0 - [5, 1, 0], axis=1), 2.0)
+    lower, upper = mesh.boxes()
+    np.testing.assert_allclose([lower[0], upper[0]], [[3, -1, -2], [7, 3, 2]], atol=1e-12)
+    levels = mesh.visits([5.0, 1.0, 10.0], [0.0, 0.0, -1.0])
+    assert levels and levels[0].tolist() == [0]
+    assert mesh.visits([5.0, 10.0, 10.0], [0.0, 0.0, -1.0]) == []

@@ -95,7 +95,8 @@ def placed(shape: MeshObject) -> Placed:
 class Mesh(Shape):
     """All triangle meshes of a scene, each a :class:`Placed` mesh with its BVH.
 
-    ``bvh`` is the first mesh's BVH, :meth:`triangles` its triangles in scene coordinates.
+    ``bvh`` is the first mesh's BVH (in the mesh's own frame, ``offset[0]`` from the scene's);
+    :meth:`triangles`, :meth:`boxes` and :meth:`visits` speak scene coordinates.
     """
 
     type_name = "mesh"
@@ -123,6 +124,15 @@ class Mesh(Shape):
         """The vertices ``(v0, v1, v2)``, each (F, 3) float64, of mesh ``index``'s triangles in scene coordinates."""
         p = self.parts[index]
         return tuple(p.vertices[p.faces[:, k]] + self.offset[index] for k in range(3))
+
+    def boxes(self, index: int = 0):
+        """The boxes ``(lower, upper)`` (K, 3) of mesh ``index``'s BVH nodes in scene coordinates."""
+        bvh = self.parts[index].bvh
+        return bvh.lower + self.offset[index], bvh.upper + self.offset[index]
+
+    def visits(self, origin, direction, index: int = 0) -> list[np.ndarray]:
+        """The BVH nodes of mesh ``index`` that one ray (scene coordinates, each (3,)) visits, level by level."""
+        return self.parts[index].bvh.visits(np.subtract(origin, self.offset[index]), direction)
 
     def _local(self, origin, motion, i):
         """The ray origins in mesh ``i``'s frame: ``O - v_i t - (centre + position)``."""
