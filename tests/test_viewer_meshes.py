@@ -118,7 +118,8 @@ def test_the_boxes_a_ray_visits_hold_it_and_go_down_the_tree():
     scene = mesh_scene()
     bvhs = mesh_bvhs(scene)
     assert list(bvhs) == [0]                                          # the mesh, not the plane
-    bvh, offset = bvhs[0]
+    mesh = bvhs[0]
+    bvh, (lower, _) = mesh.bvh, mesh.boxes(0)
     tree = rtref.trace_pixel(scene, 16, 10)
     node = first_mesh_ray(tree, bvhs)
     assert node == 0 and tree.nodes[0].object_index == 0              # the eye ray hits the pyramid
@@ -128,7 +129,7 @@ def test_the_boxes_a_ray_visits_hold_it_and_go_down_the_tree():
     for k in range(len(boxes)):
         near, far = slab(ray.origin, ray.direction, boxes.lower[k], boxes.upper[k])
         assert near <= far + 1e-12                                     # the ray passes through the box
-        assert np.allclose(boxes.lower[k], bvh.lower[boxes.node[k]] + offset)   # moved out of the mesh's frame
+        assert np.allclose(boxes.lower[k], lower[boxes.node[k]])     # in scene coordinates
         if boxes.level[k] > 0:                                         # its parent was entered one level up
             parents = boxes.node[boxes.level == boxes.level[k] - 1]
             assert any(boxes.node[k] in bvh.children(p) for p in parents)

@@ -7,10 +7,9 @@ asks each mesh of a scene for the nodes one ray visits (``BVH.visits``) and keep
 boxes with the level they were visited at, so that the viewer can reveal them one level per
 step: step ``k`` shows the boxes of levels ``0 .. k``, those of level ``k`` in bold.
 
-The meshes are found through the engine's interfaces: every scene object whose shape has a
-``bvh`` (:func:`rtref.viewer.scene_kinds.shape_of`), whatever its type name. A mesh's BVH
-lives in a frame of its own, moved into the scene by the shape's ``offset``
-(:class:`rtref.shapes.mesh.Mesh`): rays are moved into that frame, boxes out of it.
+The meshes are found through the engine's interfaces: every scene object whose shape can
+say which boxes a ray visits (``visits`` and ``boxes``, :class:`rtref.shapes.mesh.Mesh`, in
+scene coordinates; ``bvh.size`` the triangles of each leaf), whatever its type name.
 """
 
 from __future__ import annotations
@@ -73,14 +72,13 @@ class BoxLevels:
         return int(at.sum()), int(self.triangles[at].sum())
 
 
-def mesh_bvhs(scene) -> dict[int, tuple[object, np.ndarray]]:
-    """The BVH of every scene object that has one, with the offset (3,) of its frame, by object index."""
+def mesh_bvhs(scene) -> dict[int, object]:
+    """The shape of every scene object that has a BVH to show (its ``visits``), by object index."""
     out = {}
     for i, record in enumerate(scene.objects):
         shape = shape_of(record)
-        bvh = getattr(shape, "bvh", None)
-        if bvh is not None:
-            out[i] = (bvh, np.asarray(getattr(shape, "offset", np.zeros((1, 3))), np.float64).reshape(-1, 3)[0])
+        if callable(getattr(shape, "visits", None)):
+            out[i] = shape
     return out
 
 
@@ -102,11 +100,12 @@ def visited_boxes(scene, origin, direction, bvhs: dict | None = None) -> BoxLeve
     bvhs = mesh_bvhs(scene) if bvhs is None else bvhs
     o, d = np.asarray(origin, np.float64), np.asarray(direction, np.float64)
     parts = []
-    for index, (bvh, offset) in bvhs.items():
-        for level, nodes in enumerate(bvh.visits(o - offset, d)):
+    for index, shape in bvhs.items():
+        lower, upper = shape.boxes(0)
+        for level, nodes in enumerate(shape.visits(o, d)):
             nodes = np.asarray(nodes, dtype=np.int64)
-            parts.append((bvh.lower[nodes] + offset, bvh.upper[nodes] + offset, np.full(len(nodes), level),
-                          np.full(len(nodes), index), nodes, leaf_sizes(bvh, nodes)))
+            parts.append((lower[nodes], upper[nodes], np.full(len(nodes), level),
+                          np.full(len(nodes), index), nodes, leaf_sizes(shape.bvh, nodes)))
     if not parts:
         empty = np.zeros((0, 3))
         none = np.zeros(0, dtype=np.int64)
