@@ -14,7 +14,7 @@ from rtref.lights import LIGHTS
 from rtref.shapes import SHAPES
 
 __all__ = ["shape_of", "emitter_of", "shape_bounds", "light_anchor", "shape_frame", "is_curved",
-           "surface_grid"]
+           "is_smooth", "shape_triangles", "surface_grid"]
 
 
 def shape_of(record):
@@ -55,13 +55,47 @@ def shape_frame(shape) -> tuple[np.ndarray, float] | None:
     shapes, which are framed around the rays' hits on them instead."""
     if not is_curved(shape):
         return None
-    center, radius = shape_of(shape).bounding_sphere(0)
+    try:
+        center, radius = shape_of(shape).bounding_sphere(0)
+    except NotImplementedError:     # a curved shape that emits no light: the sphere around its box
+        lo, hi = shape_bounds(shape)
+        center, radius = (lo + hi) / 2, float(np.linalg.norm(hi - lo)) / 2
     return np.asarray(center, float), 1.6 * float(radius)
 
 
 def is_curved(shape) -> bool:
     """True for the shapes drawn with smooth (interpolated) shading (``Shape.curved``)."""
     return bool(SHAPES[shape.type].curved)
+
+
+def is_smooth(shape) -> bool:
+    """True for a shape drawn with smooth shading: a curved one, but of the shapes made of triangles
+    (:func:`shape_triangles`) only those whose normals are interpolated (``smooth``, by default
+    where the mesh's file has vertex normals)."""
+    if getattr(shape_of(shape), "triangles", None) is not None:
+        smooth = getattr(shape, "smooth", None)
+        if smooth is None:  # the scene format's default: smooth where the file has vertex normals
+            smooth = getattr(getattr(shape, "data", None), "normals", None) is not None
+        return bool(smooth)
+    return is_curved(shape)
+
+
+def shape_triangles(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The corners ``(v0, v1, v2)``, each (F, 3), of a shape made of triangles (its ``triangles``);
+    None for the others, which are meshed from their ``sample`` map instead.
+
+    Examples
+    --------
+    >>> from rtref.scene import Sphere
+    >>> shape_triangles(Sphere((0.0, 0.0, 0.0), 1.0, "m")) is None
+    True
+    """
+    triangles = getattr(shape_of(shape), "triangles", None)
+    if triangles is None:
+        return None
+    if callable(triangles):
+        triangles = triangles()
+    return tuple(np.asarray(v, dtype=np.float64) for v in triangles)
 
 
 def surface_grid(surface, resolution: tuple[int, int]):
