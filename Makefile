@@ -34,7 +34,7 @@ demo: $(STAMP)
 
 ## test: set up, then run the whole test suite
 test: $(STAMP)
-	$(BIN)/python -m pytest -p no:cacheprovider
+	$(BIN)/python -m pytest -p no:cacheprovider -n auto --dist loadgroup
 
 ## bench: set up, then run the benchmark command
 bench: $(STAMP)

@@ -264,6 +264,7 @@ def executed(request, tmp_path_factory):
 
 
 @pytest.mark.notebook
+@pytest.mark.xdist_group("notebooks")   # the kernels of `executed` run once, on one worker
 @pytest.mark.parametrize("source", NOTEBOOK_SOURCES, ids=lambda p: p.stem)
 def test_the_notebook_runs_in_a_kernel_and_shows_its_figures(source, executed):
     nb, out, error = executed[source.stem]

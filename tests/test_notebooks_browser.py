@@ -31,7 +31,7 @@ import pytest
 
 from test_notebooks import LECTURES, ROOT, _ray_pixels, make_notebooks
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]   # one JupyterLab and one Chromium, on one worker
 
 CHROMIUM = Path(os.environ.get("RTREF_CHROMIUM", "/usr/bin/chromium"))
 CHROMIUM_ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
