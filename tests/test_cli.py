@@ -1,5 +1,7 @@
 """The command line: renders, stats, bundled scenes and one-line errors with exit status 2."""
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -65,6 +67,31 @@ def test_bench_quick_runs(capsys):
     report = json.loads(capsys.readouterr().out)
     row = report["whitted-f32"]
     assert row["rays"]["eye"] == 128 * 96 and row["rays_per_second"] > 0
+
+
+def test_bench_times_a_compared_command_beside_the_tinyraytracer_case(capsys, tmp_path):
+    import json
+    import shlex
+
+    marker = tmp_path / "ran"
+    command = f"{shlex.quote(sys.executable)} -c \"open({str(marker)!r}, 'a').write('x')\""
+    assert main(["bench", "--quick", "--repeat", "2", "--only", "tinyraytracer-f32", "--json",
+                 "--compare", command]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert sorted(report) == ["tinyraytracer-f32", "tinyraytracer-f32-2workers"]
+    assert marker.read_text() == "xxxx"                  # once beside each of the two renders of each case
+    for row in report.values():
+        assert row["compare_seconds"] > 0 and len(row["seconds_over_compare_pairs"]) == 2
+        assert row["rays"]["eye"] == 128 * 96
+    row = report["tinyraytracer-f32"]
+    assert row["seconds_over_compare"] == pytest.approx(row["seconds"] / row["compare_seconds"])
+
+
+def test_bench_compare_that_fails_is_one_line(capsys):
+    assert main(["bench", "--quick", "--repeat", "1", "--only", "tinyraytracer-f32",
+                 "--compare", f"{sys.executable} -c 'raise SystemExit(3)'"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--compare" in err and "status 3" in err
 
 
 def test_samples_image_shows_where_the_adaptive_sampler_spent(tmp_path):

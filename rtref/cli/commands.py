@@ -7,6 +7,7 @@ that runs it and returns the exit status.
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 from rtref.cli.flags import add_render_flags, default_workers, format_stats, render_overrides
@@ -57,6 +58,10 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--quick", action="store_true", help="small sizes, for a smoke test")
     p.add_argument("--profile", action="store_true", help="also print the time per tracer stage")
     p.add_argument("--only", metavar="NAME", help="run only the cases whose name contains NAME")
+    p.add_argument("--compare", metavar="CMD", default=os.environ.get("RTREF_BENCH_COMPARE"),
+                   help="a command to time beside the tinyraytracer cases, in alternation (the compiled "
+                        "tinyraytracer; run with OMP_NUM_THREADS = the case's workers); default: "
+                        "$RTREF_BENCH_COMPARE")
     p.set_defaults(func=cmd_bench)
 
 
@@ -120,7 +125,7 @@ def cmd_bench(args) -> int:
     from rtref.bench import run_bench
 
     report = run_bench(repeat=args.repeat, quick=args.quick, profile=args.profile, only=args.only,
-                       echo=not args.json)
+                       echo=not args.json, compare=args.compare)
     if args.json:
         print(json.dumps(report, indent=2))
     return 0
