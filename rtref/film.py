@@ -112,13 +112,16 @@ def accumulate(
 
 
 def encode_srgb(linear: np.ndarray) -> np.ndarray:
-    """Linear RGB in ``[0, 1]`` (clipped) to 8-bit sRGB with colour-science's sRGB transfer function.
+    """Linear RGB in ``[0, 1]`` (clipped) to 8-bit sRGB: the sRGB transfer function (IEC 61966-2-1).
 
-    ``V = 12.92 L`` for ``L <= 0.0031308``, else ``1.055 L^(1/2.4) - 0.055``.
+    ``V = 12.92 L`` for ``L <= 0.0031308``, else ``1.055 L^(1/2.4) - 0.055``; then
+    ``round(255 V)``. The same numbers as colour-science's ``colour.cctf_encoding(L,
+    function="sRGB")`` (``tests/test_film.py`` checks every 8-bit level), written out here
+    because importing colour-science (it loads SciPy and Matplotlib) takes longer than
+    rendering a small image.
     """
-    import colour  # heavy: imported only when an image is encoded
-
-    encoded = colour.cctf_encoding(np.clip(linear, 0, 1).astype(np.float64), function="sRGB")
+    x = np.clip(np.asarray(linear, dtype=np.float64), 0, 1)
+    encoded = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
     return np.round(encoded * 255).astype(np.uint8)
 
 

@@ -23,6 +23,18 @@ def test_srgb_encoding_matches_the_standard():
     assert encoded[2] == 118   # mid grey 0.18 -> 118
 
 
+def test_srgb_encoding_is_colour_sciences_to_the_8_bit_level():
+    import colour
+
+    # a dense ramp, the levels' rounding boundaries and the knee of the curve, where a
+    # difference of one ulp would show
+    boundaries = colour.cctf_decoding((np.arange(256) + 0.5) / 255, function="sRGB")
+    linear = np.concatenate([np.linspace(0, 1, 200_001), boundaries, np.nextafter(boundaries, 0),
+                             np.nextafter(boundaries, 1), [0.0031308, np.nextafter(0.0031308, 1)]])
+    reference = np.round(colour.cctf_encoding(np.clip(linear, 0, 1), function="sRGB") * 255).astype(np.uint8)
+    np.testing.assert_array_equal(film.encode_srgb(linear), reference)
+
+
 @pytest.mark.parametrize("suffix", [".png", ".npy", ".tiff"])
 def test_files_round_trip(tmp_path, suffix):
     image = np.random.default_rng(0).random((6, 5, 3))

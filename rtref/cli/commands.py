@@ -67,15 +67,19 @@ def add_bench_parser(sub) -> None:
 
 def cmd_render(args) -> int:
     import rtref
+    from rtref.base.kernels import Kernels
     from rtref.film import check_image_path
-    from rtref.homework.kernels import student_kernels
 
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
     samples_image = check_image_path(args.samples_image) if args.samples_image else None
     workers = args.workers if args.workers is not None else default_workers()
-    kernels = student_kernels(args.use)  # --use DIR: the student's functions; else rtref's own
+    kernels = Kernels()                  # rtref's own, unless --use DIR gives the student's functions
+    if args.use:
+        from rtref.homework.kernels import student_kernels  # imported only then: it costs start-up time
+
+        kernels = student_kernels(args.use)
     if kernels.replaced() and (workers > 1 or args.scheduler):
         print("homework: rendering in this process (a student's functions are not sent to other "
               "processes or to a cluster)", file=sys.stderr)
