@@ -160,3 +160,22 @@ def test_render_by_bundled_name_from_another_folder(tmp_path, monkeypatch, capsy
     monkeypatch.chdir(tmp_path)
     assert main(["render", "whitted", "--size", "8x6", "--quiet"]) == 0
     assert (tmp_path / "whitted.png").exists()
+
+
+def test_a_render_imports_neither_the_study_nor_the_homework_nor_colour_science(tmp_path):
+    import subprocess
+
+    code = ("import sys\nfrom rtref.cli import main\n"
+            f"assert main(['render', 'whitted', '--size', '4x3', '--quiet', '-o', {str(tmp_path / 'w.png')!r}]) == 0\n"
+            "heavy = [m for m in sys.modules if m.startswith(('rtref.study', 'rtref.homework', 'colour', 'scipy'))]\n"
+            "assert not heavy, heavy\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "w.png").exists()
+
+
+def test_the_help_lists_every_command_with_study_and_homework(capsys):
+    assert main(["-h"]) == 0
+    out = capsys.readouterr().out
+    for name in ("render", "scenes", "optics", "bench", "study", "view", "homework"):
+        assert name in out

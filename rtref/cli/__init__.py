@@ -13,27 +13,44 @@ the viewer only when it runs). The ``study`` and ``homework`` commands come from
 
 from __future__ import annotations
 
+import sys
+
 from rtref.cli.flags import Parser, run_command
 from rtref.resources import SCENES_DIR
 
 __all__ = ["main", "run_command", "build_parser", "SCENES_DIR"]
 
 
-def build_parser() -> Parser:
-    """The parser of every command; each subparser's ``func`` runs its command."""
+# the commands of rtref/cli/ itself; the study and homework commands come from modules that
+# take a tenth of a second to import, which a render of a small image should not wait for
+CORE_COMMANDS = ("render", "scenes", "optics", "bench", "view")
+
+
+def build_parser(command: str | None = None) -> Parser:
+    """The parser of every command; each subparser's ``func`` runs its command.
+
+    ``command``: the command about to run. If it is one of ``CORE_COMMANDS``, the study and
+    homework commands are left out of the parser (their modules are not imported); otherwise
+    (None, ``-h``, a typo) every command is in it.
+    """
     from rtref.cli import commands, view
-    from rtref.homework.cli import add_homework_parser
-    from rtref.study.command import add_study_parser
 
     parser = Parser(prog="rtref", description="An educational reference ray tracer in pure NumPy.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    everything = command not in CORE_COMMANDS
     commands.add_render_parser(sub)
     commands.add_scenes_parser(sub)
     commands.add_optics_parser(sub)
     commands.add_bench_parser(sub)
-    add_study_parser(sub)
+    if everything:
+        from rtref.study.command import add_study_parser
+
+        add_study_parser(sub)
     view.add_view_parser(sub)
-    add_homework_parser(sub)
+    if everything:
+        from rtref.homework.cli import add_homework_parser
+
+        add_homework_parser(sub)
     return parser
 
 
@@ -42,4 +59,6 @@ def main(argv=None) -> int:
     from rtref.parallel.heap import keep_freed_memory
 
     keep_freed_memory()   # this process is ours: spare the tracer its page faults
-    return run_command(lambda: build_parser().parse_args(argv))
+    args = sys.argv[1:] if argv is None else list(argv)
+    command = args[0] if args else None
+    return run_command(lambda: build_parser(command).parse_args(args))
