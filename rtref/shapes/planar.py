@@ -34,18 +34,11 @@ def intersect_plane(origin: np.ndarray, direction: np.ndarray, point, normal) ->
     """
     (ox, oy, oz), (dx, dy, dz) = origin.T, direction.T
     nx, ny, nz = normal
-    # computed in place (+=, out=): the numbers of the plain expressions, fewer temporaries
-    denom = dx * nx                              # D.n
-    denom += dy * ny
-    denom += dz * nz
-    t = ox * nx                                  # O.n
-    t += oy * ny
-    t += oz * nz
-    np.subtract(point @ normal, t, out=t)        # (Q - O).n = Q.n - O.n
+    denom = dx * nx + dy * ny + dz * nz
+    numer = (point @ normal) - (ox * nx + oy * ny + oz * nz)
     with np.errstate(divide="ignore", invalid="ignore"):
-        np.divide(t, denom, out=t)
-    np.copyto(t, np.inf, where=~(t > 0))         # NaN (0/0) and -inf fail the test
-    return t
+        t = numer / denom
+    return np.where(t > 0, t, np.inf)  # NaN (0/0) and -inf fail the test
 
 
 def _across(n: np.ndarray) -> np.ndarray:

@@ -44,32 +44,15 @@ def sphere_roots(origin: np.ndarray, direction: np.ndarray, center, radius):
     """
     (ox, oy, oz), (dx, dy, dz) = origin.T, direction.T
     (cx, cy, cz), r2 = center, radius ** 2
-    # The formulas of the notes, computed in place (out=, +=) into few arrays: the same
-    # numbers in the same order as the plain expressions, with fewer temporaries to
-    # allocate (tests/test_hot_path.py compares them bit for bit).
     fx, fy, fz = ox - cx, oy - cy, oz - cz
-    b = fx * dx                                        # b = f.D
-    b += fy * dy
-    b += fz * dz
-    c = fx * fx                                        # c = |f|^2 - r^2
-    c += fy * fy
-    c += fz * fz
-    c -= r2
-    hx = np.subtract(fx, b * dx, out=fx)               # h = f - (f.D) D
-    hy = np.subtract(fy, b * dy, out=fy)
-    hz = np.subtract(fz, b * dz, out=fz)
-    delta = hx * hx                                    # Delta = r^2 - |h|^2
-    delta += hy * hy
-    delta += hz * hz
-    np.subtract(r2, delta, out=delta)
-    q = np.sqrt(np.maximum(delta, 0, out=hx), out=hx)  # q = -b - sign(b) sqrt(Delta)
-    np.copysign(q, b, out=q)
-    q += b
-    np.negative(q, out=q)
+    b = fx * dx + fy * dy + fz * dz
+    hx, hy, hz = fx - b * dx, fy - b * dy, fz - b * dz
+    delta = r2 - (hx * hx + hy * hy + hz * hz)
+    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
+    c = (fx * fx + fy * fy + fz * fz) - r2
     with np.errstate(divide="ignore", invalid="ignore"):
-        other = np.divide(c, q, out=c)                 # c / q
-    # fmin/fmax: a NaN never wins
-    return np.fmin(q, other, out=hy), np.fmax(q, other, out=hz), delta
+        other = c / q
+    return np.fmin(q, other), np.fmax(q, other), delta  # fmin/fmax: a NaN never wins
 
 
 def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) -> np.ndarray:
@@ -86,12 +69,8 @@ def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) 
     [4.0]
     """
     t_near, t_far, delta = sphere_roots(origin, direction, center, radius)
-    t = t_far                                    # t = t_near where t_near > 0, else t_far
-    np.copyto(t, t_near, where=t_near > 0)
-    hit = delta >= 0                             # a hit: Delta >= 0 and t > 0 (False for NaN)
-    hit &= t > 0
-    np.copyto(t, np.inf, where=~hit)
-    return t
+    t = np.where(t_near > 0, t_near, t_far)
+    return np.where((delta >= 0) & (t > 0), t, np.inf)
 
 
 class Spheres(Instances, Shape):
