@@ -7,6 +7,7 @@ that runs it and returns the exit status.
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 from rtref.cli.flags import add_render_flags, default_workers, format_stats, render_overrides
@@ -60,20 +61,28 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--meshes", action="store_true", help=(
         "instead: ray-mesh intersection, cost against triangle count (1k to 1M) and rtref's BVH "
         "beside trimesh and VTK on 100k triangles"))
+    p.add_argument("--compare", metavar="CMD", default=os.environ.get("RTREF_BENCH_COMPARE"),
+                   help="a command to time beside the tinyraytracer cases, in alternation (the compiled "
+                        "tinyraytracer; run with OMP_NUM_THREADS = the case's workers); default: "
+                        "$RTREF_BENCH_COMPARE")
     p.set_defaults(func=cmd_bench)
 
 
 def cmd_render(args) -> int:
     import rtref
+    from rtref.base.kernels import Kernels
     from rtref.film import check_image_path
-    from rtref.homework.kernels import student_kernels
 
     path = resolve_scene_path(args.scene)
     scene = rtref.load_scene(path)
     output = check_image_path(args.output if args.output else f"{path.stem}.png")
     samples_image = check_image_path(args.samples_image) if args.samples_image else None
     workers = args.workers if args.workers is not None else default_workers()
-    kernels = student_kernels(args.use)  # --use DIR: the student's functions; else rtref's own
+    kernels = Kernels()                  # rtref's own, unless --use DIR gives the student's functions
+    if args.use:
+        from rtref.homework.kernels import student_kernels  # imported only then: it costs start-up time
+
+        kernels = student_kernels(args.use)
     if kernels.replaced() and (workers > 1 or args.scheduler):
         print("homework: rendering in this process (a student's functions are not sent to other "
               "processes or to a cluster)", file=sys.stderr)
@@ -130,7 +139,7 @@ def cmd_bench(args) -> int:
             print(json.dumps(report, indent=2))
         return 0
     report = run_bench(repeat=args.repeat, quick=args.quick, profile=args.profile, only=args.only,
-                       echo=not args.json)
+                       echo=not args.json, compare=args.compare)
     if args.json:
         print(json.dumps(report, indent=2))
     return 0
