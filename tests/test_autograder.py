@@ -23,6 +23,9 @@ from rtref.homework.limits import Limits
 
 from test_homework import BUGS, OPTICS, buggy, write_student
 
+# rtref's wheel is built from the source tree (its build/ folder): on one worker at a time
+pytestmark = pytest.mark.xdist_group("wheel")
+
 EXAMPLES = 8  # hypothesis examples per property check in these zips
 
 

@@ -17,6 +17,9 @@ from pathlib import Path
 
 import pytest
 
+# rtref's wheel is built from the source tree (its build/ folder): on one worker at a time
+pytestmark = pytest.mark.xdist_group("wheel")
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
