@@ -22,11 +22,20 @@ MATERIALS = {
 SAMPLER = {"jittered": {"sampler": "jittered", "spp": 4}, "adaptive_sample": {"sampler": "adaptive"}}
 
 
+def small_mesh() -> dict:
+    """An icosahedron subdivided once, behind the spheres (so that ``intersect_triangle`` runs)."""
+    import trimesh
+
+    m = trimesh.creation.icosphere(subdivisions=1)
+    return {"type": "mesh", "vertices": m.vertices, "faces": m.faces, "material": "white",
+            "position": [0.0, 0.6, -1.5], "scale": 0.5}
+
+
 def small_scene():
-    """A mirror and a glass sphere on a plane, under a point light and a disk light (every kernel runs)."""
+    """A mirror and a glass sphere and a mesh on a plane, under a point light and a disk light (every kernel runs)."""
     return rtref.load_scene(scene_dict(
         objects=[sphere((-0.8, 0.0, 0.0), 0.7, "mirror"), sphere((0.8, 0.0, 0.5), 0.7, "glass"),
-                 plane((0.0, -0.7, 0.0), (0.0, 1.0, 0.0), "white")],
+                 plane((0.0, -0.7, 0.0), (0.0, 1.0, 0.0), "white"), small_mesh()],
         lights=[point_light((2.0, 4.0, 3.0)),
                 {"type": "disk", "position": [-2.0, 3.0, 2.0], "normal": [0.5, -1.0, -0.5], "radius": 0.6,
                  "samples": 2}],
@@ -67,7 +76,9 @@ def test_a_wrapper_of_rtrefs_own_renders_the_same_image(scene, name):
     Bit for bit, except for ``phong`` and ``reflect``: with both of rtref's own, the shading
     takes the hits' mirror directions once for all lights and folds the light received into
     the Phong terms (``rtref.materials.phong.phong_terms``); through any other kernel it
-    multiplies the kernel's terms by it afterwards, which rounds differently (by an ulp).
+    multiplies the kernel's terms by it afterwards, which rounds differently (by an ulp); and
+    for ``intersect_triangle``: rtref's own meshes use the watertight test, a replaced kernel
+    (here rtref's Möller-Trumbore) is called instead, whose distances differ by ulps.
     """
     settings = SAMPLER.get(name, {})
     wrapper = counting(getattr(Kernels(), name))
@@ -76,6 +87,8 @@ def test_a_wrapper_of_rtrefs_own_renders_the_same_image(scene, name):
     assert wrapper.calls > 0, f"{name} was not called"
     if name in ("phong", "reflect"):
         np.testing.assert_allclose(image, expected, rtol=1e-13, atol=1e-15)
+    elif name == "intersect_triangle":
+        np.testing.assert_allclose(image, expected, rtol=1e-9, atol=1e-12)
     else:
         np.testing.assert_array_equal(image, expected)
 
