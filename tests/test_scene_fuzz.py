@@ -28,7 +28,18 @@ from rtref.scene.schema import keys_of
 ROOT = Path(__file__).resolve().parents[1]
 FILES = sorted([*ROOT.glob("scenes/*.toml"), *ROOT.glob("lectures/scenes/*.toml"),
                 *ROOT.glob("rtref/homework/templates/**/scenes/*.toml")])
-SCENES = [tomllib.loads(path.read_text(encoding="utf-8")) for path in FILES]
+
+
+def _seed(path):
+    """The scene file as a dict; a mesh's file, relative to the scene file, made absolute (a dict has no folder)."""
+    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    for item in data.get("objects", []):
+        if "file" in item:
+            item["file"] = str(path.parent / item["file"])
+    return data
+
+
+SCENES = [_seed(path) for path in FILES]
 
 # Most examples fail to load (in well under a millisecond) and about one in five renders
 # (6 x 4 pixels: about 10 ms), so this test can afford several times the profile's examples.

@@ -68,9 +68,9 @@ def message(data) -> str:
     (with_object(radius=None),
      "objects[0]: missing required key 'radius'"),
     (with_object(type=None),
-     "objects[0]: missing required key 'type' (one of 'sphere', 'plane', 'rect', 'disk')"),
+     "objects[0]: missing required key 'type' (one of 'sphere', 'plane', 'rect', 'disk', 'mesh')"),
     (with_object(type="sphree"),
-     "objects[0].type: expected one of 'sphere', 'plane', 'rect', 'disk', got 'sphree' "
+     "objects[0].type: expected one of 'sphere', 'plane', 'rect', 'disk', 'mesh', got 'sphree' "
      "(did you mean 'sphere'?)"),
     (with_object(type="plane", center=None, radius=None, point=[0, 0, 0], normal=[0, 1, 0],
                  size=[1, 1]),
@@ -476,7 +476,8 @@ def test_every_key_has_a_checker_and_a_meaning():
                *record_types("lights").values(), *OBJECT_TYPES.values()]
     for cls in classes:
         fields = {f.name for f in dataclasses.fields(cls) if f.init}
-        assert set(keys_of(cls)) == fields - ({"name"} if cls is sc.Material else set())
+        derived = {"name"} if cls is sc.Material else {"data"} if cls is sc.MeshObject else set()   # not keys
+        assert set(keys_of(cls)) == fields - derived
         for f in keys_of(cls).values():
             assert key_of(f).doc and hasattr(key_of(f).checker, "check")
 

@@ -17,7 +17,7 @@ from rtref.scene.errors import SceneError
 from rtref.scene.load import load_scene
 from rtref.scene.memory import check_film_memory
 from rtref.scene.model import (
-    Camera, Checker, DirectionalLight, Disk, DiskLight, LightRecord, Material, Plane, PointLight, Rect,
+    Camera, Checker, DirectionalLight, Disk, DiskLight, LightRecord, Material, MeshObject, Plane, PointLight, Rect,
     RectLight, RenderSettings, Scene, Shape, Sphere, SphereLight, replace,
 )
 from rtref.scene.types import record_types
@@ -26,6 +26,6 @@ from rtref.scene.overrides import with_overrides
 __all__ = [
     "Scene", "RenderSettings", "Camera", "Checker", "Material",
     "PointLight", "DirectionalLight", "RectLight", "DiskLight", "SphereLight", "LightRecord",
-    "Sphere", "Plane", "Rect", "Disk", "Shape", "record_types", "replace",
+    "Sphere", "Plane", "Rect", "Disk", "MeshObject", "Shape", "record_types", "replace",
     "load_scene", "scene_to_dict", "with_overrides", "check_film_memory", "SceneError",
 ]

@@ -152,11 +152,32 @@ def mesh_from_arrays(vertices: np.ndarray, faces: np.ndarray, path: str) -> Mesh
 def read_mesh_file(name: str, base: str | None, path: str) -> MeshData:
     """Read and check the mesh file ``name`` (relative to the directory ``base``, the scene file's).
 
-    The file is parsed by trimesh's loader of its format, which triangulates faces of more
+    A file read before in this process, unchanged since, is not read again (nor its BVH
+    built again). The file is parsed by trimesh's loader of its format, which triangulates faces of more
     than three vertices; nothing is merged or reordered, so the triangles are the file's, and
     the vertex normals are kept where the file has them.
     """
     full = os.path.join(base, name) if base and not os.path.isabs(name) else name
+    try:
+        stat = os.stat(full)
+        key = (os.path.abspath(full), stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        key = None
+    if key in _READ:
+        return _READ[key]
+    data = _read_mesh_file(name, full, path)
+    if key is not None:
+        while len(_READ) >= 4:
+            _READ.pop(next(iter(_READ)))
+        _READ[key] = data
+    return data
+
+
+_READ: dict = {}
+"""The meshes read in this process, by file, time and size: a scene loaded again reuses them and their BVHs."""
+
+
+def _read_mesh_file(name: str, full: str, path: str) -> MeshData:
     extension = os.path.splitext(name)[1].lower().lstrip(".")
     if extension not in FORMATS:
         raise Invalid(path, f"expected a mesh file ending in {', '.join('.' + f for f in FORMATS)}, "
