@@ -22,6 +22,8 @@ The rules, effect by effect (the names are those of ``result.stats["effects"]``)
 - ``motion_blur``: the shutter is open (``close > open``) and some object has a non-zero
   ``velocity`` (otherwise no time samples are drawn, and a closed shutter takes the picture
   at its one instant);
+- ``dispersion``: transmission, and some transparent material's ``ior`` depends on wavelength
+  (a medium's name or a formula): the render is then spectral (:mod:`rtref.spectral`);
 - ``total_internal_reflection`` is not planned but reported by a render in which it happened.
 """
 
@@ -30,6 +32,7 @@ from __future__ import annotations
 from rtref.lights import LIGHTS
 from rtref.samplers import SAMPLERS
 from rtref.scene.model import Scene
+from rtref.spectral.media import is_dispersive
 
 __all__ = ["plan_effects"]
 
@@ -73,6 +76,8 @@ def plan_effects(scene: Scene, *, max_depth: int | None = None, spp: int | None 
             effects.add("reflection")
         if any(m.transmission > 0 for m in mats):
             effects.add("transmission")
+        if any(is_dispersive(m.ior) for m in transparent):
+            effects.add("dispersion")
     effects |= _distributed_effects(scene, mats, effects)
     if any(getattr(light, "falloff", "none") == "inverse_square" for light in scene.lights):
         effects.add("attenuation")

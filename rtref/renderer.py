@@ -77,7 +77,7 @@ def resolve_settings(scene: Scene, **overrides):
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
            dtype=None, weight_cutoff=None, importance=None, progress=False, workers=1,
-           tile_rows=None, scheduler=None, kernels=None) -> RenderResult:
+           tile_rows=None, scheduler=None, kernels=None, spectral=None) -> RenderResult:
     """Render ``scene`` to a linear image.
 
     Parameters
@@ -100,6 +100,10 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         The formulas to render with (rtref's own by default). Kernels that are not all
         rtref's own (a student's) render in this process: ``workers`` and ``scheduler`` are
         then not used, as other processes could not import a student's functions.
+    spectral : bool, optional
+        None: render spectrally exactly when some material disperses (the plan's
+        ``dispersion``); True: spectrally in any case; False: in RGB, a dispersive material
+        then refracting with its index at the helium d line (587.56 nm). See :mod:`rtref.spectral`.
 
     Returns
     -------
@@ -123,10 +127,11 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     check_film_memory(settings, workers)
     effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
                            sampler=settings.sampler)
+    spectral = spectral_render(effects, spectral)
     bands = _tiles(settings, tile_rows, workers, scheduler)
     start = time.perf_counter()
     image, spp_image, totals = _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler,
-                                             progress)
+                                             progress, spectral)
     seconds = time.perf_counter() - start
     stats = {
         "rays": dict(totals.rays),
@@ -134,6 +139,7 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         "seconds": seconds,
         "effects": sorted(effects | totals.events),
         "lens_samples": totals.drawn["lens"], "time_samples": totals.drawn["time"],
+        "spectral": spectral, "wavelength_samples": totals.drawn["wavelength"],
         "width": settings.width, "height": settings.height, "spp": settings.spp,
         "mean_spp": float(spp_image.mean()),
         "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
@@ -144,18 +150,34 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     return RenderResult(image, stats, spp_image)
 
 
-def render_band(scene, settings, effects, kernels, band):
+def spectral_render(effects: set, spectral) -> bool:
+    """Whether to render spectrally (``spectral`` None: where the plan has ``dispersion``).
+
+    Without it, ``dispersion`` leaves the plan: nothing disperses in an RGB render.
+    """
+    if spectral is not None and not isinstance(spectral, (bool, np.bool_)):
+        raise ValueError(f"spectral: expected None, True or False, got {spectral!r}")
+    spectral = "dispersion" in effects if spectral is None else bool(spectral)
+    if not spectral:
+        effects.discard("dispersion")
+    return spectral
+
+
+def render_band(scene, settings, effects, kernels, band, spectral=False):
     """Render the rows ``band = (r0, r1)``: ``((image (r1-r0, W, 3), samples per pixel), Tally)``.
 
     A module-level function of picklable arguments, so that a process pool or a Dask worker
     can run it. The band is rendered chunk by chunk, by the scene's sampler.
     """
     tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype,
-                    settings.importance, kernels)
+                    settings.importance, kernels, spectral=spectral)
     sampler = SAMPLERS[settings.sampler](settings, kernels)
+    trace_samples = trace_positions
+    if spectral:
+        from rtref.spectral.transport import trace_spectral as trace_samples
 
     def trace(xy, rows):
-        return trace_positions(scene, settings, tracer, xy, rows=rows)
+        return trace_samples(scene, settings, tracer, xy, rows=rows)
 
     b0, b1 = band
     image, spp_image = np.zeros((b1 - b0, settings.width, 3)), np.zeros((b1 - b0, settings.width))
@@ -164,12 +186,12 @@ def render_band(scene, settings, effects, kernels, band):
     return (image, spp_image), tracer.tally
 
 
-def _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler, progress):
+def _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler, progress, spectral=False):
     w, h = settings.width, settings.height
     # the film is in the render's dtype: a tile's pixels, box-filtered in float64, are rounded
     # to it once, as they arrive
     image, spp_image, totals = np.zeros((h, w, 3), settings.dtype), np.zeros((h, w)), Tally()
-    task = partial(render_band, scene, settings, effects, kernels)
+    task = partial(render_band, scene, settings, effects, kernels, spectral=spectral)
     bar = _progress_bar(len(bands), progress)
     try:
         for _, tally in run_tiles(task, bands, (image, spp_image), workers, scheduler,

@@ -30,6 +30,9 @@ class RayBatch:
         Ray-tree node ids, only when a ray tree is being recorded.
     time : ndarray, shape (N,), or None
         The time each ray sees the scene at (motion blur); None when nothing moves.
+    wavelength : ndarray, shape (N, 3), or None
+        Spectral renders only: the wavelengths (nm) whose radiance the ray carries, one per
+        channel; 0 in a channel a dispersed ray no longer carries (:mod:`rtref.spectral.transport`).
     dims : PixelDimensions, HashedDimensions or None
         The distributed dimensions of the chunk's pixel samples (lens, time, light and lobe
         samples, :mod:`rtref.samplers.dimensions`), indexed by ``sample``; shared by every
@@ -44,6 +47,7 @@ class RayBatch:
     top: np.ndarray | None = None
     node: np.ndarray | None = None
     time: np.ndarray | None = None
+    wavelength: np.ndarray | None = None
     dims: object = None
 
     def __len__(self) -> int:
@@ -54,9 +58,10 @@ class RayBatch:
         return RayBatch(*(_take(getattr(self, name), idx) for name in _PER_RAY), dims=self.dims)
 
     def children(self, rows: np.ndarray, origin, direction, weight) -> "RayBatch":
-        """New rays spawned at ``rows``: they inherit the sample, the media, the tree node and the time."""
+        """New rays spawned at ``rows``: they inherit the sample, the media, the tree node, the time and the wavelengths."""
         return RayBatch(origin, direction, weight, self.sample[rows], _take(self.media, rows),
-                        _take(self.top, rows), _take(self.node, rows), _take(self.time, rows), self.dims)
+                        _take(self.top, rows), _take(self.node, rows), _take(self.time, rows),
+                        _take(self.wavelength, rows), self.dims)
 
     @staticmethod
     def concatenate(batches: list["RayBatch"]) -> "RayBatch":

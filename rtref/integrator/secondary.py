@@ -40,7 +40,15 @@ class SecondaryRays:
         ``refract`` and ``fresnel_dielectric`` come from it.
     tally, recorder
         Count the rays and the events; record the ray tree.
+
+    Attributes
+    ----------
+    spectra : rtref.spectral.transport.SpectralTransport or None
+        Spectral renders: splits the rays at dispersive surfaces by wavelength and gives each
+        its own index. None: RGB.
     """
+
+    spectra = None
 
     def __init__(self, materials, effects, weight_cutoff, importance, kernels, tally, recorder):
         self.materials, self.effects, self.weight_cutoff = materials, effects, weight_cutoff
@@ -48,6 +56,8 @@ class SecondaryRays:
 
     def spawn(self, rays: RayBatch, hits, depth: int) -> RayBatch:
         """The reflection and transmission rays of level ``depth``, weighted, cut off and compacted."""
+        if self.spectra is not None:     # at a dispersive surface, each wavelength goes its own way
+            rays, hits = self.spectra.split(rays, hits)
         m, obj = self.materials, hits.obj
         reflect_weight = rays.weight * m.kr[obj]
         children = []
@@ -133,6 +143,8 @@ class SecondaryRays:
         ray's stack of media.
         """
         ior, inside, top = self.materials.ior[hits.obj[rows]], hits.inside[rows], rays.top[rows]
+        if self.spectra is not None:     # a dispersive medium's index at each ray's wavelength
+            ior = self.spectra.index(ior, rays, hits.obj[rows], rows)
         here = rays.media[rows, top]
         below = rays.media[rows, np.maximum(top - 1, 0)]
         return np.where(inside, ior, here), np.where(inside, below, ior)
@@ -173,7 +185,7 @@ class SecondaryRays:
         child = rays.children(at, take_rows(hits.below, at), direction, weight)
         entering = ~hits.inside[rows][keep]
         child.top = np.where(entering, child.top + 1, np.maximum(child.top - 1, 0))
-        child.media[entering, child.top[entering]] = m.ior[obj[keep]][entering]
+        child.media[entering, child.top[entering]] = n2[keep][entering]     # entering: n2 is the ior
         self.count("transmission", len(keep), rough)
         child.node = self.recorder.new_rays(ray_kinds("transmission", rough), depth, child, rays, at)
         return child, kt * F

@@ -42,7 +42,14 @@ class Shading:
     tally : rtref.integrator.whitted.Tally
         Counts the shadow rays.
     recorder : rtref.integrator.recorder.Recorder
+
+    Attributes
+    ----------
+    spectra : rtref.spectral.transport.SpectralTransport or None
+        Spectral renders: gives the colours at each ray's wavelengths. None: RGB.
     """
+
+    spectra = None
 
     def __init__(self, world, materials, lights, ambient, kernels, shadows, importance, tally, recorder):
         self.world, self.materials, self.lights, self.ambient = world, materials, lights, ambient
@@ -53,7 +60,10 @@ class Shading:
         """``I_local`` (N, 3) at every hit of ``rays``."""
         m, obj = self.materials, hits.obj
         color = m.surface_color(self.world.at_rest(hits.point, obj, rays.time), obj, hits.geometric_normal)
-        local = m.ka[obj, None] * self.ambient * color
+        ambient, light_colors = self.ambient, [light.color for light in self.lights]
+        if self.spectra is not None:                # the spectra at each ray's wavelengths
+            color, ambient, light_colors = self.spectra.colors(rays, color, ambient, light_colors)
+        local = m.ka[obj, None] * ambient * color
         receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         diffuse_color = m.kd[obj, None] * color
         terms = self.phong_of(hits, diffuse_color, m.ks[obj], m.shininess[obj])
@@ -63,7 +73,7 @@ class Shading:
             u = None if light.delta else np.take(rays.dims.light(j, light.samples), rays.sample, axis=0)
             for k in range(light.samples):                # a loop over light samples, not rays
                 sample = seen.sample(None if u is None else u[:, k])
-                local += self.light_term(rays, hits, origin, receives, terms, j, light, sample)
+                local += self.light_term(rays, hits, origin, receives, terms, j, light, sample, light_colors[j])
         return local
 
     def phong_of(self, hits, diffuse_color, ks, shininess):
@@ -94,8 +104,10 @@ class Shading:
             return hits.above
         return self.kernels.shadow_origin(hits.point, hits.normal)
 
-    def light_term(self, rays, hits, origin, receives, terms, j, light, sample) -> np.ndarray:
+    def light_term(self, rays, hits, origin, receives, terms, j, light, sample, color) -> np.ndarray:
         """``S I f phong`` of one light sample at every hit, (N, 3), with its shadow rays.
+
+        ``color`` is ``I`` (``light.color``, or its spectrum at each ray's wavelengths).
 
         ``terms(N.L, L, S f)``: the Phong terms times the light received (:meth:`phong_of`).
         Area-light samples cast no shadow ray where ``f = 0`` (the sampled point faces away).
@@ -111,7 +123,7 @@ class Shading:
                                     None if rays.time is None else rays.time[lit], light.kind)
         received = S if f is None else S * f              # S_j f_j
         term = terms(n_dot_l, L, received)
-        term *= light.color
+        term *= color
         self.recorder.shadows(rays, lit, j, take_rows(origin, lit), L, r, S[lit], term, light.kind)
         return term
 

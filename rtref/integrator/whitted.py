@@ -116,6 +116,8 @@ class Tracer:
         Sample area lights and glossy lobes by importance (True) or uniformly (False).
     kernels : rtref.base.kernels.Kernels, optional
         The formulas to use (rtref's own by default).
+    spectral : bool
+        Carry wavelengths instead of RGB (:mod:`rtref.spectral.transport`); False: RGB.
     recorder : rtref.integrator.recorder.Recorder, optional
         What to tell about every ray (a :class:`rtref.integrator.recorder.TreeLog` for a ray
         tree); by default nothing is recorded.
@@ -127,7 +129,8 @@ class Tracer:
     """
 
     def __init__(self, scene: Scene, effects, max_depth: int, weight_cutoff: float, dtype,
-                 importance: bool = True, kernels: Kernels | None = None, recorder: Recorder | None = None):
+                 importance: bool = True, kernels: Kernels | None = None, recorder: Recorder | None = None,
+                 spectral: bool = False):
         self.dtype = np.dtype(dtype)
         self.kernels = kernels or Kernels()
         self.recorder = recorder or Recorder()
@@ -147,6 +150,12 @@ class Tracer:
                                self.kernels, "shadows" in self.effects, importance, self.tally, self.recorder)
         self.secondary = SecondaryRays(self.materials, self.effects, weight_cutoff, importance, self.kernels,
                                        self.tally, self.recorder)
+        self.spectra = None
+        if spectral:           # the spectral hooks of shading and spawning, and of the background
+            from rtref.spectral.transport import SpectralTransport
+
+            self.spectra = self.shading.spectra = self.secondary.spectra = SpectralTransport(
+                scene, self.materials, self.dtype)
 
     # -- eye rays -----------------------------------------------------------------------
 
@@ -187,14 +196,18 @@ class Tracer:
     # -- the bounce loop ----------------------------------------------------------------
 
     def trace(self, rays: RayBatch, n_samples: int) -> np.ndarray:
-        """Radiance of each pixel sample, (n_samples, 3) float64, from the batch of eye rays."""
-        radiance = np.zeros((n_samples, 3))
+        """Radiance of each pixel sample, (n_samples, 3) float64, from the batch of eye rays.
+
+        Spectral renders: (n_samples, m), the radiance at the sample's ``m`` wavelengths.
+        """
+        radiance = np.zeros((n_samples, 3 if self.spectra is None else self.spectra.channels))
         for depth in range(self.max_depth + 1):
             t, obj = self.world.nearest(rays.origin, rays.direction, rays.time)      # intersect
             hit = np.isfinite(t)
             miss = np.flatnonzero(~hit)
-            accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * self.background)
-            self.recorder.misses(rays, miss, self.background)
+            background = self.background if self.spectra is None else self.spectra.background(rays, miss)
+            accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * background)
+            self.recorder.misses(rays, miss, background)
             idx = np.flatnonzero(hit)                                                 # compact
             rays = rays.take(idx)
             hits = self.surface(rays, t[idx], obj[idx])

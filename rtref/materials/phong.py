@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rtref.scene.model import Scene
+from rtref.spectral.media import index_at_d
 from rtref.util.vecmath import dot
 
 __all__ = ["MaterialTable", "phong", "phong_terms", "phong_power"]
@@ -110,7 +111,7 @@ class MaterialTable:
         self.shininess = arr(lambda m: m.shininess)
         self.kr = arr(lambda m: m.reflection)
         self.kt = arr(lambda m: m.transmission)
-        self.ior = arr(lambda m: m.ior)
+        self.ior = arr(lambda m: index_at_d(m.ior))      # a dispersive medium: its n_d
         self.roughness = arr(lambda m: m.roughness)
         self.fresnel = np.asarray([m.fresnel for m in mats], dtype=bool)
         self.has_checker = np.asarray([m.checker is not None for m in mats], dtype=bool)

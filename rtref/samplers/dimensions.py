@@ -84,6 +84,22 @@ class PixelDimensions:
         return self._draw("time", lambda rng: stratified_unit_interval(self.spp, self.width, rng,
                                                                        self.dtype))
 
+    def wavelength(self, heroes: int = 3) -> np.ndarray:
+        """Primary numbers of the hero wavelengths (N,) float64 in ``[0, 1 / heroes)``, a shifted lattice per pixel.
+
+        Sample ``s`` of a pixel gets ``u_s = (xi + perm[s]) / (heroes spp)``, with one uniform
+        ``xi`` and one random permutation per pixel. The hero rotation
+        (:func:`rtref.spectral.wavelengths.hero_wavelengths`) adds ``k / heroes``, so the
+        pixel's ``heroes spp`` wavelengths are ``(xi + j) / (heroes spp)``, one in each of as
+        many strata of equal probability, all at the same place in their stratum: for the
+        smooth integrands of colour matching, far less noise than a jitter per stratum.
+        """
+        def draw(rng):
+            perm = np.argsort(rng.random((self.width, self.spp)), axis=1)
+            return ((rng.random((self.width, 1)) + perm) / (heroes * self.spp)).ravel()
+
+        return self._draw("wavelength", draw, heroes)
+
     def light(self, j: int, m: int) -> np.ndarray:
         """``m`` points of the unit square per sample for area light ``j``, (N, m, 2).
 
@@ -144,6 +160,9 @@ class HashedDimensions:
 
     def time(self) -> np.ndarray:
         return self._uniforms("time", 1)[:, 0]
+
+    def wavelength(self, heroes: int = 3) -> np.ndarray:
+        return self._uniforms("wavelength", 1)[:, 0].astype(np.float64) / heroes
 
     def light(self, j: int, m: int) -> np.ndarray:
         return nested_strata(self._uniforms(f"light/{j}", 2 * m).reshape(-1, m, 2), m)

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 from rtref.samplers import SAMPLERS as PIXEL_SAMPLERS
+from rtref.scene.media import IOR, IorFormula
 from rtref.scene.schema import (
     BOOLEAN, BRIGHTNESS, COEFFICIENT, COLOR, COORDINATE, DIRECTION, FRACTION, LENGTH, SIZE,
     VECTOR, Array, Choice, Invalid, Key, Name, Number, Table, as_given, count, join,
@@ -179,8 +180,10 @@ class Material(Record):
                             doc="`kr`, weight of the reflection ray")
     transmission: float = key(0.0, check=Number(lo=0, finite=(0, 1)), doc=(
         "`kt`, weight of the transmission ray; also the material's shadow transmittance"))
-    ior: float = key(1.0, check=Number(lo=0, lo_open=True, finite=(1e-3, 1e3)),
-                     doc="index of refraction of the material's inside")
+    ior: float | str | IorFormula = key(1.0, check=IOR, doc=(
+        "index of refraction of the material's inside: a number, a dispersive medium's name "
+        "(`rtref optics --media`), or a formula table `{ sellmeier = { B = [...], C = [...] } }` "
+        "or `{ cauchy = { A = a, B = b } }` (C, B in square micrometres); see below"))
     fresnel: bool = key(False, check=BOOLEAN,
                         doc="weight `kr` and `kt` by the exact dielectric Fresnel term")
     roughness: float = key(0.0, check=Number(lo=0, finite=(0, 1e3), nonzero_from=1e-6), doc=(
