@@ -6,8 +6,9 @@ it; adding a shape is one new module here and one line below.
 """
 
 from rtref.shapes.planar import Disks, Planes, Rects
+from rtref.shapes.prism import Prisms
 from rtref.shapes.sphere import Spheres
 
-__all__ = ["SHAPES", "Spheres", "Planes", "Rects", "Disks"]
+__all__ = ["SHAPES", "Spheres", "Planes", "Rects", "Disks", "Prisms"]
 
-SHAPES = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks}
+SHAPES = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks, "prism": Prisms}

@@ -1,0 +1,122 @@
+"""Triangular prisms, as the intersection of five half-spaces.
+
+A prism is the convex solid ``n_k . P <= d_k`` for its five faces ``k``: the base, the two
+refracting faces that meet at the apex edge at the apex angle ``A``, and the two ends. A ray
+``O + t D`` is inside face ``k``'s half-space for ``t`` on one side of
+``t_k = (d_k - n_k . O) / (n_k . D)``: it enters where ``n_k . D < 0`` and leaves where
+``n_k . D > 0`` (Cyrus and Beck, 1978). It is inside the prism from the last entry to the
+first exit::
+
+    t_in = max_{k: n.D < 0} t_k,   t_out = min_{k: n.D > 0} t_k,   a hit where t_in <= t_out, t_out > 0
+
+and a ray parallel to a face (``n_k . D = 0``) misses unless it runs inside that face's
+half-space. The hit is at ``t_in`` from outside and ``t_out`` from inside.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Mapping
+
+import numpy as np
+
+from rtref.base.shape import Shape, Surface
+from rtref.scene.model import WORLD, Record, key
+from rtref.scene.schema import DIRECTION, LENGTH, VECTOR, Array, Name, Number, orthogonal_up
+from rtref.shapes.instances import Instances
+
+__all__ = ["Prism", "Prisms", "prism_planes"]
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Prism(Record):
+    """A triangular prism: an isosceles triangle of apex angle ``apex_angle`` extruded along ``axis``."""
+
+    center: Vec3 = key(check=VECTOR, unit=WORLD, doc="the centroid of the triangular cross-section, half-way along")
+    height: float = key(check=LENGTH, unit=WORLD, doc="from the base face to the apex edge")
+    length: float = key(check=LENGTH, unit=WORLD, doc="the extent along `axis` (the length of the edges)")
+    material: str = key(check=Name(), doc="the name of a `[materials.NAME]` table")
+    apex_angle: float = key(60.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True, finite=(1e-3, 179.999)),
+                            unit="degrees", doc="the angle between the two refracting faces")
+    axis: Vec3 = key((0.0, 0.0, 1.0), check=DIRECTION, doc="the direction of the prism's edges")
+    up: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION, doc=(
+        "from the base towards the apex edge; made orthogonal to `axis`"))
+    velocity: Vec3 = key((0.0, 0.0, 0.0), check=Array(("x", "y", "z"), Number(finite=(-1e3, 1e3))),
+                         unit="world units per unit time", doc="the object moves during the shutter interval")
+    type: str = field(default="prism", init=False)
+
+    def checked(self, path: str, table: Mapping) -> "Prism":
+        """``up`` must not be parallel to ``axis``; it is made orthogonal to it."""
+        return replace(self, up=orthogonal_up(self.axis, self.up, path, table))
+
+
+def prism_planes(p: Prism) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The outward unit normals ``n_k`` (5, 3), offsets ``d_k`` (5,) and corners (6, 3) of a prism.
+
+    The faces, in order: base, left, right, back end, front end. With ``s = up x axis`` and
+    half apex angle ``a = A / 2``, the refracting faces' normals are ``+-cos(a) s + sin(a) up``;
+    the apex edge is ``2h/3`` above the centroid, the base ``h/3`` below it.
+    """
+    c, axis, up = (np.asarray(v, dtype=np.float64) for v in (p.center, p.axis, p.up))
+    side = np.cross(up, axis)
+    a = math.radians(p.apex_angle) / 2
+    apex, base = c + (2 * p.height / 3) * up, c - (p.height / 3) * up
+    normals = np.array([-up, -math.cos(a) * side + math.sin(a) * up, math.cos(a) * side + math.sin(a) * up,
+                        -axis, axis])
+    through = np.array([base, apex, apex, c - p.length / 2 * axis, c + p.length / 2 * axis])
+    half = p.height * math.tan(a)
+    triangle = [apex, base - half * side, base + half * side]
+    corners = np.array([v + e * p.length / 2 * axis for v in triangle for e in (-1, 1)])
+    return normals, np.einsum("ij,ij->i", normals, through), corners
+
+
+class Prisms(Instances, Shape):
+    """All triangular prisms: five face planes ``n_k . P = d_k`` each."""
+
+    type_name = "prism"
+    record = Prism
+
+    def __init__(self, objects: list[Prism], dtype, kernels=None):
+        planes = [prism_planes(o) for o in objects]
+        self.normal = np.asarray([n for n, _, _ in planes], dtype=dtype).reshape(-1, 5, 3)
+        self.offset = np.asarray([d for _, d, _ in planes], dtype=dtype).reshape(-1, 5)
+        self.corners = np.asarray([k for _, _, k in planes], dtype=dtype).reshape(-1, 6, 3)
+
+    def __len__(self):
+        return len(self.offset)
+
+    def distances(self, origin, direction, motion=None):
+        for i, o in enumerate(self.origins(origin, motion)):
+            yield self.slab(o, direction, i)
+
+    def slab(self, origin, direction, i) -> np.ndarray:
+        """The first ``t > 0`` of each ray with prism ``i`` (Cyrus-Beck, see the module), ``inf`` on a miss."""
+        n = len(origin)
+        t_in, t_out = np.full(n, -np.inf, origin.dtype), np.full(n, np.inf, origin.dtype)
+        outside = np.zeros(n, dtype=bool)
+        for k in range(5):
+            normal = self.normal[i, k]
+            denom = direction @ normal
+            room = self.offset[i, k] - origin @ normal          # > 0: the origin is inside face k
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = room / denom
+            np.maximum(t_in, t, out=t_in, where=denom < 0)
+            np.minimum(t_out, t, out=t_out, where=denom > 0)
+            outside |= (denom == 0) & (room < 0)
+        t = np.where(t_in > 0, t_in, t_out)
+        return np.where(~outside & (t_in <= t_out) & (t_out > 0), t, np.inf)
+
+    def surface(self, point, index):
+        """The face each hit lies on (the largest ``n_k . P - d_k``, about 0), its normal, and the point projected onto it."""
+        normal, offset = self.normal[index], self.offset[index]            # (N, 5, 3), (N, 5)
+        distance = np.einsum("nkj,nj->nk", normal, point) - offset
+        face = np.argmax(distance, axis=1)
+        rows = np.arange(len(point))
+        n = normal[rows, face]
+        return Surface(point - distance[rows, face][:, None] * n, n, n)
+
+    def bounds(self):
+        return self.corners.min(axis=1), self.corners.max(axis=1)
