@@ -16,6 +16,7 @@ from hypothesis import assume, given, reject, settings, strategies as st
 import rtref
 from rtref.scene.schema import Array, Bool, Choice, Invalid, Name, Number, key_of, keys_of
 from rtref.scene.types import record_types
+from rtref.base.shape import Shape
 from rtref.shapes import SHAPES
 from rtref.shapes.sphere import Spheres
 
@@ -178,7 +179,7 @@ def _example(cls):
     return cls(list(scene.objects), np.float64)
 
 
-EMITTERS = [cls for cls in CLASSES if np.isfinite(_example(cls).area()).all()]
+EMITTERS = [cls for cls in CLASSES if cls.sample is not Shape.sample]       # those that can emit light
 EMITTER_IDS = [cls.type_name for cls in EMITTERS]
 
 IMPLICIT = {
@@ -187,6 +188,8 @@ IMPLICIT = {
     "plane": lambda s, p, i: ((p - s.point[i]) * s.unit_normal[i]).sum(-1),
     "rect": lambda s, p, i: ((p - s.point[i]) * s.unit_normal[i]).sum(-1),
     "disk": lambda s, p, i: ((p - s.point[i]) * s.unit_normal[i]).sum(-1),
+    # a convex solid: the largest of its faces' signed distances
+    "prism": lambda s, p, i: (np.einsum("...j,...kj->...k", p, s.normal[i]) - s.offset[i]).max(-1),
 }
 
 
@@ -451,7 +454,8 @@ def test_area_is_the_mean_jacobian_of_the_sample_map(cls, data):
             assert 0 < shape.projected_area(i) <= area[i] * (1 + 1e-12)
 
 
-@pytest.mark.parametrize("cls", [cls for cls in CLASSES if cls not in EMITTERS], ids=lambda c: c.type_name)
+@pytest.mark.parametrize("cls", [cls for cls in CLASSES if cls not in EMITTERS
+                                 and not np.isfinite(_example(cls).bounds()[1]).all()], ids=lambda c: c.type_name)
 def test_unbounded_shapes_have_infinite_area(cls):
     """A shape that is not an emitter reports ``area = inf``; its sample() says why it cannot emit."""
     shape = _example(cls)

@@ -79,8 +79,23 @@ def table(n1: float, n2: float, angles=DEFAULT_ANGLES) -> str:
     return "\n".join(lines)
 
 
+def media_table() -> str:
+    """The named dispersive media of the scene format's ``ior``: n at the C, d and F lines, the Abbe number, the source."""
+    from rtref.spectral.media import LINE_C, LINE_D, LINE_F, MEDIA
+
+    lines = [f"{'name':<14}{'n_C':>9}{'n_d':>9}{'n_F':>9}{'V_d':>7}  {'formula':<10}description; source",
+             f"{'(nm)':<14}{LINE_C:>9.2f}{LINE_D:>9.2f}{LINE_F:>9.2f}"]
+    for name, medium in MEDIA.items():
+        n_c, n_d, n_f = optics.refractive_index(name, [LINE_C, LINE_D, LINE_F])
+        lines.append(f"{name:<14}{n_c:9.5f}{n_d:9.5f}{n_f:9.5f}{optics.abbe_number(name):7.2f}  "
+                     f"{type(medium.formula).__name__:<10}{medium.description}; {medium.source}")
+    return "\n".join(lines)
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The flags ``--index`` and ``--angles`` (``rtref optics`` and ``python -m rtref.cli.optics_table``)."""
+    """The flags ``--index``, ``--angles`` and ``--media`` (``rtref optics`` and ``python -m rtref.cli.optics_table``)."""
+    parser.add_argument("--media", action="store_true",
+                        help="list the named dispersive media a material's ior may name, with n and V_d")
     parser.add_argument(
         "--index",
         "-n",
@@ -102,6 +117,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     """Print the tables for parsed flags; bad values raise ``ValueError`` (one line)."""
+    if getattr(args, "media", False):
+        print(media_table())
+        return 0
     if any(not (0 <= a <= 90) for a in args.angles):
         raise ValueError(f"--angles: expected degrees in [0, 90], got {args.angles}")
     if any(not (math.isfinite(n) and n > 0) for n in args.index):

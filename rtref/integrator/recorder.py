@@ -69,6 +69,9 @@ class RayNode:
         their parent's contribution, so they are 0 here and ``light`` holds the amount.
     light : ndarray, shape (3,), or None
         Shadow rays: the pixel-weighted light this ray lets through (diffuse plus specular).
+    wavelength : float
+        Spectral renders: the one wavelength (nm) a ray carries after a dispersive surface
+        split its sample's wavelengths; NaN for a ray that carries all of them (and in RGB).
     """
 
     index: int
@@ -94,6 +97,7 @@ class RayNode:
     factor: float = 1.0
     contribution: np.ndarray = field(default_factory=lambda: np.zeros(3))
     light: np.ndarray | None = None
+    wavelength: float = float("nan")
     children: list[int] = field(default_factory=list)
 
 
@@ -164,6 +168,10 @@ class TreeLog(Recorder):
                                       factor=float(f)))
             if p >= 0:
                 self.nodes[p].children.append(int(i))
+        if child.wavelength is not None:         # a dispersed ray carries one wavelength alone
+            one = np.count_nonzero(child.wavelength, axis=1) == 1
+            for i, lam in zip(ids[one], child.wavelength[one].max(axis=1)):
+                self.nodes[i].wavelength = float(lam)
         return ids
 
     def misses(self, rays, miss, background):

@@ -120,3 +120,14 @@ class Prisms(Instances, Shape):
 
     def bounds(self):
         return self.corners.min(axis=1), self.corners.max(axis=1)
+
+    def area(self):
+        """``A = 2 T + p L``: the two triangular ends (area ``T``, perimeter ``p``) and the three sides of length ``L``.
+
+        A prism is not an emitter (it has no ``sample``); its area is still its area.
+        """
+        c = self.corners.astype(np.float64)
+        apex, left, right = c[:, 0], c[:, 2], c[:, 4]                  # one end's triangle
+        ends = np.linalg.norm(np.cross(left - apex, right - apex), axis=-1)          # 2 T
+        perimeter = sum(np.linalg.norm(a - b, axis=-1) for a, b in ((apex, left), (left, right), (right, apex)))
+        return ends + perimeter * np.linalg.norm(c[:, 1] - c[:, 0], axis=-1)
