@@ -202,19 +202,25 @@ def _rim_and_centre(image):
 
 
 def test_the_flint_ball_is_coloured_at_its_rim_and_grey_without_dispersion():
-    """The rim's mean chroma (max - min of linear RGB) is above 0.03 with dispersion, and exactly 0
-    with spectral=False (a grey scene under a white light stays exactly grey in RGB).
+    """The rim's mean chroma (max - min of linear RGB) is above 0.03 with dispersion, below it for
+    the same ball of the constant index n_d rendered spectrally, and exactly 0 with spectral=False
+    (a grey scene under a white light stays exactly grey in RGB).
 
-    0.03 is ten times the chroma that the spectral render of a grey scene without dispersion
-    shows from its wavelength sampling alone at these samples (measured: about 2e-3), and
-    well below the fringes' (about 0.1)."""
+    0.03 lies between the two spectral renders (measured at these settings: 0.20 for the
+    dispersive ball, 0.008 for the constant index, whose chroma is wavelength noise alone)."""
+    from rtref.scene.dump import scene_to_dict
+
     settings = dict(width=80, height=60, spp=4)
-    dispersed = rtref.render("scenes/dispersion_sphere.toml", **settings)
-    grey = rtref.render("scenes/dispersion_sphere.toml", spectral=False, **settings)
+    scene = rtref.load_scene("scenes/dispersion_sphere.toml")
+    dispersed = rtref.render(scene, **settings)
+    grey = rtref.render(scene, spectral=False, **settings)
+    constant = scene_to_dict(scene)
+    constant["materials"]["flint"]["ior"] = index_at_d("SF11")
+    noise = rtref.render(constant, spectral=True, **settings)
     rim, centre = _rim_and_centre(dispersed.image)
     assert rim.mean() > 0.03 and rim.mean() > 3 * centre.mean()
-    rim_grey, _ = _rim_and_centre(grey.image)
-    assert rim_grey.max() == 0
+    assert _rim_and_centre(noise.image)[0].mean() < 0.03
+    assert _rim_and_centre(grey.image)[0].max() == 0
     assert "dispersion" in dispersed.stats["effects"] and "dispersion" not in grey.stats["effects"]
 
 
