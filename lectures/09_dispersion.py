@@ -50,6 +50,7 @@ from rtref.integrator.recorder import TreeLog
 from rtref.integrator.whitted import Tracer
 from rtref.plan import plan_effects
 from rtref.spectral.media import MEDIA, Cauchy, LINE_C, LINE_D, LINE_F
+from rtref.spectral.transport import trace_wavelengths
 from rtref.spectral.wavelengths import HEROES
 from _common import SCENES, Lecture, montage
 
@@ -113,9 +114,7 @@ def traced_deviation(wavelengths):
     log = TreeLog()
     tracer = Tracer(scene, plan_effects(scene), 2, 0.0, np.float64, recorder=log, spectral=True)
     direction = np.array([[0.0, 0.0, -1.0]])
-    rays = tracer.start(np.array([[0.0, 0.0, 2.0]]), direction)
-    rays.wavelength = np.asarray(wavelengths, dtype=np.float64)[None, :]
-    tracer.trace(rays, 1)
+    trace_wavelengths(tracer, np.array([[0.0, 0.0, 2.0]]), direction, np.asarray(wavelengths)[None, :])
     out = [n for n in log.nodes if n.kind == "transmission" and n.depth == 2]
     return {n.wavelength: math.acos(min(1.0, float(n.direction @ direction[0]))) for n in out}
 

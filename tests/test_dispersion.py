@@ -14,6 +14,7 @@ from rtref.integrator.whitted import Tracer
 from rtref.plan import plan_effects
 from rtref.scene import SceneError
 from rtref.spectral.media import MEDIA, index_at_d
+from rtref.spectral.transport import trace_wavelengths
 from rtref.spectral.wavelengths import HEROES, sample_visible, visible_pdf
 
 
@@ -127,9 +128,7 @@ def test_the_deviation_of_traced_rays_is_the_closed_form():
     origin = np.array([[0.0, 0.0, 2.0]])
     direction = np.array([[0.0, 0.0, -1.0]])
     lam = np.array([[420.0, 470.0, 520.0, 570.0, 620.0, 670.0, 720.0, 770.0][:HEROES]])
-    batch = tracer.start(origin, direction)
-    batch.wavelength = lam
-    tracer.trace(batch, 1)
+    trace_wavelengths(tracer, origin, direction, lam)
     out = [n for n in log.nodes if n.kind == "transmission" and n.depth == 2]
     assert sorted(n.wavelength for n in out) == sorted(lam[0])
     A = math.radians(prism.apex_angle)

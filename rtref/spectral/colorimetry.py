@@ -80,12 +80,20 @@ class Tables:
         self.illuminant = np.asarray(d65.values, dtype=np.float64) / y_d65
 
     def at(self, table: np.ndarray, wavelength_nm: np.ndarray) -> np.ndarray:
-        """``table`` (401,) or (401, C) read at ``wavelength_nm`` (any shape): 0 outside 380-780 nm."""
+        """``table`` (401,) or (401, C) read at ``wavelength_nm`` (any shape), linearly: 0 outside 380-780 nm.
+
+        The grid is uniform (1 nm), so the cell of ``lambda`` is ``floor(lambda - 380)``: two
+        gathers and a blend (``np.interp`` would search for it).
+        """
         lam = np.asarray(wavelength_nm, dtype=np.float64)
-        if table.ndim == 1:
-            return np.interp(lam, self.grid, table, left=0.0, right=0.0)
-        return np.stack([np.interp(lam, self.grid, table[:, c], left=0.0, right=0.0)
-                         for c in range(table.shape[1])], axis=-1)
+        x = lam - self.grid[0]
+        cell = np.clip(np.floor(x), 0, len(self.grid) - 2).astype(np.intp)
+        f = x - cell
+        inside = (x >= 0) & (x <= len(self.grid) - 1)
+        if table.ndim == 2:
+            f, inside = f[..., None], inside[..., None]
+        value = np.take(table, cell, axis=0) * (1 - f) + np.take(table, cell + 1, axis=0) * f
+        return np.where(inside, value, 0.0)
 
 
 @lru_cache(maxsize=1)

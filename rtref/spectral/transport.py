@@ -30,11 +30,11 @@ import numpy as np
 
 from rtref.camera import eye_rays
 from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
-from rtref.spectral.colorimetry import reflectance, spectral_to_linear_srgb, tables
+from rtref.spectral.colorimetry import spectral_to_linear_srgb, tables
 from rtref.spectral.media import formula_of
 from rtref.spectral.wavelengths import HEROES, hero_wavelengths
 
-__all__ = ["SpectralTransport", "trace_spectral", "dispersed_wavelength"]
+__all__ = ["SpectralTransport", "trace_spectral", "trace_wavelengths", "dispersed_wavelength"]
 
 
 def dispersed_wavelength(wavelength: np.ndarray) -> np.ndarray:
@@ -68,22 +68,38 @@ class SpectralTransport:
         self.background_rgb = np.asarray(scene.render.background, dtype=np.float64)
         self._tables = tables()
 
-    def emission(self, rgb, wavelength) -> np.ndarray:
-        """``e(lambda)`` of one light colour ``rgb`` (3,) at the rays' wavelengths (N, 3), in the dtype."""
+    def begin(self, wavelength, ambient, light_colors) -> None:
+        """Read the spectra at a chunk's sample wavelengths (n_samples, m) once, for all its rays.
+
+        Keeps the basis ``B(lambda)`` (n_samples, m, 3) and the emission ``e(lambda)`` of the
+        ambient light, of each light's ``I`` and of the background (n_samples, m); a ray reads
+        its sample's rows, times its mask (the wavelengths it carries).
+        """
         t = self._tables
-        values = reflectance(np.asarray(rgb, dtype=np.float64), wavelength) * t.at(t.illuminant, wavelength)
-        return values.astype(self.dtype)
+        self._basis = t.at(t.basis, wavelength)
+        illuminant = t.at(t.illuminant, wavelength)
+        emit = lambda rgb: (self._basis @ np.asarray(rgb, dtype=np.float64)) * illuminant   # noqa: E731
+        self._ambient = emit(ambient)
+        self._lights = [emit(c) for c in light_colors]
+        self._background = emit(self.background_rgb)
+
+    def _rows(self, table, rays, at=None):
+        """``table`` (n_samples, m) at the rays' samples (or the rays ``at``), zero where a ray does not carry a wavelength."""
+        sample, lam = (rays.sample, rays.wavelength) if at is None else (rays.sample[at], rays.wavelength[at])
+        return np.where(lam > 0, np.take(table, sample, axis=0), 0).astype(self.dtype)
 
     def colors(self, rays, color, ambient, light_colors):
-        """The reflectance of the hits' colours ``C`` (N, 3), the ambient light and each light's ``I``, at the rays' wavelengths."""
-        lam = rays.wavelength
-        rho = reflectance(color.astype(np.float64)[:, None, :], lam[:, :, None])[..., 0]   # (N, 3)
-        return (rho.astype(self.dtype), self.emission(ambient, lam),
-                [self.emission(c, lam) for c in light_colors])
+        """The reflectance of the hits' colours ``C`` (N, 3), the ambient light and each light's ``I``, at the rays' wavelengths.
+
+        ``ambient`` and ``light_colors`` must be those the chunk began with (:meth:`begin`).
+        """
+        basis = np.take(self._basis, rays.sample, axis=0)                         # (N, m, 3)
+        rho = np.einsum("nmc,nc->nm", basis, color.astype(np.float64)).astype(self.dtype)
+        return rho, self._rows(self._ambient, rays), [self._rows(e, rays) for e in self._lights]
 
     def background(self, rays, miss) -> np.ndarray:
-        """The background's emission at the wavelengths of the rays ``miss``, (len(miss), 3)."""
-        return self.emission(self.background_rgb, rays.wavelength[miss])
+        """The background's emission at the wavelengths of the rays ``miss``, (len(miss), m)."""
+        return self._rows(self._background, rays, miss)
 
     def split(self, rays, hits):
         """The rays and hits with every ray that carries several wavelengths at a transparent dispersive hit split in three.
@@ -128,6 +144,19 @@ def sample_wavelengths(settings, tracer, dims) -> np.ndarray:
     return lam
 
 
+def trace_wavelengths(tracer, origin, direction, wavelength, time=None, dims=None) -> np.ndarray:
+    """Spectral radiance (N, m) of eye rays ``origin + t direction`` (N, 3) carrying ``wavelength`` (N, m) nm.
+
+    ``tracer`` is a :class:`rtref.integrator.whitted.Tracer` built with ``spectral=True``;
+    ``time`` and ``dims`` as for :meth:`~rtref.integrator.whitted.Tracer.start`.
+    """
+    lam = np.asarray(wavelength, dtype=np.float64)
+    tracer.spectra.begin(lam, tracer.shading.ambient, [light.color for light in tracer.shading.lights])
+    batch = tracer.start(origin, direction, time, dims)
+    batch.wavelength = lam.astype(tracer.dtype)
+    return tracer.trace(batch, len(origin))
+
+
 def trace_spectral(scene, settings, tracer, xy, rows=None, select=None):
     """Linear sRGB (N, 3) of the pixel samples at ``xy``, traced spectrally.
 
@@ -142,7 +171,5 @@ def trace_spectral(scene, settings, tracer, xy, rows=None, select=None):
         dims = PixelDimensions(settings.seed, settings.width, settings.spp, rows, xy.dtype, select, disk_map)
     lam = sample_wavelengths(settings, tracer, dims)
     origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height, tracer.lens_samples(dims))
-    batch = tracer.start(origin, direction, tracer.time_samples(dims), dims)
-    batch.wavelength = lam.astype(tracer.dtype)
-    radiance = tracer.trace(batch, len(xy))
+    radiance = trace_wavelengths(tracer, origin, direction, lam, tracer.time_samples(dims), dims)
     return spectral_to_linear_srgb(radiance, lam)

@@ -34,7 +34,7 @@ LAMBDA_MIN = 380.0
 LAMBDA_MAX = 780.0
 """Longest wavelength sampled (nm)."""
 HEROES = 8
-"""Wavelengths per pixel sample: the hero and two rotated from it (one per colour channel of the tracer)."""
+"""Wavelengths per pixel sample: the hero and seven rotated from it; the tracer's channels hold their radiance."""
 
 _K, _MID = 0.0072, 538.0
 _T0, _T1 = np.tanh(_K * (LAMBDA_MIN - _MID)), np.tanh(_K * (LAMBDA_MAX - _MID))
