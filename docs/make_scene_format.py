@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from rtref.scene import model
+from rtref.scene.media import CauchyTable, SellmeierTable
 from rtref.scene.types import record_types
 from rtref.scene.schema import Choice, key_of, keys_of
 
@@ -96,6 +97,8 @@ def reference() -> str:
         ("### `[camera]`", _table(model.Camera)),
         ("### `[materials.NAME]`", _table(model.Material)),
         ("### `checker = { ... }` (in a material)", _table(model.Checker)),
+        ("### `ior = { sellmeier = { ... } }` (in a material)", _table(SellmeierTable)),
+        ("### `ior = { cauchy = { ... } }` (in a material)", _table(CauchyTable)),
         ("### `[[lights]]`", _typed_table("lights")),
         ("### `[[objects]]`", _typed_table("objects")),
     ]

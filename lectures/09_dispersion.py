@@ -119,7 +119,7 @@ def traced_deviation(wavelengths):
     return {n.wavelength: math.acos(min(1.0, float(n.direction @ direction[0]))) for n in out}
 
 
-up, axis = np.array(prism.up), np.array(prism.axis)
+up, axis = np.array(prism.apex_direction), np.array(prism.axis)
 side = np.cross(up, axis)
 entry = min((s * math.cos(A / 2) * side + math.sin(A / 2) * up for s in (-1, 1)), key=lambda n: n[2] * -1)
 theta_1 = math.acos(float(entry[2]))

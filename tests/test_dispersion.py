@@ -132,7 +132,7 @@ def test_the_deviation_of_traced_rays_is_the_closed_form():
     out = [n for n in log.nodes if n.kind == "transmission" and n.depth == 2]
     assert sorted(n.wavelength for n in out) == sorted(lam[0])
     A = math.radians(prism.apex_angle)
-    up, axis = np.array(prism.up), np.array(prism.axis)
+    up, axis = np.array(prism.apex_direction), np.array(prism.axis)
     side = np.cross(up, axis)
     faces = [sign * math.cos(A / 2) * side + math.sin(A / 2) * up for sign in (-1, 1)]
     normal_in = min(faces, key=lambda n: n @ direction[0])            # the face the eye ray enters by

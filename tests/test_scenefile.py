@@ -68,9 +68,9 @@ def message(data) -> str:
     (with_object(radius=None),
      "objects[0]: missing required key 'radius'"),
     (with_object(type=None),
-     "objects[0]: missing required key 'type' (one of 'sphere', 'plane', 'rect', 'disk')"),
+     "objects[0]: missing required key 'type' (one of 'sphere', 'plane', 'rect', 'disk', 'prism')"),
     (with_object(type="sphree"),
-     "objects[0].type: expected one of 'sphere', 'plane', 'rect', 'disk', got 'sphree' "
+     "objects[0].type: expected one of 'sphere', 'plane', 'rect', 'disk', 'prism', got 'sphree' "
      "(did you mean 'sphere'?)"),
     (with_object(type="plane", center=None, radius=None, point=[0, 0, 0], normal=[0, 1, 0],
                  size=[1, 1]),

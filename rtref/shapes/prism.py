@@ -22,8 +22,8 @@ from typing import Mapping
 import numpy as np
 
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import WORLD, Record, key
-from rtref.scene.schema import DIRECTION, LENGTH, VECTOR, Array, Name, Number, orthogonal_up
+from rtref.scene.model import WORLD, Record, _center, _material, _velocity, key
+from rtref.scene.schema import DIRECTION, LENGTH, Number, orthogonal_up
 from rtref.shapes.instances import Instances
 
 __all__ = ["Prism", "Prisms", "prism_planes"]
@@ -35,22 +35,21 @@ Vec3 = tuple[float, float, float]
 class Prism(Record):
     """A triangular prism: an isosceles triangle of apex angle ``apex_angle`` extruded along ``axis``."""
 
-    center: Vec3 = key(check=VECTOR, unit=WORLD, doc="the centroid of the triangular cross-section, half-way along")
+    center: Vec3 = _center()                 # the centroid of the cross-section, half-way along the axis
     height: float = key(check=LENGTH, unit=WORLD, doc="from the base face to the apex edge")
     length: float = key(check=LENGTH, unit=WORLD, doc="the extent along `axis` (the length of the edges)")
-    material: str = key(check=Name(), doc="the name of a `[materials.NAME]` table")
+    material: str = _material()
     apex_angle: float = key(60.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True, finite=(1e-3, 179.999)),
                             unit="degrees", doc="the angle between the two refracting faces")
     axis: Vec3 = key((0.0, 0.0, 1.0), check=DIRECTION, doc="the direction of the prism's edges")
-    up: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION, doc=(
+    apex_direction: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION, doc=(
         "from the base towards the apex edge; made orthogonal to `axis`"))
-    velocity: Vec3 = key((0.0, 0.0, 0.0), check=Array(("x", "y", "z"), Number(finite=(-1e3, 1e3))),
-                         unit="world units per unit time", doc="the object moves during the shutter interval")
+    velocity: Vec3 = _velocity()
     type: str = field(default="prism", init=False)
 
     def checked(self, path: str, table: Mapping) -> "Prism":
-        """``up`` must not be parallel to ``axis``; it is made orthogonal to it."""
-        return replace(self, up=orthogonal_up(self.axis, self.up, path, table))
+        """``apex_direction`` must not be parallel to ``axis``; it is made orthogonal to it."""
+        return replace(self, apex_direction=orthogonal_up(self.axis, self.apex_direction, path, table))
 
 
 def prism_planes(p: Prism) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -60,7 +59,7 @@ def prism_planes(p: Prism) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     half apex angle ``a = A / 2``, the refracting faces' normals are ``+-cos(a) s + sin(a) up``;
     the apex edge is ``2h/3`` above the centroid, the base ``h/3`` below it.
     """
-    c, axis, up = (np.asarray(v, dtype=np.float64) for v in (p.center, p.axis, p.up))
+    c, axis, up = (np.asarray(v, dtype=np.float64) for v in (p.center, p.axis, p.apex_direction))
     side = np.cross(up, axis)
     a = math.radians(p.apex_angle) / 2
     apex, base = c + (2 * p.height / 3) * up, c - (p.height / 3) * up

@@ -1,11 +1,11 @@
 """Spectral transport: what the tracer does differently when its rays carry wavelengths.
 
-In a spectral render every pixel sample draws three wavelengths by hero-wavelength sampling
-(:mod:`rtref.spectral.wavelengths`), and the tracer's three colour channels hold the radiance
-at those wavelengths instead of red, green and blue. The bounce loop
+In a spectral render every pixel sample draws ``m = HEROES`` (8) wavelengths by hero-wavelength
+sampling (:mod:`rtref.spectral.wavelengths`), and the tracer's colour channels hold the radiance
+at those wavelengths instead of red, green and blue (``m`` channels instead of 3). The bounce loop
 (:mod:`rtref.integrator.whitted`) is the same; three hooks change what it reads:
 
-- *colours* (:meth:`SpectralTransport.colors`, :meth:`SpectralTransport.background`): the
+- *colours* (:meth:`SpectralTransport.begin`, :meth:`SpectralTransport.colors`, :meth:`SpectralTransport.background`): the
   surface colour ``C`` becomes its reflectance spectrum and every light, the ambient light and
   the background their emission spectra, read at each ray's own wavelengths
   (:mod:`rtref.spectral.colorimetry`);
@@ -16,9 +16,9 @@ at those wavelengths instead of red, green and blue. The bounce loop
 - *indices* (:meth:`SpectralTransport.index`): a dispersive material's index is
   ``n(lambda)`` of the ray's wavelength.
 
-Until a ray meets a dispersive surface it carries all three wavelengths along one path (that
+Until a ray meets a dispersive surface it carries all its sample's wavelengths along one path (that
 is the point of hero sampling), and so does everything it spawns at non-dispersive surfaces.
-At the end, each pixel sample's three values become CIE XYZ and linear sRGB
+At the end, each pixel sample's ``m`` values become CIE XYZ and linear sRGB
 (:func:`trace_spectral`).
 """
 
@@ -89,7 +89,7 @@ class SpectralTransport:
         return np.where(lam > 0, np.take(table, sample, axis=0), 0).astype(self.dtype)
 
     def colors(self, rays, color, ambient, light_colors):
-        """The reflectance of the hits' colours ``C`` (N, 3), the ambient light and each light's ``I``, at the rays' wavelengths.
+        """The reflectance of the hits' colours ``C`` (N, 3 -> N, m), the ambient light and each light's ``I`` (N, m), at the rays' wavelengths.
 
         ``ambient`` and ``light_colors`` must be those the chunk began with (:meth:`begin`).
         """
@@ -102,9 +102,9 @@ class SpectralTransport:
         return self._rows(self._background, rays, miss)
 
     def split(self, rays, hits):
-        """The rays and hits with every ray that carries several wavelengths at a transparent dispersive hit split in three.
+        """The rays and hits with every ray that carries several wavelengths at a transparent dispersive hit split by wavelength.
 
-        Ray ``i`` becomes three rays of the same weight, sample and path so far, the ``k``-th
+        Ray ``i`` becomes ``m`` rays of the same weight, sample and path so far, the ``k``-th
         carrying wavelength ``k`` alone (``wavelength = lambda_k e_k``).
         """
         several = np.count_nonzero(rays.wavelength, axis=1) > 1
