@@ -238,3 +238,25 @@ def test_rgb_refracts_a_dispersive_medium_at_the_d_line():
     by_name = rtref.render(_glass("SF11"), width=12, height=9, spectral=False).image
     by_number = rtref.render(_glass(index_at_d("SF11")), width=12, height=9).image
     np.testing.assert_array_equal(by_name, by_number)
+
+
+# --------------------------------------------------------------------------- the ray tree and the viewer
+
+def test_a_spectral_ray_tree_adds_up_to_the_pixel_and_colours_dispersed_rays_by_wavelength():
+    from rtref.spectral.colorimetry import wavelength_color
+    from rtref.viewer.ray_layers import HIGHLIGHT, STYLES, Lengths, build_layers
+    from rtref.viewer.steps import step_plan
+
+    settings = dict(width=64, height=40, spp=2)
+    image = rtref.render("scenes/prism.toml", **settings).image
+    x = int(np.argmax(image[20].sum(axis=-1)))                 # a pixel of the spectrum
+    tree = rtref.trace_pixel("scenes/prism.toml", x, 20, **settings)
+    np.testing.assert_allclose(tree.color, image[20, x], rtol=1e-12, atol=1e-12)
+    dispersed = [n for n in tree.nodes if np.isfinite(n.wavelength)]
+    assert dispersed and all(n.kind in ("transmission", "reflection") and n.depth >= 1 for n in dispersed)
+    assert all(np.isnan(n.wavelength) for n in tree.nodes if n.depth == 0)
+    layers = build_layers(tree, step_plan(tree, "level").step_of_node, Lengths())
+    colors = {tuple(np.round(c, 9)) for c in layers[HIGHLIGHT].colors}
+    for node in dispersed[:5]:
+        assert tuple(np.round(wavelength_color(node.wavelength), 9)) in colors
+    assert tuple(np.round(STYLES["eye"].color, 9)) in colors     # the eye ray keeps its kind's colour

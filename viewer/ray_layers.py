@@ -216,6 +216,16 @@ def segment_end(node, lengths: Lengths) -> np.ndarray:
     return o + lengths.stub * d
 
 
+def _highlight_color(node, layer: str):
+    """A ray's colour in the highlight: its layer's, or the hue of its wavelength for a dispersed ray."""
+    wavelength = getattr(node, "wavelength", float("nan"))
+    if not np.isfinite(wavelength):
+        return style_of(layer).color
+    from rtref.spectral.colorimetry import wavelength_color
+
+    return tuple(float(c) for c in wavelength_color(wavelength))
+
+
 def build_layers(tree, step_of_node, lengths: Lengths) -> dict[str, Layer]:
     """All layers of ``tree``.
 
@@ -251,7 +261,7 @@ def build_layers(tree, step_of_node, lengths: Lengths) -> dict[str, Layer]:
         end = segment_end(node, lengths)
         layer = ray_layer_name(node)
         get(layer).add(step, node.index, o, end)
-        get(HIGHLIGHT).add(step, node.index, o, end, color=style_of(layer).color)
+        get(HIGHLIGHT).add(step, node.index, o, end, color=_highlight_color(node, layer))
         shadow = is_shadow_kind(node.kind)
         if shadow and shadow_state(node) != "lit" and _finite(node.point):
             get(BLOCKER, "points").add(step, node.index, node.point)

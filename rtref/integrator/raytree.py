@@ -29,18 +29,22 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     scene : Scene, str, Path or dict
     x, y : int
     **settings
-        The overrides :func:`rtref.render` takes (``spp``, ``max_depth``, ..., ``kernels``).
+        The overrides :func:`rtref.render` takes (``spp``, ``max_depth``, ..., ``kernels``,
+        ``spectral``). In a spectral tree the nodes' ``weight`` and ``contribution`` hold the
+        radiance at the sample's wavelengths, a dispersed ray's ``wavelength`` the one it
+        carries, and ``tree.color`` the pixel's linear sRGB.
 
     Returns
     -------
     RayTree
     """
     from rtref.plan import plan_effects
-    from rtref.renderer import resolve_settings, trace_positions
+    from rtref.renderer import resolve_settings, spectral_render, trace_positions
     from rtref.samplers import SAMPLERS
     from rtref.scene import Scene
 
     kernels = settings.pop("kernels", None)
+    spectral = settings.pop("spectral", None)
     if not isinstance(scene, Scene):
         from rtref.scene import load_scene
 
@@ -52,10 +56,14 @@ def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
     tracer_kernels = kernels or Kernels()
     xy, select, rows = SAMPLERS[s.sampler](s, tracer_kernels).pixel_positions(x, y)
     effects = plan_effects(scene, max_depth=s.max_depth, spp=s.spp, sampler=s.sampler)
+    spectral = spectral_render(effects, spectral)
     log = TreeLog(scale=1.0 / len(xy))
     tracer = Tracer(scene, effects, s.max_depth, s.weight_cutoff, np.dtype(s.dtype), s.importance,
-                    tracer_kernels, log)
-    radiance = trace_positions(scene, s, tracer, xy, rows=rows, select=select)
+                    tracer_kernels, log, spectral=spectral)
+    trace_samples = trace_positions
+    if spectral:
+        from rtref.spectral.transport import trace_spectral as trace_samples
+    radiance = trace_samples(scene, s, tracer, xy, rows=rows, select=select)
     for node in log.nodes:
         if node.object_index >= 0:
             node.material = scene.objects[node.object_index].material

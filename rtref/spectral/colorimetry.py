@@ -49,7 +49,7 @@ import numpy as np
 from rtref.spectral.wavelengths import LAMBDA_MAX, LAMBDA_MIN, visible_pdf
 
 __all__ = ["Tables", "tables", "reflectance", "emission", "spectral_to_xyz", "xyz_to_linear_srgb",
-           "spectral_to_linear_srgb"]
+           "spectral_to_linear_srgb", "wavelength_color"]
 
 
 class Tables:
@@ -153,3 +153,22 @@ def spectral_to_linear_srgb(values, wavelength_nm):
     [[1.0, 1.0, 1.0]]
     """
     return xyz_to_linear_srgb(spectral_to_xyz(values, wavelength_nm))
+
+
+def wavelength_color(wavelength_nm) -> np.ndarray:
+    """A displayable sRGB colour in ``[0, 1]`` (..., 3) for each wavelength: the hue of monochromatic light.
+
+    ``colour.wavelength_to_XYZ`` to linear sRGB, out-of-gamut negatives clipped, scaled so that
+    the largest channel is 1, then sRGB-encoded (``colour.cctf_encoding``). For drawing rays.
+
+    Examples
+    --------
+    >>> wavelength_color([650.0, 530.0, 450.0]).argmax(axis=-1).tolist()
+    [0, 1, 2]
+    """
+    import colour
+
+    lam = np.clip(np.asarray(wavelength_nm, dtype=np.float64), LAMBDA_MIN, LAMBDA_MAX)
+    rgb = np.clip(xyz_to_linear_srgb(colour.wavelength_to_XYZ(lam)), 0, None)
+    rgb = rgb / np.maximum(rgb.max(axis=-1, keepdims=True), 1e-12)
+    return np.clip(colour.cctf_encoding(rgb, function="sRGB"), 0, 1)
