@@ -75,9 +75,14 @@ def test_the_visible_density_is_a_density_and_its_sampler_inverts_it():
 
 # --------------------------------------------------------------------------- the scene format
 
-def _glass(ior, **extra):
-    return {"materials": {"g": {"transmission": 1.0, "diffuse": 0.0, "specular": 0.0, "ior": ior, **extra}},
-            "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "g"}], **extra.pop("top", {})}
+def _glass(ior):
+    """A glass ball of index ``ior`` in front of a checkerboard wall, under a white light."""
+    return {"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0]},
+            "materials": {"g": {"transmission": 1.0, "diffuse": 0.0, "specular": 0.0, "ior": ior},
+                          "wall": {"color": [0.9, 0.9, 0.9], "checker": {"color": [0.1, 0.1, 0.1], "size": 0.5}}},
+            "lights": [{"type": "directional", "direction": [0, 0, -1]}],
+            "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "g"},
+                        {"type": "plane", "point": [0, 0, -3], "normal": [0, 0, 1], "material": "wall"}]}
 
 
 @pytest.mark.parametrize("ior, message", [
@@ -260,3 +265,22 @@ def test_a_spectral_ray_tree_adds_up_to_the_pixel_and_colours_dispersed_rays_by_
     for node in dispersed[:5]:
         assert tuple(np.round(wavelength_color(node.wavelength), 9)) in colors
     assert tuple(np.round(STYLES["eye"].color, 9)) in colors     # the eye ray keeps its kind's colour
+
+
+# --------------------------------------------------------------------------- the study
+
+def test_the_study_measures_wavelength_samples_per_pixel(tmp_path):
+    """The spectral group renders with spectral=True, and its rows count HEROES wavelengths a sample;
+    a dispersive scene's group adds the base setting in RGB."""
+    from rtref import study
+    from rtref.study.measure import measure_setting
+
+    target = study.SceneTarget(rtref.load_scene(_glass("SF11")), width=16, height=12,
+                               reference_spp=4, cache_dir=tmp_path)
+    sweep = study.scene_settings(target, max_spp=4)
+    spectral = [s for s in sweep if "spectral" in s.groups]
+    assert [s.spectral for s in spectral] == [True, True, False]
+    row = measure_setting(target, spectral[1], target.reference(), repeat=1, memory=False)
+    assert row["spectral"] == "True" and row["wavelengths_per_pixel"] == HEROES * 4
+    rgb = measure_setting(target, spectral[2], target.reference(), repeat=1, memory=False)
+    assert rgb["spectral"] == "False" and rgb["wavelengths_per_pixel"] == 0 and rgb["rmse"] > 0

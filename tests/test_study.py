@@ -121,7 +121,10 @@ def test_scene_sweep_groups_and_keys():
     keys = [s.key for s in sweep]
     assert len(keys) == len(set(keys))
     groups = {g for s in sweep for g in s.groups}
-    assert groups == {"sampler", "depth", "cutoff", "dtype", "off"}
+    assert groups == {"sampler", "depth", "cutoff", "dtype", "off", "spectral"}
+    spectral = [s for s in sweep if "spectral" in s.groups]
+    assert [(s.sampler, s.spp, s.spectral) for s in spectral] == [("jittered", n, True) for n in (1, 4, 16)]
+    assert all("spectral=True" in s.key for s in spectral)
     base = next(s for s in sweep if "depth" in s.groups and s.max_depth == 2)
     assert base.sampler == "regular" and base.spp == 16 and {"cutoff", "dtype", "off"} <= set(base.groups)
     assert {s.off for s in sweep if s.off} == {"reflection", "transmission"}

@@ -66,6 +66,17 @@ def image_errors(image, reference, sigma: float = 2.0) -> dict:
     }
 
 
+def _spectral_columns(target, setting: Setting, mean_spp: float) -> dict:
+    """``spectral`` (``""`` for the scene's default, ``"True"``, ``"False"``) and the wavelengths a pixel carried (0 in RGB)."""
+    from rtref.spectral.wavelengths import HEROES
+
+    spectral = setting.spectral
+    if spectral is None:
+        spectral = "dispersion" in target.effects()
+    return {"spectral": "" if setting.spectral is None else str(setting.spectral),
+            "wavelengths_per_pixel": HEROES * mean_spp if spectral else 0.0}
+
+
 def measure_setting(target, setting: Setting, reference: np.ndarray, repeat: int = 3,
                     memory: bool = True) -> dict:
     """Render one setting ``repeat`` times and measure it: one row of the study.
@@ -99,6 +110,7 @@ def measure_setting(target, setting: Setting, reference: np.ndarray, repeat: int
         "adaptive_threshold": setting.adaptive_threshold, "adaptive_max_level": setting.adaptive_max_level,
         "max_depth": setting.max_depth, "weight_cutoff": setting.weight_cutoff, "dtype": setting.dtype,
         "knob": setting.knob, "knob_value": setting.knob_value, "off": setting.off,
+        **_spectral_columns(target, setting, mean_spp),
         "width": target.width, "height": target.height,
         "seconds": runs.median, "seconds_min": runs.min, "cpu_seconds": runs.median_cpu,
         "repeat": len(runs.wall),

@@ -36,6 +36,8 @@ def label(row: dict) -> str:
         text += f", {row['knob']} {row['knob_value']}"
     if row["off"]:
         text += f", no {row['off']}"
+    if row.get("spectral"):
+        text += ", spectral" if row["spectral"] == "True" else ", RGB"
     return text
 
 

@@ -12,7 +12,11 @@ groups:
   come from the setting varied, not from noise);
 - ``samples``: each distributed effect's sample count (:data:`SAMPLE_KNOBS`);
 - ``off``: the base with each effect switched off (:data:`EFFECT_SWITCHES`), which
-  renders a different scene and shows what the effect costs.
+  renders a different scene and shows what the effect costs;
+- ``spectral``: the jittered sampler at each sample count rendered spectrally
+  (``spectral=True``, :mod:`rtref.spectral`): wavelength samples per pixel against error and
+  time, beside the ``sampler`` group's jittered line; for a scene that disperses (already
+  spectral by default), the base in RGB too (``spectral=False``): the error of one index.
 
 Two registries are the extension points for the distributed effects: a sample count
 that a scene has joins the sweep (a ``[render]`` setting whose name ends in
@@ -70,6 +74,8 @@ class Setting:
     knob_value : int or None
     off : str
         The name of an :class:`EffectSwitch` applied to the scene, or ``""``.
+    spectral : bool or None
+        ``rtref.render``'s ``spectral`` (None: spectral exactly where the scene disperses).
     groups : tuple of str
         The parts of the sweep this setting belongs to (``"sampler"``, ``"depth"``, ...);
         not part of its identity: a setting shared by two parts is measured once.
@@ -85,6 +91,7 @@ class Setting:
     knob: str = ""
     knob_value: int | None = None
     off: str = ""
+    spectral: bool | None = None
     groups: tuple[str, ...] = field(default=(), compare=False)
 
     @property
@@ -109,6 +116,8 @@ class Setting:
             parts.append(f"{self.knob}={self.knob_value}")
         if self.off:
             parts.append(f"off={self.off}")
+        if self.spectral is not None:
+            parts.append(f"spectral={self.spectral}")
         return " ".join(parts)
 
     def overrides(self) -> dict:
@@ -430,7 +439,16 @@ def scene_settings(target: SceneTarget, max_spp: int = 64, samplers: Sequence[st
                      for n in knob.sweep(max_spp)]
     settings += [dataclasses.replace(base, groups=("off",))]
     settings += [dataclasses.replace(base, off=s.name, groups=("off",)) for s in effect_switches(effects)]
+    settings += spectral_settings(max_spp, own, base, "dispersion" in effects)
     return _merge_groups(settings)
+
+
+def spectral_settings(max_spp: int, own: dict, base: Setting, disperses: bool) -> list[Setting]:
+    """The ``spectral`` group: jittered at ``1, 4, 16, ...`` spp rendered spectrally; and the base in RGB where the scene disperses."""
+    out = [Setting("jittered", n, spectral=True, groups=("spectral",), **own) for n in sample_counts(max_spp)]
+    if disperses:
+        out.append(dataclasses.replace(base, spectral=False, groups=("spectral",)))
+    return out
 
 
 def pattern_settings(max_spp: int = 256, samplers: Sequence[str] = SAMPLERS,

@@ -97,7 +97,7 @@ class SceneTarget:
         scene = self.scene_for(setting)
 
         def run():
-            result = render(scene)
+            result = render(scene, spectral=setting.spectral)
             return result.image, dict(result.stats["rays"]), float(result.stats["mean_spp"])
         return run
 
