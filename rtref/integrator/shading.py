@@ -60,9 +60,10 @@ class Shading:
         """``I_local`` (N, 3) at every hit of ``rays``."""
         m, obj = self.materials, hits.obj
         color = m.surface_color(self.world.at_rest(hits.point, obj, rays.time), obj, hits.geometric_normal)
-        ambient, light_colors = self.ambient, [light.color for light in self.lights]
+        ambient, light_colors = self.ambient, None
         if self.spectra is not None:                # the spectra at each ray's wavelengths
-            color, ambient, light_colors = self.spectra.colors(rays, color, ambient, light_colors)
+            color, ambient, light_colors = self.spectra.colors(rays, color, ambient,
+                                                               [light.color for light in self.lights])
         local = m.ka[obj, None] * ambient * color
         receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         diffuse_color = m.kd[obj, None] * color
@@ -73,7 +74,10 @@ class Shading:
             u = None if light.delta else np.take(rays.dims.light(j, light.samples), rays.sample, axis=0)
             for k in range(light.samples):                # a loop over light samples, not rays
                 sample = seen.sample(None if u is None else u[:, k])
-                local += self.light_term(rays, hits, origin, receives, terms, j, light, sample, light_colors[j])
+                if light_colors is None:
+                    local += self.light_term(rays, hits, origin, receives, terms, j, light, sample)
+                else:
+                    local += self.light_term(rays, hits, origin, receives, terms, j, light, sample, light_colors[j])
         return local
 
     def phong_of(self, hits, diffuse_color, ks, shininess):
@@ -104,10 +108,11 @@ class Shading:
             return hits.above
         return self.kernels.shadow_origin(hits.point, hits.normal)
 
-    def light_term(self, rays, hits, origin, receives, terms, j, light, sample, color) -> np.ndarray:
+    def light_term(self, rays, hits, origin, receives, terms, j, light, sample, color=None) -> np.ndarray:
         """``S I f phong`` of one light sample at every hit, (N, 3), with its shadow rays.
 
-        ``color`` is ``I`` (``light.color``, or its spectrum at each ray's wavelengths).
+        ``color`` is ``I``: ``light.color`` (None), or in a spectral render the light's
+        spectrum at each ray's wavelengths (N, m).
 
         ``terms(N.L, L, S f)``: the Phong terms times the light received (:meth:`phong_of`).
         Area-light samples cast no shadow ray where ``f = 0`` (the sampled point faces away).
@@ -123,7 +128,7 @@ class Shading:
                                     None if rays.time is None else rays.time[lit], light.kind)
         received = S if f is None else S * f              # S_j f_j
         term = terms(n_dot_l, L, received)
-        term *= color
+        term *= light.color if color is None else color
         self.recorder.shadows(rays, lit, j, take_rows(origin, lit), L, r, S[lit], term, light.kind)
         return term
 
