@@ -191,7 +191,9 @@ def _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler, 
     # the film is in the render's dtype: a tile's pixels, box-filtered in float64, are rounded
     # to it once, as they arrive
     image, spp_image, totals = np.zeros((h, w, 3), settings.dtype), np.zeros((h, w)), Tally()
-    task = partial(render_band, scene, settings, effects, kernels, spectral=spectral)
+    task = partial(render_band, scene, settings, effects, kernels)
+    if spectral:
+        task = partial(task, spectral=True)
     bar = _progress_bar(len(bands), progress)
     try:
         for _, tally in run_tiles(task, bands, (image, spp_image), workers, scheduler,
