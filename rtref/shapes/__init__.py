@@ -7,8 +7,9 @@ it; adding a shape is one new module here and one line below.
 
 from rtref.shapes.mesh import Mesh
 from rtref.shapes.planar import Disks, Planes, Rects
+from rtref.shapes.prism import Prisms
 from rtref.shapes.sphere import Spheres
 
-__all__ = ["SHAPES", "Spheres", "Planes", "Rects", "Disks", "Mesh"]
+__all__ = ["SHAPES", "Spheres", "Planes", "Rects", "Disks", "Prisms", "Mesh"]
 
-SHAPES = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks, "mesh": Mesh}
+SHAPES = {"sphere": Spheres, "plane": Planes, "rect": Rects, "disk": Disks, "prism": Prisms, "mesh": Mesh}
