@@ -240,6 +240,10 @@ def test_errors_are_one_line(tmp_path):
         load_mesh()
     with pytest.raises(rtref.SceneError, match=r"no triangle of non-zero area \(1 degenerate\)"):
         load_mesh(vertices=[[0, 0, 0], [1, 0, 0], [2, 0, 0]], faces=[[0, 1, 2]])
+    for far in (1e300, -2e6):   # beyond the coordinates of the format: never an overflow in a render
+        with pytest.raises(rtref.SceneError, match=r"objects\[0\]: vertex 1 of the arrays given: expected "
+                                                   r"coordinates in \[-1e\+06, 1e\+06\], got"):
+            load_mesh(vertices=[[0, 0, 0], [far, 0, 0], [0, 1, 0]], faces=[[0, 1, 2]])
     with pytest.raises(rtref.SceneError, match=r"objects\[0\].faces: expected an array of rows of 3 integers"):
         load_mesh(vertices=cube.vertices, faces=[[0, 1, 2, 3]])
     scene_file = tmp_path / "s.toml"

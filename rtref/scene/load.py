@@ -197,7 +197,7 @@ def _warn_open_glass(scene: Scene, origin: str) -> None:
     for i, shape in enumerate(scene.objects):
         data = getattr(shape, "data", None)
         if data is not None and not data.closed and scene.materials[shape.material].transmission > 0:
-            warnings.warn(f"{origin}: objects[{i}]: the mesh {data.origin} is not closed, so the "
+            warnings.warn(f"{origin}: objects[{i}]: the mesh of {data.origin} is not closed, so the "
                           f"transparent material {shape.material!r} has no inside (it renders as a "
                           f"thin sheet)", SceneWarning, stacklevel=3)
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rtref.scene.schema import Invalid, got
+from rtref.scene.schema import COORDINATE, Invalid, got
 
 __all__ = ["MeshData", "Rows", "read_mesh_file", "mesh_from_arrays"]
 
@@ -116,7 +116,12 @@ def checked_mesh(vertices, faces, normals, path: str, origin: str) -> MeshData:
     vertices = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
     if len(faces) == 0 or len(vertices) == 0:
-        raise Invalid(path, f"the mesh {origin} has no triangles")
+        raise Invalid(path, f"the mesh of {origin} has no triangles")
+    outside = ~(np.abs(vertices) <= COORDINATE).all(axis=1)       # NaN and inf included
+    if outside.any():
+        bad = int(np.flatnonzero(outside)[0])
+        raise Invalid(path, f"vertex {bad} of {origin}: expected coordinates in [-{COORDINATE:g}, "
+                            f"{COORDINATE:g}], got {vertices[bad].tolist()}")
     if faces.min() < 0 or faces.max() >= len(vertices):
         bad = int(np.flatnonzero((faces < 0).any(axis=1) | (faces >= len(vertices)).any(axis=1))[0])
         raise Invalid(path, f"face {bad} of {origin} indexes vertices {faces[bad].tolist()}, "
@@ -125,7 +130,7 @@ def checked_mesh(vertices, faces, normals, path: str, origin: str) -> MeshData:
     area2 = np.linalg.norm(np.cross(v1 - v0, v2 - v0), axis=1)
     keep = area2 > 0
     if not keep.any():
-        raise Invalid(path, f"the mesh {origin} has no triangle of non-zero area "
+        raise Invalid(path, f"the mesh of {origin} has no triangle of non-zero area "
                             f"({len(faces)} degenerate)")
     faces = faces[keep]
     if normals is not None:
@@ -146,7 +151,7 @@ def fan(faces: np.ndarray) -> np.ndarray:
 
 def mesh_from_arrays(vertices: np.ndarray, faces: np.ndarray, path: str) -> MeshData:
     """The :class:`MeshData` of arrays given in a scene dict."""
-    return checked_mesh(vertices, faces, None, path, "of the arrays given")
+    return checked_mesh(vertices, faces, None, path, "the arrays given")
 
 
 def read_mesh_file(name: str, base: str | None, path: str) -> MeshData:
