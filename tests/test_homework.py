@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
 import sys
 import time
 import warnings
@@ -200,31 +201,25 @@ def test_visible_tests_pass_for_rtrefs_functions(tmp_path, name):
     folder = tmp_path / name
     scaffold.new_folder(name, folder)
     (folder / a.module).write_text(reference_source(name))
-    assert _pytest_in_process(folder) == 0
+    assert _pytest_in_folder(folder) == 0
 
 
 def test_visible_tests_fail_for_the_unimplemented_template(tmp_path):
     folder = tmp_path / "hw"
     scaffold.new_folder("shading", folder)
-    assert _pytest_in_process(folder) == 1
+    assert _pytest_in_folder(folder) == 1
 
 
-def _pytest_in_process(folder: Path) -> int:
-    """Run a student folder's visible tests in this process (importlib mode: no clash with rtref's own
-    test modules of the same names), with the folder on ``sys.path`` as pytest puts it when run there."""
-    from hypothesis import settings
+def _pytest_in_folder(folder: Path) -> int:
+    """Run a student folder's visible tests as a student does: ``python -m pytest`` in the folder, in a
+    process of its own, with hypothesis's default settings (not the project's thorough ci profile).
 
-    sys.path.insert(0, str(folder))
-    settings.load_profile("default")   # a student runs them so: not the project's thorough ci profile
-    try:
-        return int(pytest.main([str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder),
-                                "-o", "addopts=", "--no-header", "--import-mode=importlib"]))
-    finally:
-        settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
-        sys.path.remove(str(folder))
-        for name, module in list(sys.modules.items()):  # the student module and its tests, for the next run
-            if str(getattr(module, "__file__", None) or "").startswith(str(folder)):
-                del sys.modules[name]
+    (In this process, after the ci profile's thousands of optics examples, the same tests ran
+    twenty times slower, so they run apart.)"""
+    env = {k: v for k, v in os.environ.items() if k not in ("HYPOTHESIS_PROFILE", "PYTEST_ADDOPTS")}
+    done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--no-header",
+                           "-o", "addopts="], cwd=folder, env=env, capture_output=True, text=True, timeout=600)
+    return done.returncode
 
 
 # --------------------------------------------------------------------------- rendering with a student's functions
