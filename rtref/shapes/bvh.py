@@ -209,10 +209,7 @@ class BVH:
             lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
             upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
             w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
-            # the children of a node are nodes 1 + 2j and 2 + 2j: block j holds both boxes, (lower, upper)
-            boxes = np.concatenate([lower, upper])[:, 1:]                       # (6, K - 1)
-            siblings = np.ascontiguousarray(boxes.reshape(6, -1, 2))            # (6, J, 2)
-            self._cache[dtype] = (lower, upper, w, siblings)
+            self._cache[dtype] = (lower, upper, w)
         return self._cache[dtype]
 
     # ------------------------------------------------------------------ traversal
@@ -271,7 +268,7 @@ class BVH:
         Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
         """
         dtype = origin.dtype
-        lower, upper, w, siblings = self._arrays(dtype)
+        lower, upper, w = self._arrays(dtype)
         none = len(self.order)
         slot = np.full(len(origin), none, np.intp)
         down = np.signbit(direction[0])
@@ -282,36 +279,37 @@ class BVH:
             inv = [1.0 / direction[:, k] for k in range(3)]
         shear = Shear(direction)
         kx, ky, kz = int(shear.kx[0]), int(shear.ky[0]), int(shear.kz[0])
-        near_col = [3 * int(down[k]) + k for k in range(3)]     # columns of the sibling blocks
-        far_col = [3 - 3 * int(down[k]) + k for k in range(3)]
-        rays6 = [*o, *inv]                                       # gathered once per parent, for both children
-
-        def children_entered(ray, first):
-            """The slab test of both children of each pair's node at once: (M, 2) bool.
-
-            The children's boxes are gathered as (M, 2) blocks, the ray's values once for both.
-            """
-            block = (first - 1) >> 1
-            r = [rays6[c][ray][:, None] for c in range(6)]
-            tb = t_best[ray][:, None]
-            with np.errstate(invalid="ignore"):
-                t0 = np.fmax((siblings[near_col[0]][block] - r[0]) * r[3], 0)
-                t1 = np.fmin((siblings[far_col[0]][block] - r[0]) * r[3], tb)
-                for k in (1, 2):
-                    np.fmax(t0, (siblings[near_col[k]][block] - r[k]) * r[3 + k], out=t0)
-                    np.fmin(t1, (siblings[far_col[k]][block] - r[k]) * r[3 + k], out=t1)
-            return (t0 <= t1) & (t0 < tb)
 
         def enters(ray, node):
-            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``."""
+            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``.
+
+            Every coordinate is gathered with one ``take`` into a flat array of the pairs, and the
+            arithmetic runs in place (a gather of rows of a 2-d array, or an operand broadcast
+            along a short axis, costs several times more).
+            """
+            tb = t_best.take(ray)
             with np.errstate(invalid="ignore"):
-                t0 = np.fmax((near[0][node] - o[0][ray]) * inv[0][ray], 0)
-                t1 = (far[0][node] - o[0][ray]) * inv[0][ray]
+                t0 = near[0].take(node)
+                t0 -= o[0].take(ray)
+                t0 *= inv[0].take(ray)
+                np.fmax(t0, 0, out=t0)
+                t1 = far[0].take(node)
+                t1 -= o[0].take(ray)
+                t1 *= inv[0].take(ray)
+                np.fmin(t1, tb, out=t1)
                 for k in (1, 2):
-                    np.fmax(t0, (near[k][node] - o[k][ray]) * inv[k][ray], out=t0)
-                    np.fmin(t1, (far[k][node] - o[k][ray]) * inv[k][ray], out=t1)
-                np.fmin(t1, t_best[ray], out=t1)
-            return (t0 <= t1) & (t0 < t_best[ray])
+                    ok, ik = o[k].take(ray), inv[k].take(ray)
+                    s = near[k].take(node)
+                    s -= ok
+                    s *= ik
+                    np.fmax(t0, s, out=t0)
+                    s = far[k].take(node)
+                    s -= ok
+                    s *= ik
+                    np.fmin(t1, s, out=t1)
+            alive = t0 <= t1
+            alive &= t0 < tb
+            return alive
 
         def triangles(ray, pos):
             """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
@@ -347,9 +345,11 @@ class BVH:
             if any_hit:
                 undecided = slot[ray] == none
                 ray, first = ray[undecided], first[undecided]
-            alive = children_entered(ray, first)
-            ray = np.broadcast_to(ray[:, None], alive.shape)[alive]
-            node = (first[:, None] + np.arange(2))[alive]
+            # the pairs with both children of each node, in the order (pair, child)
+            ray = np.repeat(ray, 2)
+            node = (first[:, None] + np.arange(2)).ravel()
+            alive = enters(ray, node)
+            ray, node = ray[alive], node[alive]
         return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
