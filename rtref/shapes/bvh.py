@@ -91,8 +91,8 @@ class BVH:
             pos, owner = segment_ranges(start, size)
             tri = order[pos]
             bounds = np.cumsum(size) - size
-            lower = np.minimum.reduceat(lo[tri], bounds, axis=0)
-            upper = np.maximum.reduceat(hi[tri], bounds, axis=0)
+            lower = np.minimum.reduceat(lo.take(tri, axis=0), bounds, axis=0)
+            upper = np.maximum.reduceat(hi.take(tri, axis=0), bounds, axis=0)
             split = size > self.leaf_size
             first = np.full(len(start), -1, np.intp)
             first[split] = count + 2 * np.arange(split.sum())
@@ -124,15 +124,15 @@ class BVH:
         # as many bins as a level's nodes have triangles on average, up to ``bins``: small nodes
         # have few candidate planes worth telling apart, and the bins' arrays are S B long
         B = int(min(self.bins, max(4, 2 ** np.ceil(np.log2(max(len(tri) / S, 1))))))
-        c = centroid[tri]
+        c = centroid.take(tri, axis=0)      # (a take of rows costs a fraction of indexing with [tri])
         boundaries = np.flatnonzero(np.r_[True, local[1:] != local[:-1]])
         cmin = np.minimum.reduceat(c, boundaries, axis=0)
         cmax = np.maximum.reduceat(c, boundaries, axis=0)
         extent = cmax - cmin
         with np.errstate(divide="ignore", invalid="ignore"):
             scale = np.where(extent > 0, B / extent, 0)
-        b = np.minimum(((c - cmin[local]) * scale[local]).astype(np.intp), B - 1)   # (M, 3) bins
-        lo_t, hi_t = lo[tri], hi[tri]                    # the triangles' own boxes
+        b = np.minimum(((c - cmin.take(local, axis=0)) * scale.take(local, axis=0)).astype(np.intp), B - 1)   # (M, 3) bins
+        lo_t, hi_t = lo.take(tri, axis=0), hi.take(tri, axis=0)     # the triangles' own boxes
         best_cost = np.full(S, np.inf)
         best_axis = np.zeros(S, np.intp)
         best_bin = np.zeros(S, np.intp)
@@ -144,8 +144,8 @@ class BVH:
             first = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
             lo_bin = np.full((S * B, 3), np.inf)
             hi_bin = np.full((S * B, 3), -np.inf)
-            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t[order], first, axis=0)
-            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t[order], first, axis=0)
+            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t.take(order, axis=0), first, axis=0)
+            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t.take(order, axis=0), first, axis=0)
             lo_bin, hi_bin = lo_bin.reshape(S, B, 3), hi_bin.reshape(S, B, 3)
             left_lo = np.minimum.accumulate(lo_bin, axis=1)[:, :-1]
             left_hi = np.maximum.accumulate(hi_bin, axis=1)[:, :-1]
@@ -325,29 +325,31 @@ class BVH:
         while len(ray):
             if record is not None:
                 record.append(node)
-            first = self.first[node]
+            first = self.first.take(node)
             leaf = first < 0
             if leaf.any():
-                pos, owner = segment_ranges(self.start[node[leaf]], self.size[node[leaf]])
-                r = ray[leaf][owner]
+                at_leaf = node[leaf]
+                pos, owner = segment_ranges(self.start.take(at_leaf), self.size.take(at_leaf))
+                r = ray[leaf].take(owner)
                 t = triangles(r, pos)
-                hit = t < t_best[r]
+                hit = t < t_best.take(r)
                 r, t, pos = r[hit], t[hit], pos[hit]
                 if any_hit:
                     t_best[r], slot[r] = t, pos
                 else:
                     np.minimum.at(t_best, r, t)
-                    win = t == t_best[r]
+                    win = t == t_best.take(r)
                     r, pos = r[win], pos[win]
                     slot[r] = pos
                 inner = ~leaf
                 ray, first = ray[inner], first[inner]
             if any_hit:
-                undecided = slot[ray] == none
+                undecided = slot.take(ray) == none
                 ray, first = ray[undecided], first[undecided]
             # the pairs with both children of each node, in the order (pair, child)
             ray = np.repeat(ray, 2)
-            node = (first[:, None] + np.arange(2)).ravel()
+            node = np.repeat(first, 2)
+            node[1::2] += 1
             alive = enters(ray, node)
             ray, node = ray[alive], node[alive]
         return t_best, slot
@@ -424,12 +426,19 @@ def sheared_test(o, shear: Shear, axes, ray, w, pos):
     permutation, ``w`` (3, 3, F) the vertices, ``pos`` the triangle of each pair.
     """
     kx, ky, kz = axes
-    sx, sy, sz = shear.sx[ray], shear.sy[ray], shear.sz[ray]
-    ox, oy, oz = o[kx][ray], o[ky][ray], o[kz][ray]
+    sx, sy, sz = shear.sx.take(ray), shear.sy.take(ray), shear.sz.take(ray)
+    ox, oy, oz = o[kx].take(ray), o[ky].take(ray), o[kz].take(ray)
 
     def sheared(v):
-        az = v[kz][pos] - oz
-        return (v[kx][pos] - ox) - sx * az, (v[ky][pos] - oy) - sy * az, az
+        """``(A_x - S_x A_z, A_y - S_y A_z, A_z)`` for ``A = v - O``, in place on the gathered coordinates."""
+        az = v[kz].take(pos)
+        az -= oz
+        ax, ay = v[kx].take(pos), v[ky].take(pos)
+        ax -= ox
+        ax -= sx * az
+        ay -= oy
+        ay -= sy * az
+        return ax, ay, az
 
     (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(w[0]), sheared(w[1]), sheared(w[2])
     return edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz)[0]
