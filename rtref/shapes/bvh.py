@@ -91,8 +91,8 @@ class BVH:
             pos, owner = segment_ranges(start, size)
             tri = order[pos]
             bounds = np.cumsum(size) - size
-            lower = np.minimum.reduceat(lo[tri], bounds, axis=0)
-            upper = np.maximum.reduceat(hi[tri], bounds, axis=0)
+            lower = np.minimum.reduceat(lo.take(tri, axis=0), bounds, axis=0)
+            upper = np.maximum.reduceat(hi.take(tri, axis=0), bounds, axis=0)
             split = size > self.leaf_size
             first = np.full(len(start), -1, np.intp)
             first[split] = count + 2 * np.arange(split.sum())
@@ -124,15 +124,15 @@ class BVH:
         # as many bins as a level's nodes have triangles on average, up to ``bins``: small nodes
         # have few candidate planes worth telling apart, and the bins' arrays are S B long
         B = int(min(self.bins, max(4, 2 ** np.ceil(np.log2(max(len(tri) / S, 1))))))
-        c = centroid[tri]
+        c = centroid.take(tri, axis=0)      # (a take of rows costs a fraction of indexing with [tri])
         boundaries = np.flatnonzero(np.r_[True, local[1:] != local[:-1]])
         cmin = np.minimum.reduceat(c, boundaries, axis=0)
         cmax = np.maximum.reduceat(c, boundaries, axis=0)
         extent = cmax - cmin
         with np.errstate(divide="ignore", invalid="ignore"):
             scale = np.where(extent > 0, B / extent, 0)
-        b = np.minimum(((c - cmin[local]) * scale[local]).astype(np.intp), B - 1)   # (M, 3) bins
-        lo_t, hi_t = lo[tri], hi[tri]                    # the triangles' own boxes
+        b = np.minimum(((c - cmin.take(local, axis=0)) * scale.take(local, axis=0)).astype(np.intp), B - 1)   # (M, 3) bins
+        lo_t, hi_t = lo.take(tri, axis=0), hi.take(tri, axis=0)     # the triangles' own boxes
         best_cost = np.full(S, np.inf)
         best_axis = np.zeros(S, np.intp)
         best_bin = np.zeros(S, np.intp)
@@ -144,8 +144,8 @@ class BVH:
             first = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
             lo_bin = np.full((S * B, 3), np.inf)
             hi_bin = np.full((S * B, 3), -np.inf)
-            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t[order], first, axis=0)
-            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t[order], first, axis=0)
+            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t.take(order, axis=0), first, axis=0)
+            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t.take(order, axis=0), first, axis=0)
             lo_bin, hi_bin = lo_bin.reshape(S, B, 3), hi_bin.reshape(S, B, 3)
             left_lo = np.minimum.accumulate(lo_bin, axis=1)[:, :-1]
             left_hi = np.maximum.accumulate(hi_bin, axis=1)[:, :-1]
@@ -209,10 +209,7 @@ class BVH:
             lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
             upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
             w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
-            # the children of a node are nodes 1 + 2j and 2 + 2j: block j holds both boxes, (lower, upper)
-            boxes = np.concatenate([lower, upper])[:, 1:]                       # (6, K - 1)
-            siblings = np.ascontiguousarray(boxes.reshape(6, -1, 2))            # (6, J, 2)
-            self._cache[dtype] = (lower, upper, w, siblings)
+            self._cache[dtype] = (lower, upper, w)
         return self._cache[dtype]
 
     # ------------------------------------------------------------------ traversal
@@ -271,7 +268,7 @@ class BVH:
         Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
         """
         dtype = origin.dtype
-        lower, upper, w, siblings = self._arrays(dtype)
+        lower, upper, w = self._arrays(dtype)
         none = len(self.order)
         slot = np.full(len(origin), none, np.intp)
         down = np.signbit(direction[0])
@@ -282,36 +279,37 @@ class BVH:
             inv = [1.0 / direction[:, k] for k in range(3)]
         shear = Shear(direction)
         kx, ky, kz = int(shear.kx[0]), int(shear.ky[0]), int(shear.kz[0])
-        near_col = [3 * int(down[k]) + k for k in range(3)]     # columns of the sibling blocks
-        far_col = [3 - 3 * int(down[k]) + k for k in range(3)]
-        rays6 = [*o, *inv]                                       # gathered once per parent, for both children
-
-        def children_entered(ray, first):
-            """The slab test of both children of each pair's node at once: (M, 2) bool.
-
-            The children's boxes are gathered as (M, 2) blocks, the ray's values once for both.
-            """
-            block = (first - 1) >> 1
-            r = [rays6[c][ray][:, None] for c in range(6)]
-            tb = t_best[ray][:, None]
-            with np.errstate(invalid="ignore"):
-                t0 = np.fmax((siblings[near_col[0]][block] - r[0]) * r[3], 0)
-                t1 = np.fmin((siblings[far_col[0]][block] - r[0]) * r[3], tb)
-                for k in (1, 2):
-                    np.fmax(t0, (siblings[near_col[k]][block] - r[k]) * r[3 + k], out=t0)
-                    np.fmin(t1, (siblings[far_col[k]][block] - r[k]) * r[3 + k], out=t1)
-            return (t0 <= t1) & (t0 < tb)
 
         def enters(ray, node):
-            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``."""
+            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``.
+
+            Every coordinate is gathered with one ``take`` into a flat array of the pairs, and the
+            arithmetic runs in place (a gather of rows of a 2-d array, or an operand broadcast
+            along a short axis, costs several times more).
+            """
+            tb = t_best.take(ray)
             with np.errstate(invalid="ignore"):
-                t0 = np.fmax((near[0][node] - o[0][ray]) * inv[0][ray], 0)
-                t1 = (far[0][node] - o[0][ray]) * inv[0][ray]
+                t0 = near[0].take(node)
+                t0 -= o[0].take(ray)
+                t0 *= inv[0].take(ray)
+                np.fmax(t0, 0, out=t0)
+                t1 = far[0].take(node)
+                t1 -= o[0].take(ray)
+                t1 *= inv[0].take(ray)
+                np.fmin(t1, tb, out=t1)
                 for k in (1, 2):
-                    np.fmax(t0, (near[k][node] - o[k][ray]) * inv[k][ray], out=t0)
-                    np.fmin(t1, (far[k][node] - o[k][ray]) * inv[k][ray], out=t1)
-                np.fmin(t1, t_best[ray], out=t1)
-            return (t0 <= t1) & (t0 < t_best[ray])
+                    ok, ik = o[k].take(ray), inv[k].take(ray)
+                    s = near[k].take(node)
+                    s -= ok
+                    s *= ik
+                    np.fmax(t0, s, out=t0)
+                    s = far[k].take(node)
+                    s -= ok
+                    s *= ik
+                    np.fmin(t1, s, out=t1)
+            alive = t0 <= t1
+            alive &= t0 < tb
+            return alive
 
         def triangles(ray, pos):
             """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
@@ -327,29 +325,33 @@ class BVH:
         while len(ray):
             if record is not None:
                 record.append(node)
-            first = self.first[node]
+            first = self.first.take(node)
             leaf = first < 0
             if leaf.any():
-                pos, owner = segment_ranges(self.start[node[leaf]], self.size[node[leaf]])
-                r = ray[leaf][owner]
+                at_leaf = node[leaf]
+                pos, owner = segment_ranges(self.start.take(at_leaf), self.size.take(at_leaf))
+                r = ray[leaf].take(owner)
                 t = triangles(r, pos)
-                hit = t < t_best[r]
+                hit = t < t_best.take(r)
                 r, t, pos = r[hit], t[hit], pos[hit]
                 if any_hit:
                     t_best[r], slot[r] = t, pos
                 else:
                     np.minimum.at(t_best, r, t)
-                    win = t == t_best[r]
+                    win = t == t_best.take(r)
                     r, pos = r[win], pos[win]
                     slot[r] = pos
                 inner = ~leaf
                 ray, first = ray[inner], first[inner]
             if any_hit:
-                undecided = slot[ray] == none
+                undecided = slot.take(ray) == none
                 ray, first = ray[undecided], first[undecided]
-            alive = children_entered(ray, first)
-            ray = np.broadcast_to(ray[:, None], alive.shape)[alive]
-            node = (first[:, None] + np.arange(2))[alive]
+            # the pairs with both children of each node, in the order (pair, child)
+            ray = np.repeat(ray, 2)
+            node = np.repeat(first, 2)
+            node[1::2] += 1
+            alive = enters(ray, node)
+            ray, node = ray[alive], node[alive]
         return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
@@ -424,12 +426,19 @@ def sheared_test(o, shear: Shear, axes, ray, w, pos):
     permutation, ``w`` (3, 3, F) the vertices, ``pos`` the triangle of each pair.
     """
     kx, ky, kz = axes
-    sx, sy, sz = shear.sx[ray], shear.sy[ray], shear.sz[ray]
-    ox, oy, oz = o[kx][ray], o[ky][ray], o[kz][ray]
+    sx, sy, sz = shear.sx.take(ray), shear.sy.take(ray), shear.sz.take(ray)
+    ox, oy, oz = o[kx].take(ray), o[ky].take(ray), o[kz].take(ray)
 
     def sheared(v):
-        az = v[kz][pos] - oz
-        return (v[kx][pos] - ox) - sx * az, (v[ky][pos] - oy) - sy * az, az
+        """``(A_x - S_x A_z, A_y - S_y A_z, A_z)`` for ``A = v - O``, in place on the gathered coordinates."""
+        az = v[kz].take(pos)
+        az -= oz
+        ax, ay = v[kx].take(pos), v[ky].take(pos)
+        ax -= ox
+        ax -= sx * az
+        ay -= oy
+        ay -= sy * az
+        return ax, ay, az
 
     (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(w[0]), sheared(w[1]), sheared(w[2])
     return edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz)[0]
