@@ -23,6 +23,7 @@ pytest files (:mod:`rtref.homework.hidden`).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import queue
@@ -303,7 +304,9 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
 
     After each result, ``protected`` (a :class:`rtref.homework.tamper.Protected`) puts back the
     grader's files; if any had changed, the check fails and the worker is stopped
-    (``outcome.restart``), so that the next check starts in a fresh one.
+    (``outcome.restart``), so that the next check starts in a fresh one. The worker waits for
+    the reply (a line on its stdin) before it runs more of the student's code, so that what a
+    check changes is found after that check, whole, and never half-made by the next one.
     """
     outcome = _WorkerOutcome(timeout=timeout)
     with tempfile.TemporaryDirectory(prefix="rtref-grade-") as tmp:
@@ -319,7 +322,7 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
             # -P: the student folder (the working directory) does not go first on sys.path, so that a
             # file of theirs named like a module (numpy.py, random.py) cannot replace it for the grader
             proc = subprocess.Popen([python, "-P", "-m", "rtref.homework.worker", str(job_file)],
-                                    stdout=subprocess.PIPE, stderr=err, stdin=subprocess.DEVNULL,
+                                    stdout=subprocess.PIPE, stderr=err, stdin=subprocess.PIPE,
                                     cwd=job["folder"], env=env, text=True, start_new_session=True)
             lines: queue.Queue = queue.Queue()
 
@@ -365,16 +368,16 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
                     if changed and event["id"] != "import":
                         outcome.restart = True
                         break
+                    _reply(proc)  # the files are checked: the worker may go on
                     deadline = time.monotonic() + WALL_FACTOR * timeout + GRACE
                 elif kind == "done":
                     outcome.done = True
                     deadline = time.monotonic() + GRACE
             _kill(proc)  # also whatever the student's code started and left running
-        if protected is not None and outcome.current is not None:
-            changed = protected.restore()
-            if changed:
-                outcome.status, outcome.stderr = "crash", _tampering(changed)
-                outcome.returncode = None
+        changed = protected.restore() if protected is not None else []  # whatever the worker left
+        if changed:
+            outcome.status, outcome.stderr = "crash", _tampering(changed)
+            outcome.returncode = None
         outcome.stderr = outcome.stderr or _tail(err_path)
     return outcome
 
@@ -384,6 +387,15 @@ def _tail(path: Path, size: int = 2000) -> str:
     with open(path, "rb") as f:
         f.seek(max(0, f.seek(0, os.SEEK_END) - size))
         return f.read().decode(errors="replace")
+
+
+def _reply(proc: subprocess.Popen) -> None:
+    """Tell the worker that it may go on (it waits after each result)."""
+    try:
+        proc.stdin.write("\n")
+        proc.stdin.flush()
+    except OSError:  # it has ended: its end is read from its stdout
+        pass
 
 
 def _kill(proc: subprocess.Popen) -> None:
@@ -396,3 +408,5 @@ def _kill(proc: subprocess.Popen) -> None:
         if proc.poll() is None:
             proc.kill()
     proc.wait()
+    with contextlib.suppress(OSError):
+        proc.stdin.close()

@@ -272,11 +272,22 @@ def source_tree() -> Path:
     return root
 
 
+SOURCE_IGNORED = (".git", ".venv", "build", "*.egg-info", "__pycache__", ".hypothesis", ".rtref-cache", "out")
+"""What the wheel is not built from: a ``build/`` folder left in the tree would add stale modules."""
+
+
 def build_wheel(folder: Path) -> Path:
-    """Build rtref's wheel from its source tree into ``folder``."""
-    done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--quiet",
-                           "--disable-pip-version-check", "-w", str(folder), str(source_tree())],
-                          capture_output=True, text=True)
+    """Build rtref's wheel into ``folder`` from a clean copy of its source tree.
+
+    The copy leaves the source tree as it is (the build writes ``build/`` and ``*.egg-info``
+    into the folder it builds), so that two builds at once do not meet there.
+    """
+    with tempfile.TemporaryDirectory(prefix="rtref-wheel-") as tmp:
+        copy = Path(tmp) / "rtref"
+        shutil.copytree(source_tree(), copy, ignore=shutil.ignore_patterns(*SOURCE_IGNORED))
+        done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--quiet",
+                               "--disable-pip-version-check", "-w", str(folder), str(copy)],
+                              capture_output=True, text=True)
     wheels = sorted(folder.glob("rtref-*.whl"))
     if done.returncode != 0 or not wheels:
         tail = (done.stderr or done.stdout).strip().splitlines()[-1:] or ["no wheel"]

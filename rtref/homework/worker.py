@@ -9,6 +9,10 @@ may write to: the student's ``print`` goes to stderr instead.
 - ``{"event": "result", "id": ..., "status": ..., "message": ..., "example": ...}`` when it ends;
 - ``{"event": "done"}`` at the end.
 
+After each result it waits for the grader's reply (a line on its standard input, which the
+student's code does not see: it reads an empty one), so that no student code runs while the
+grader looks for files the last check changed (:mod:`rtref.homework.tamper`).
+
 Each check runs under an alarm (``SIGALRM``) of the job's time limit, which raises
 :class:`rtref.homework.checks.StudentTimeout` wherever the student's code is, and within the
 limits of CPU time, memory, open files, output and processes of :mod:`rtref.homework.limits`;
@@ -38,19 +42,30 @@ STATUS_WORDS = ("pass", "fail", "error", "timeout", "crash", "todo")
 
 
 class _Protocol:
-    """The result stream: the original stdout, while fd 1 (and ``sys.stdout``) goes to stderr."""
+    """The result stream: the original stdout, while fd 1 (and ``sys.stdout``) goes to stderr.
+
+    The grader's replies come on the original stdin, while fd 0 (and ``sys.stdin``) reads
+    nothing (``os.devnull``).
+    """
 
     def __init__(self):
         sys.stdout.flush()
         self.stream = os.fdopen(os.dup(1), "w", buffering=1)
         os.dup2(2, 1)
+        self.replies = os.fdopen(os.dup(0), "r")
+        nothing = os.open(os.devnull, os.O_RDONLY)
+        os.dup2(nothing, 0)
+        os.close(nothing)
         self.pid = os.getpid()
 
     def emit(self, **event):
+        """Write ``event``; after a result, wait until the grader has checked its files."""
         if os.getpid() != self.pid:  # a process the student's code started: it never speaks for the worker
             os._exit(0)
         self.stream.write(json.dumps(event, default=str) + "\n")
         self.stream.flush()
+        if event.get("event") == "result" and not self.replies.readline():
+            os._exit(0)  # the grader has gone (or stopped this worker): nothing more to run
 
 
 class _Alarm:
