@@ -17,6 +17,26 @@ from rtref.util.vecmath import normalize
 __all__ = ["Spheres", "intersect_sphere", "sphere_roots"]
 
 
+def _discriminant(origin, direction, center, radius):
+    """``f = O - C`` (three arrays), ``b = f.D`` and ``Delta = r^2 - |f - b D|^2`` (see :func:`sphere_roots`)."""
+    (ox, oy, oz), (dx, dy, dz) = origin.T, direction.T
+    (cx, cy, cz), r2 = center, radius ** 2
+    fx, fy, fz = ox - cx, oy - cy, oz - cz
+    b = fx * dx + fy * dy + fz * dz
+    hx, hy, hz = fx - b * dx, fy - b * dy, fz - b * dz
+    return (fx, fy, fz), b, r2 - (hx * hx + hy * hy + hz * hz)
+
+
+def _roots(f, b, delta, r2):
+    """The stable pair of roots ``q = -b - sign(b) sqrt(Delta)`` and ``c / q``, ``c = |f|^2 - r^2``, as ``(t_near, t_far)``."""
+    fx, fy, fz = f
+    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
+    c = (fx * fx + fy * fy + fz * fz) - r2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        other = c / q
+    return np.fmin(q, other), np.fmax(q, other)  # fmin/fmax: a NaN never wins
+
+
 def sphere_roots(origin: np.ndarray, direction: np.ndarray, center, radius):
     """Both roots ``t_near <= t_far`` of rays ``O + t D`` with one sphere; ``delta < 0`` marks a miss.
 
@@ -42,24 +62,18 @@ def sphere_roots(origin: np.ndarray, direction: np.ndarray, center, radius):
     and ``c / q`` with ``c = |f|^2 - r^2`` (Vieta: their product is ``c``), so no two
     nearly equal numbers are subtracted.
     """
-    (ox, oy, oz), (dx, dy, dz) = origin.T, direction.T
-    (cx, cy, cz), r2 = center, radius ** 2
-    fx, fy, fz = ox - cx, oy - cy, oz - cz
-    b = fx * dx + fy * dy + fz * dz
-    hx, hy, hz = fx - b * dx, fy - b * dy, fz - b * dz
-    delta = r2 - (hx * hx + hy * hy + hz * hz)
-    q = -b - np.copysign(np.sqrt(np.maximum(delta, 0)), b)
-    c = (fx * fx + fy * fy + fz * fz) - r2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        other = c / q
-    return np.fmin(q, other), np.fmax(q, other), delta  # fmin/fmax: a NaN never wins
+    f, b, delta = _discriminant(origin, direction, center, radius)
+    return (*_roots(f, b, delta, radius ** 2), delta)
 
 
 def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) -> np.ndarray:
     """The nearest ``t > 0`` of each ray with a sphere, ``inf`` on a miss, (N,).
 
     The near root where it is positive (the ray starts outside), else the far root (the
-    ray starts inside); see :func:`sphere_roots`.
+    ray starts inside); see :func:`sphere_roots`. The roots are computed only for the rays
+    whose discriminant is ``Delta >= 0`` (the line meets the sphere): most rays of a batch
+    miss any one sphere, and every formula acts on each ray alone, so the numbers are those
+    of computing them for every ray.
 
     Examples
     --------
@@ -68,9 +82,13 @@ def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) 
     >>> intersect_sphere(np.array([[0.0, 0, 5]]), np.array([[0.0, 0, -1]]), np.zeros(3), 1.0).tolist()
     [4.0]
     """
-    t_near, t_far, delta = sphere_roots(origin, direction, center, radius)
+    f, b, delta = _discriminant(origin, direction, center, radius)
+    meets = np.flatnonzero(delta >= 0)                      # NaN fails: a miss
+    t_near, t_far = _roots([x[meets] for x in f], b[meets], delta[meets], radius ** 2)
     t = np.where(t_near > 0, t_near, t_far)
-    return np.where((delta >= 0) & (t > 0), t, np.inf)
+    result = np.full(len(delta), np.inf, dtype=delta.dtype)
+    result[meets] = np.where(t > 0, t, np.inf)
+    return result
 
 
 class Spheres(Instances, Shape):
