@@ -30,7 +30,7 @@ from rtref.scene import Scene, check_film_memory
 
 __all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
 
-CHUNK_SAMPLES = 1 << 15
+CHUNK_SAMPLES = 1 << 16   # of 2^13 to 2^17 the fastest on scenes/bench_spheres.toml (float32 and float64)
 
 
 @dataclass

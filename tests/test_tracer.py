@@ -115,7 +115,8 @@ def test_weight_cutoff_trades_rays_for_accuracy():
     assert 0 < error < 0.05 * 1.5
 
 
-def test_memory_stays_bounded_by_chunking():
+def test_memory_stays_bounded_by_chunking(monkeypatch):
+    monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 1 << 14)   # both sizes several chunks
     scene = demo_scene()
     peaks = []
     for size in (192, 384):
