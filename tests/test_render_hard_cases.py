@@ -50,6 +50,17 @@ def test_plane_at_grazing_angles(dtype):
     assert result.image[-1].max() > 0
 
 
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_a_light_a_hair_above_the_plane_gives_shadow_rays_that_graze_it(dtype):
+    """Shadow rays towards a light at y = 9.3e-44 run along the floor: D.n is subnormal and
+    ``t = (Q - O).n / D.n`` overflows to inf, a miss, not an error (found by the scene fuzzer)."""
+    d = scene_dict([plane(), sphere([0, 0.5, -3], 0.5)], [point_light([4.0, 9.32757598878644e-44, 5.0])],
+                   camera={"position": [0, 2.6, 4.6], "look_at": [0, 0.2, -0.2]})
+    result = render(d, dtype=dtype)
+    assert np.isfinite(result.image).all()
+
+
 def test_far_small_sphere_in_float32_is_where_it_should_be():
     # A unit sphere 1e4 units away, seen orthographically: float32 must cover the same pixels.
     def coverage(offset, dtype):

@@ -36,8 +36,8 @@ def intersect_plane(origin: np.ndarray, direction: np.ndarray, point, normal) ->
     nx, ny, nz = normal
     denom = dx * nx + dy * ny + dz * nz
     numer = (point @ normal) - (ox * nx + oy * ny + oz * nz)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = numer / denom
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        t = numer / denom          # D.n tiny (a ray grazing the plane): t overflows to +-inf, a miss
     return np.where(t > 0, t, np.inf)  # NaN (0/0) and -inf fail the test
 
 
