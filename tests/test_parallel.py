@@ -1,5 +1,7 @@
 """Tile-parallel rendering: the same image for any number of workers and tile size, locally or on Dask."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -80,18 +82,24 @@ def test_a_failing_tile_is_named(workers):
         list(run_tiles(_fail_on_second_band, [(0, 5), (5, 10)], out, workers=workers))
 
 
-def _films():
+def test_the_shared_film_is_removed_after_a_render_and_after_a_failure(monkeypatch):
     from pathlib import Path
 
-    return sorted(Path("/dev/shm").glob("rtref-film-*")) if Path("/dev/shm").is_dir() else []
+    from rtref.parallel import workers
 
+    made = []   # the film files of this test's renders (other tests may render at the same time)
 
-def test_the_shared_film_is_removed_after_a_render_and_after_a_failure():
-    before = _films()
+    real_init = workers.SharedFilm.__init__
+
+    def recording_init(self, like):
+        real_init(self, like)
+        made.extend(Path(path) for path, _, _ in self.specs)
+
+    monkeypatch.setattr(workers.SharedFilm, "__init__", recording_init)
     rtref.render(scene(), workers=2, tile_rows=4)
     with pytest.raises(TileError):
         list(run_tiles(_fail_on_second_band, [(0, 5), (5, 10)], (np.zeros((10, 2)),), workers=2))
-    assert _films() == before
+    assert len(made) >= 2 and not [path for path in made if path.exists()]
 
 
 def test_the_pool_is_kept_between_renders():
@@ -124,7 +132,6 @@ def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
     from pathlib import Path
 
     out = tmp_path / "x.png"
-    films = _films()
     argv = [sys.executable, "-m", "rtref", "render", "bench_spheres", "--workers", "2", "--spp", "64",
             "--sampler", "jittered", "--quiet", "-o", str(out)]
     def as_from_a_terminal():   # Ctrl-C reaches the render whatever this process blocks or ignores
@@ -132,19 +139,37 @@ def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
         signal.signal(signal.SIGINT, signal.SIG_DFL)
 
     render = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True, preexec_fn=as_from_a_terminal)
-    workers = []
+    workers, ours = [], set()   # ours: the film files this render's processes hold (other tests may render too)
     for _ in range(300):   # until both workers run and the tiles are being written (at most 30 s)
         time.sleep(0.1)
         workers = _children(render.pid)
-        if len(workers) >= 2 and (_films() != films or not Path("/dev/shm").is_dir()):
+        ours |= _films_held(render.pid, *workers)
+        if len(workers) >= 2 and (ours or not Path("/dev/shm").is_dir()):
             break
     time.sleep(0.5)
+    ours |= _films_held(render.pid, *workers)
     render.send_signal(signal.SIGINT)
     assert render.wait(timeout=30) == 130
     assert "interrupted" in render.stderr.read()
-    assert len(workers) >= 2 and not out.exists() and _films() == films
+    assert len(workers) >= 2 and not out.exists() and not [f for f in ours if f.exists()]
     time.sleep(0.5)
     assert not [pid for pid in workers if os.path.exists(f"/proc/{pid}")]
+
+
+def _films_held(*pids) -> set:
+    """The film files (``rtref-film-*``) that the processes ``pids`` have open or mapped."""
+    from pathlib import Path
+
+    held = set()
+    for pid in pids:
+        try:
+            maps = Path(f"/proc/{pid}/maps").read_text().splitlines()
+            fds = [os.readlink(p) for p in Path(f"/proc/{pid}/fd").iterdir()]
+        except OSError:    # the process has ended
+            continue
+        held |= {Path(name) for name in [line.split(maxsplit=5)[-1] for line in maps] + fds
+                 if "rtref-film-" in name}
+    return held
 
 
 def _children(pid: int) -> list:
