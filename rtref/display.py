@@ -17,7 +17,7 @@ import base64
 import html
 import sys
 
-__all__ = ["in_notebook", "progress_bar", "render_png", "render_html", "rays_caption"]
+__all__ = ["in_notebook", "progress_bar", "without_monitor", "render_png", "render_html", "rays_caption"]
 
 
 def in_notebook() -> bool:
@@ -45,11 +45,21 @@ def progress_bar(total: int, desc: str, unit: str, enabled: bool = True, **optio
         return None
     if in_notebook():
         from tqdm.auto import tqdm
-        return tqdm(total=total, desc=desc, unit=unit, **options)
+        return without_monitor(tqdm)(total=total, desc=desc, unit=unit, **options)
     if not sys.stderr.isatty():
         return None
     from tqdm import tqdm
-    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, **options)
+    return without_monitor(tqdm)(total=total, desc=desc, unit=unit, file=sys.stderr, **options)
+
+
+def without_monitor(bar_class):
+    """``bar_class`` (a tqdm class) without its monitor thread (``monitor_interval = 0``).
+
+    The bars of rtref update once per tile, so tqdm's monitor has nothing to correct; and a
+    thread left running would make the next pool of workers start through a fork server
+    rather than by forking (:func:`rtref.parallel.workers.start_method`).
+    """
+    return type(bar_class.__name__, (bar_class,), {"monitor_interval": 0})
 
 
 def render_png(image) -> bytes:

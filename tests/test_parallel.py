@@ -1,6 +1,8 @@
 """Tile-parallel rendering: the same image for any number of workers and tile size, locally or on Dask."""
 
 import os
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -113,6 +115,66 @@ def test_the_pool_is_kept_between_renders():
     assert workers.local_pool(2) is not pool
 
 
+def _python(code: str, timeout: float = 60):
+    """Run ``code`` in a new Python (with no thread but its main one at the start)."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout)
+    assert done.returncode == 0, done.stderr
+    return done.stdout.split()
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork is a choice on Linux only")
+def test_workers_are_forked_only_while_no_other_thread_runs():
+    """With a thread running, the workers come from a fork server, and the image is the same."""
+    whitted = str(Path(__file__).parents[1] / "scenes" / "whitted.toml")
+    code = f"""if True:
+        import threading
+        import numpy as np
+        import rtref
+        from rtref.parallel.workers import start_method
+        one = rtref.render({whitted!r}, width=40, height=30).image
+        print(start_method())
+        stop = threading.Event()
+        waiter = threading.Thread(target=stop.wait)
+        waiter.start()
+        try:
+            print(start_method())
+            two = rtref.render({whitted!r}, width=40, height=30, workers=2, tile_rows=5).image
+            print(np.array_equal(one, two))
+        finally:
+            stop.set()
+    """
+    assert _python(code) == ["fork", "forkserver", "True"]
+
+
+def test_python_exits_without_waiting_for_a_busy_worker():
+    """A worker that cannot finish (here: sleeping 120 s) does not keep Python from exiting."""
+    code = """if True:
+        import time
+        from rtref.parallel.workers import local_pool
+        local_pool(2).submit(time.sleep, 120).running() or time.sleep(1)
+        print("leaving")
+    """
+    assert _python(code, timeout=30) == ["leaving"]
+
+
+def test_progress_bars_start_no_thread():
+    import io
+    import threading
+
+    from tqdm import tqdm
+
+    from rtref.display import without_monitor
+
+    before = threading.active_count()
+    bar = without_monitor(tqdm)(total=3, file=io.StringIO())
+    bar.update(3)
+    assert threading.active_count() == before
+    bar.close()
+
+
 def test_workers_keep_freed_memory():
     import platform
 
@@ -190,14 +252,16 @@ _real_render_band = render_band
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_failing_worker_is_named_and_writes_no_file(workers, tmp_path, monkeypatch, capsys):
-    import multiprocessing
+    import sys
 
     from rtref import cli, renderer
+    from rtref.parallel import workers as pool
     from rtref.parallel.workers import shutdown_pool
 
-    if workers > 1 and multiprocessing.get_start_method(allow_none=True) not in (None, "fork"):
+    if workers > 1 and not sys.platform.startswith("linux"):
         pytest.skip("the workers see the broken function only when forked")
-    shutdown_pool()   # new workers, forked with the broken function
+    shutdown_pool()   # new workers, forked with the broken function (whatever threads run here)
+    monkeypatch.setattr(pool, "start_method", lambda: "fork")
     monkeypatch.setattr(renderer, "render_band", _broken_band)
     out = tmp_path / "x.png"
     argv = ["render", "whitted", "--size", "16x12", "--tile-rows", "3", "--workers", str(workers),

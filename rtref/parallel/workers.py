@@ -4,7 +4,8 @@ The pool is kept between renders (:func:`local_pool`), so that a render pays for
 the workers once, not every time: a freshly forked worker also pays for the pages it writes
 to (copy-on-write), which made a two-worker render of the benchmark scene 6-15 % slower.
 Its workers keep the memory they free (:mod:`rtref.parallel.heap`), or they would fault ~30 000
-pages back in every render.
+pages back in every render. They are forked where that is safe, and started by a fork server
+where it is not (:func:`start_method`); when Python exits they are stopped, not waited for.
 
 The workers write the pixels of their tiles into memory-mapped arrays (:class:`SharedFilm`)
 rather than sending them back through a pipe: receiving 24 MB of float64 tiles cost the main
@@ -18,13 +19,14 @@ import multiprocessing
 import os
 import sys
 import tempfile
+import threading
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
 from rtref.parallel.heap import keep_freed_memory
 
-__all__ = ["local_pool", "start_worker", "shutdown_pool", "SharedFilm"]
+__all__ = ["local_pool", "start_method", "start_worker", "shutdown_pool", "SharedFilm"]
 
 _pool = {"workers": 0, "executor": None}
 
@@ -33,13 +35,29 @@ def local_pool(workers: int) -> ProcessPoolExecutor:
     """The kept pool of ``workers`` processes, started (forked on Linux) on first use."""
     if _pool["workers"] != workers or _pool["executor"] is None:
         shutdown_pool()
-        method = "fork" if sys.platform.startswith("linux") else "spawn"
-        context = multiprocessing.get_context(method)
+        context = multiprocessing.get_context(start_method())
         _pool["executor"] = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                                 initializer=start_worker,
                                                 initargs=(context.Value("i", 0), workers))
         _pool["workers"] = workers
     return _pool["executor"]
+
+
+def start_method() -> str:
+    """How the pool starts its workers: ``"fork"`` where that is safe, else a fork server.
+
+    A forked child is a copy of the thread that forked, and of every lock as it was at that
+    instant: a lock that another thread held then (the import lock, the lock of ``stdout``
+    or of a logger, one of a Dask or Jupyter thread's) stays held forever in the child,
+    which may then hang before its first tile or when it should exit, and Python waits for
+    it at exit. So ``fork`` (Linux) is used only while this process runs no other thread: a
+    forked worker starts at once, with rtref imported. Otherwise ``"forkserver"``: a server
+    process with one thread, started once, forks the workers (Python 3.14's default), and
+    the workers import what their tasks need. Elsewhere than Linux, ``"spawn"``.
+    """
+    if not sys.platform.startswith("linux"):
+        return "spawn"
+    return "fork" if threading.active_count() == 1 else "forkserver"
 
 
 def start_worker(counter, workers: int) -> None:
@@ -80,7 +98,20 @@ def shutdown_pool(wait: bool = True) -> None:
             process.terminate()
 
 
-atexit.register(shutdown_pool)
+def _stop_at_exit() -> None:
+    """At exit no render is left to finish: stop the workers rather than wait for them.
+
+    Registered to run before Python joins its threads, and so before
+    :mod:`concurrent.futures` waits for the pool's processes: a worker that cannot exit
+    would otherwise keep Python from exiting.
+    """
+    shutdown_pool(wait=False)
+
+
+if hasattr(threading, "_register_atexit"):   # CPython: before the threads are joined
+    threading._register_atexit(_stop_at_exit)
+else:
+    atexit.register(_stop_at_exit)
 
 
 def _film_folder(nbytes: int) -> str | None:

@@ -57,17 +57,17 @@ class StudyResult:
 
 
 def _progress(total: int, initial: int, enabled: bool):
-    from rtref.display import in_notebook
+    from rtref.display import in_notebook, without_monitor
 
     if in_notebook():
         from tqdm.auto import tqdm
 
-        return tqdm(total=total, initial=initial, desc="study", unit="setting",
-                    disable=not enabled, leave=True)
+        return without_monitor(tqdm)(total=total, initial=initial, desc="study", unit="setting",
+                                     disable=not enabled, leave=True)
     from tqdm import tqdm
 
-    return tqdm(total=total, initial=initial, desc="study", unit="setting", file=sys.stderr,
-                disable=not enabled, dynamic_ncols=True, leave=True)
+    return without_monitor(tqdm)(total=total, initial=initial, desc="study", unit="setting",
+                                 file=sys.stderr, disable=not enabled, dynamic_ncols=True, leave=True)
 
 
 def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, memory: bool = True,
