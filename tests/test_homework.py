@@ -441,7 +441,7 @@ def reflect(d, n):  # rtref's own, reached through the kernels
 
 
 def schlick(cos_i, n1, n2):  # reached by importlib, under another name
-    return getattr(importlib.import_module("rtref.util.optics"), "schl" + "ick")(cos_i, n1, n2)
+    return getattr(importlib.import_module("rtref.util.fresnel"), "schl" + "ick")(cos_i, n1, n2)
 """
 
 

@@ -40,7 +40,8 @@ from rtref.samplers import adaptive_sample, concentric_disk, jittered
 from rtref.shapes.planar import intersect_plane
 from rtref.shapes.sphere import intersect_sphere
 from rtref.shapes.triangle import intersect_triangle
-from rtref.util.optics import fresnel_dielectric, reflect, refract
+from rtref.util.fresnel import fresnel_dielectric
+from rtref.util.optics import reflect, refract
 
 __all__ = ["Kernels", "KERNEL_NAMES"]
 
