@@ -127,15 +127,19 @@ def _python(code: str, timeout: float = 60):
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork is a choice on Linux only")
 def test_workers_are_forked_only_while_no_other_thread_runs():
-    """With a thread running, the workers come from a fork server, and the image is the same."""
+    """With a thread running, the workers come from a fork server; forked or not, the image is the
+    same, and the workers exit when asked (a forked worker must not stop its copy of the pool)."""
     whitted = str(Path(__file__).parents[1] / "scenes" / "whitted.toml")
     code = f"""if True:
         import threading
         import numpy as np
         import rtref
-        from rtref.parallel.workers import start_method
+        from rtref.parallel.workers import shutdown_pool, start_method
         one = rtref.render({whitted!r}, width=40, height=30).image
         print(start_method())
+        forked = rtref.render({whitted!r}, width=40, height=30, workers=2, tile_rows=5).image
+        shutdown_pool()   # waits for the forked workers to exit
+        print(np.array_equal(one, forked))
         stop = threading.Event()
         waiter = threading.Thread(target=stop.wait)
         waiter.start()
@@ -146,7 +150,7 @@ def test_workers_are_forked_only_while_no_other_thread_runs():
         finally:
             stop.set()
     """
-    assert _python(code) == ["fork", "forkserver", "True"]
+    assert _python(code) == ["fork", "True", "forkserver", "True"]
 
 
 def test_python_exits_without_waiting_for_a_busy_worker():

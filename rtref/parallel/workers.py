@@ -28,7 +28,7 @@ from rtref.parallel.heap import keep_freed_memory
 
 __all__ = ["local_pool", "start_method", "start_worker", "shutdown_pool", "SharedFilm"]
 
-_pool = {"workers": 0, "executor": None}
+_pool = {"workers": 0, "executor": None, "owner": None}   # owner: the pid of the process that started it
 
 
 def local_pool(workers: int) -> ProcessPoolExecutor:
@@ -39,7 +39,7 @@ def local_pool(workers: int) -> ProcessPoolExecutor:
         _pool["executor"] = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                                 initializer=start_worker,
                                                 initargs=(context.Value("i", 0), workers))
-        _pool["workers"] = workers
+        _pool["workers"], _pool["owner"] = workers, os.getpid()
     return _pool["executor"]
 
 
@@ -88,9 +88,10 @@ def shutdown_pool(wait: bool = True) -> None:
         True: let the workers finish their current tile. False: terminate them now (a failed
         tile or Ctrl-C), cancelling the tiles not yet started.
     """
-    executor, _pool["executor"], _pool["workers"] = _pool["executor"], None, 0
-    if executor is None:
-        return
+    executor, owner = _pool["executor"], _pool["owner"]
+    _pool.update(executor=None, workers=0, owner=None)
+    if executor is None or owner != os.getpid():   # a forked worker's copy of its parent's pool:
+        return                                     # forget it (its locks were copied held)
     processes = list((getattr(executor, "_processes", None) or {}).values())
     executor.shutdown(wait=wait, cancel_futures=True)
     if not wait:
