@@ -198,7 +198,7 @@ def _write(tmp: str, suffix: str, linear: np.ndarray) -> None:
         import tifffile
 
         tifffile.imwrite(tmp, np.ascontiguousarray(linear, dtype=np.float32), photometric="rgb")
-    else:
-        import imageio.v3 as iio
+    else:   # Pillow itself: imageio's writer loads every format plugin of Pillow (50 ms a run)
+        from PIL import Image
 
-        iio.imwrite(tmp, encode_srgb(linear), extension=suffix)
+        Image.fromarray(encode_srgb(linear)).save(tmp, format="PNG" if suffix == ".png" else "JPEG")

@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import math
 import os
-from concurrent.futures import as_completed
-from concurrent.futures.process import BrokenProcessPool
 
 from rtref.parallel.workers import SharedFilm, local_pool, shutdown_pool, write_tile
 
@@ -140,6 +138,9 @@ def run_tiles(task, bands, out, workers: int = 1, scheduler: str | None = None, 
 
 
 def _run_local(task, bands, out, workers, progress):
+    from concurrent.futures import as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
     film = SharedFilm(out)
     try:
         futures = {local_pool(workers).submit(_call_into, film.specs, task, band): band

@@ -15,16 +15,18 @@ process about 35 ms of CPU a render, taken from the two cores the workers were u
 from __future__ import annotations
 
 import atexit
-import multiprocessing
 import os
 import sys
 import tempfile
 import threading
-from concurrent.futures import ProcessPoolExecutor
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rtref.parallel.heap import keep_freed_memory
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 __all__ = ["local_pool", "start_method", "start_worker", "shutdown_pool", "SharedFilm"]
 
@@ -34,7 +36,11 @@ _pool = {"workers": 0, "executor": None, "owner": None}   # owner: the pid of th
 def local_pool(workers: int) -> ProcessPoolExecutor:
     """The kept pool of ``workers`` processes, started (forked on Linux) on first use."""
     if _pool["workers"] != workers or _pool["executor"] is None:
+        import multiprocessing   # here, not at the top: a render in one process never needs them
+        from concurrent.futures import ProcessPoolExecutor
+
         shutdown_pool()
+        _stop_at_exit_registered()
         context = multiprocessing.get_context(start_method())
         _pool["executor"] = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                                 initializer=start_worker,
@@ -109,10 +115,19 @@ def _stop_at_exit() -> None:
     shutdown_pool(wait=False)
 
 
-if hasattr(threading, "_register_atexit"):   # CPython: before the threads are joined
-    threading._register_atexit(_stop_at_exit)
-else:
-    atexit.register(_stop_at_exit)
+def _stop_at_exit_registered() -> None:
+    """Register :func:`_stop_at_exit` once, after :mod:`concurrent.futures` registered its own wait.
+
+    CPython calls the functions registered to run before it joins the threads in reverse
+    order, so this one runs first.
+    """
+    if _pool.get("exit_registered"):
+        return
+    if hasattr(threading, "_register_atexit"):   # CPython: before the threads are joined
+        threading._register_atexit(_stop_at_exit)
+    else:
+        atexit.register(_stop_at_exit)
+    _pool["exit_registered"] = True
 
 
 def _film_folder(nbytes: int) -> str | None:
