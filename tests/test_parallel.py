@@ -85,8 +85,6 @@ def test_a_failing_tile_is_named(workers):
 
 
 def test_the_shared_film_is_removed_after_a_render_and_after_a_failure(monkeypatch):
-    from pathlib import Path
-
     from rtref.parallel import workers
 
     made = []   # the film files of this test's renders (other tests may render at the same time)
@@ -118,7 +116,6 @@ def test_the_pool_is_kept_between_renders():
 def _python(code: str, timeout: float = 60):
     """Run ``code`` in a new Python (with no thread but its main one at the start)."""
     import subprocess
-    import sys
 
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout)
     assert done.returncode == 0, done.stderr
@@ -192,10 +189,7 @@ def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
     import os
     import signal
     import subprocess
-    import sys
     import time
-
-    from pathlib import Path
 
     out = tmp_path / "x.png"
     argv = [sys.executable, "-m", "rtref", "render", "bench_spheres", "--workers", "2", "--spp", "64",
@@ -224,7 +218,6 @@ def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path):
 
 def _films_held(*pids) -> set:
     """The film files (``rtref-film-*``) that the processes ``pids`` have open or mapped."""
-    from pathlib import Path
 
     held = set()
     for pid in pids:
@@ -239,8 +232,6 @@ def _films_held(*pids) -> set:
 
 
 def _children(pid: int) -> list:
-    from pathlib import Path
-
     path = Path(f"/proc/{pid}/task/{pid}/children")
     return path.read_text().split() if path.exists() else []
 
@@ -256,8 +247,6 @@ _real_render_band = render_band
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_failing_worker_is_named_and_writes_no_file(workers, tmp_path, monkeypatch, capsys):
-    import sys
-
     from rtref import cli, renderer
     from rtref.parallel import workers as pool
     from rtref.parallel.workers import shutdown_pool

@@ -15,6 +15,7 @@ process about 35 ms of CPU a render, taken from the two cores the workers were u
 from __future__ import annotations
 
 import atexit
+import functools
 import os
 import sys
 import tempfile
@@ -34,13 +35,13 @@ _pool = {"workers": 0, "executor": None, "owner": None}   # owner: the pid of th
 
 
 def local_pool(workers: int) -> ProcessPoolExecutor:
-    """The kept pool of ``workers`` processes, started (forked on Linux) on first use."""
+    """The kept pool of ``workers`` processes, started on first use (how: :func:`start_method`)."""
     if _pool["workers"] != workers or _pool["executor"] is None:
         import multiprocessing   # here, not at the top: a render in one process never needs them
         from concurrent.futures import ProcessPoolExecutor
 
         shutdown_pool()
-        _stop_at_exit_registered()
+        _register_stop_at_exit()
         context = multiprocessing.get_context(start_method())
         _pool["executor"] = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                                 initializer=start_worker,
@@ -115,19 +116,17 @@ def _stop_at_exit() -> None:
     shutdown_pool(wait=False)
 
 
-def _stop_at_exit_registered() -> None:
-    """Register :func:`_stop_at_exit` once, after :mod:`concurrent.futures` registered its own wait.
+@functools.cache   # once
+def _register_stop_at_exit() -> None:
+    """Register :func:`_stop_at_exit`, after :mod:`concurrent.futures` registered its own wait.
 
     CPython calls the functions registered to run before it joins the threads in reverse
     order, so this one runs first.
     """
-    if _pool.get("exit_registered"):
-        return
     if hasattr(threading, "_register_atexit"):   # CPython: before the threads are joined
         threading._register_atexit(_stop_at_exit)
     else:
         atexit.register(_stop_at_exit)
-    _pool["exit_registered"] = True
 
 
 def _film_folder(nbytes: int) -> str | None:
