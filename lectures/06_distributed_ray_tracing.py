@@ -56,7 +56,7 @@
 # `result.stats["time_samples"]` and the ray kinds `area_shadow`, `glossy_reflection`,
 # `glossy_transmission`; `rtref.samplers.dimensions.PixelDimensions` (the per-pixel strata),
 # `rtref.materials.glossy.lobe_exponent`, `rtref.materials.glossy.lobe_density`, `rtref.materials.glossy.sample_lobe`,
-# `rtref.camera.thin_lens`, `rtref.lights.area.RectLight`, `rtref.lights.area.LightSampler`,
+# `rtref.camera.thin_lens`, `rtref.lights.area.RectSource`, `rtref.lights.area.LightSampler`,
 # `rtref.lights.importance.BlockTable`, `rtref.scene.replace`; the exact references of
 # `rtref.signals.references`: `penumbra_irradiance` (Lambert's polygon formula,
 # `lambert_polygon`), `moving_disk_coverage`, `circle_of_confusion`, `measured_blur_radius`.
@@ -85,11 +85,10 @@ import numpy as np
 
 import rtref
 from rtref import samplers
-from rtref.lights.area import LightSampler, RectLight
+from rtref.lights.area import LightSampler, RectLight, RectSource
 from rtref.camera import camera_frame
 from rtref.samplers.dimensions import PixelDimensions
 from rtref.materials.glossy import lobe_density, lobe_exponent, sample_lobe
-import rtref.scene.model as scene_model
 from rtref.scene import PointLight, replace
 from rtref.scene import with_overrides
 from rtref.signals.references import (circle_of_confusion, measured_blur_radius, moving_disk_coverage,
@@ -688,8 +687,8 @@ def draw_blocks(ax, block, extent):
     ax.set_yticks([])
 
 
-big = RectLight(scene_model.RectLight(position=(0, 0.5, 0), normal=(0, -1, 0), up=(0, 0, 1), size=(3.0, 3.0),
-                                   falloff="inverse_square"), np.float64)
+big = RectSource(RectLight(position=(0, 0.5, 0), normal=(0, -1, 0), up=(0, 0, 1), size=(3.0, 3.0),
+                           falloff="inverse_square"), np.float64)
 where = np.array([[0.6, 0.0, 0.3]])                       # a floor point 0.5 below the 3 x 3 light
 pixel_light_u = dims.light(0, 1)[:, 0]                    # the 16 light samples of the pixel above
 light_sampler = LightSampler(big, np.repeat(where, N_DIM, 0), np.tile([0.0, 1.0, 0.0], (N_DIM, 1)), True)

@@ -1,5 +1,8 @@
 """Cameras: eye rays through positions on the image plane.
 
+The ``[camera]`` table is the record :class:`Camera`; its ``type`` chooses the projection
+(:data:`CAMERAS`, each a :class:`rtref.base.camera.Projection`), which makes the eye rays.
+
 Conventions: pixel ``(col x, row y)`` covers ``[x, x+1) x [y, y+1)`` of the image in pixel
 units, row 0 at the top. The camera frame is ``w = normalize(position - look_at)`` (pointing
 backwards), ``u = normalize(up x w)`` (image right, ``+x``), ``v = w x u`` (image up, ``+y``).
@@ -8,15 +11,59 @@ backwards), ``u = normalize(up x w)`` (image right, ``+x``), ``v = w x u`` (imag
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 
-from rtref.base.camera import Camera as CameraInterface
-from rtref.scene.model import Camera
+from rtref.base.camera import Projection
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import (
+    COORDINATE, DIRECTION, LENGTH, VECTOR, Array, Choice, Invalid, Number, as_given, join, parallel, show,
+)
 from rtref.util.vecmath import cross, normalize
 
-__all__ = ["CAMERAS", "PerspectiveCamera", "OrthographicCamera", "camera_frame", "image_plane_half_size",
+__all__ = ["Camera", "CAMERAS", "PerspectiveCamera", "OrthographicCamera", "camera_frame", "image_plane_half_size",
            "screen_coordinates", "eye_rays", "thin_lens", "shutter_times"]
+
+
+@dataclass(frozen=True)
+class Camera(Record):
+    """The ``[camera]`` table."""
+
+    type: str = key("perspective", check=Choice(("perspective", "orthographic")), doc=(
+        "projection: perspective (rays from `position`) or orthographic (parallel rays)"))
+    position: Vec3 = key((0.0, 1.0, 5.0), check=VECTOR, unit=WORLD,
+                         doc="eye point (perspective), centre of the view (orthographic)")
+    look_at: Vec3 = key((0.0, 1.0, 0.0), check=VECTOR, unit=WORLD,
+                        doc="the point the camera looks at; must differ from `position`")
+    up: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION,
+                   doc="the image's up direction; must not be parallel to `look_at - position`")
+    fov: float = key(45.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True,
+                                        finite=(1e-3, 179.999)),
+                     doc="perspective: vertical field of view", unit="degrees")
+    view_height: float = key(4.0, check=LENGTH, unit=WORLD,
+                             doc="orthographic: height of the view")
+    aperture: float = key(0.0, check=Number(lo=0, finite=(0, COORDINATE)), unit=WORLD,
+                          doc="lens radius; > 0 gives depth of field")
+    focus_distance: float = key(5.0, check=LENGTH, unit=WORLD,
+                                doc="distance from `position` to the plane in focus")
+    shutter: tuple[float, float] = key(
+        (0.0, 0.0), check=Array(("open", "close"), Number(finite=(-1e3, 1e3)), ordered=True),
+        doc="open and close times; motion blur when close > open and an object moves",
+        unit="units of time")
+
+    def checked(self, path: str, table: Mapping) -> Camera:
+        """The view direction must be defined and not along ``up``."""
+        view = tuple(a - p for a, p in zip(self.look_at, self.position))
+        if not any(view):
+            raise Invalid(join(path, "look_at"),
+                          f"must differ from position, got {show(self.look_at)} for both")
+        if parallel(self.up, view):
+            raise Invalid(join(path, "up"),
+                          f"must not be parallel to the view direction look_at - position = "
+                          f"{show(view)}, got {as_given('up', self.up, table)}")
+        return self
 
 
 def camera_frame(camera: Camera, dtype=np.float64) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -48,7 +95,7 @@ def screen_coordinates(xy: np.ndarray, width: int, height: int, half_w: float, h
     return s, t
 
 
-class _Projection(CameraInterface):
+class _ImagePlane(Projection):
     """What both projections share: the frame, the image plane, the thin lens."""
 
     def plane_offsets(self, xy):
@@ -67,7 +114,7 @@ class _Projection(CameraInterface):
         return origin, direction
 
 
-class PerspectiveCamera(_Projection):
+class PerspectiveCamera(_ImagePlane):
     """From the eye ``E`` through ``E + s u + t v - w``: ``D = normalize(s u + t v - w)``."""
 
     type_name = "perspective"
@@ -81,7 +128,7 @@ class PerspectiveCamera(_Projection):
         return np.broadcast_to(eye, offset.shape).copy(), normalize(offset - w)
 
 
-class OrthographicCamera(_Projection):
+class OrthographicCamera(_ImagePlane):
     """Parallel rays along ``-w``, starting on the image plane at ``E + s u + t v``."""
 
     type_name = "orthographic"

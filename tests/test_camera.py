@@ -11,7 +11,7 @@ import pytest
 from hypothesis import assume, given, settings, strategies as st
 
 from rtref.camera import CAMERAS, camera_frame
-from rtref.scene.model import Camera
+from rtref.camera import Camera
 
 SOME = settings(max_examples=max(5, settings().max_examples // 10))   # 10 by default, 100 in ci
 

@@ -16,8 +16,8 @@ from hypothesis import given, reject, settings, strategies as st
 
 from rtref.base.kernels import Kernels
 from rtref.samplers import SAMPLERS, FixedSampler
-from rtref.scene.model import RenderSettings
-from rtref.scene.schema import Invalid
+from rtref.scene import RenderSettings
+from rtref.base.schema import Invalid
 
 CLASSES = list(SAMPLERS.values())
 IDS = list(SAMPLERS)

@@ -22,8 +22,8 @@ from hypothesis import strategies as st
 
 import rtref
 from rtref.scene import SceneError, record_types, with_overrides
-from rtref.scene.model import Camera, Material, RenderSettings
-from rtref.scene.schema import keys_of
+from rtref.scene import Camera, Material, RenderSettings
+from rtref.base.schema import keys_of
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = sorted([*ROOT.glob("scenes/*.toml"), *ROOT.glob("lectures/scenes/*.toml"),

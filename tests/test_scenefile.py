@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import rtref
 from rtref import scene as sc
-from rtref.scene.schema import key_of, keys_of
+from rtref.base.schema import key_of, keys_of
 from rtref.scene import SceneError, load_scene, record_types, scene_to_dict, with_overrides
 from rtref.scene.load import type_keys
 

@@ -1,7 +1,7 @@
 """Every shape of the registry ``rtref.shapes.SHAPES`` against the Shape interface.
 
 The instances are drawn from the scene format itself: each key of a shape's record is drawn
-from its checker (:mod:`rtref.scene.schema`) in a modest range, and the table goes through
+from its checker (:mod:`rtref.base.schema`) in a modest range, and the table goes through
 :func:`rtref.load_scene`, so a new shape in the registry is tested here without editing
 this file. Rays come in batches from a seeded generator, aimed near each instance's
 position key. Each property runs in float64 and float32.
@@ -14,8 +14,8 @@ import pytest
 from hypothesis import assume, given, reject, settings, strategies as st
 
 import rtref
-from rtref.scene.model import OptionalBool, Scale
-from rtref.scene.schema import LENGTH, Array, Bool, Choice, Invalid, Name, Number, key_of, keys_of
+from rtref.shapes.mesh_data import OptionalBool, Scale
+from rtref.base.schema import LENGTH, Array, Bool, Choice, Invalid, Name, Number, key_of, keys_of
 from rtref.scene.types import record_types
 from rtref.base.shape import Shape
 from rtref.shapes import SHAPES

@@ -1,4 +1,4 @@
-"""The Camera interface: eye rays through positions on the image plane.
+"""The camera's interface, :class:`Projection`: eye rays through positions on the image plane.
 
 Positions ``xy`` (N, 2) are in pixel units, ``x`` right from the left edge, ``y`` down from
 the top edge. A camera may start its rays on a thin lens (depth of field): ``lens`` holds
@@ -12,16 +12,16 @@ from typing import ClassVar
 
 import numpy as np
 
-__all__ = ["Camera"]
+__all__ = ["Projection"]
 
 
-class Camera(ABC):
-    """One projection of the scene format's ``[camera] type``.
+class Projection(ABC):
+    """One projection of the scene format's ``[camera] type`` (the registry ``rtref.camera.CAMERAS``).
 
     Parameters
     ----------
-    camera : rtref.scene.Camera
-        The ``[camera]`` table.
+    camera : rtref.camera.Camera
+        The ``[camera]`` table (its record).
     width, height : int
         The image size in pixels.
     dtype : numpy dtype

@@ -6,6 +6,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from rtref.util.vecmath import take_rows  # noqa: F401  (the gather of the wavefront, imported from here too)
+
 __all__ = ["RayBatch", "offset_scale", "shadow_origin", "take_rows"]
 
 
@@ -73,15 +75,6 @@ class RayBatch:
 
 
 _PER_RAY = tuple(f.name for f in fields(RayBatch) if f.name != "dims")
-
-
-def take_rows(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
-    """The rows ``a[idx]`` of an array, through ``np.take``.
-
-    Same result as ``a[idx]``; for 2-D arrays such as ``(N, 3)`` vectors NumPy's ``take``
-    runs several times faster than fancy indexing, and gathers are everywhere in a wavefront.
-    """
-    return np.take(a, idx, axis=0)
 
 
 def _take(a, idx):

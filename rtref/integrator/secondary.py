@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.integrator.rays import RayBatch, take_rows
+from rtref.integrator.rays import RayBatch
 from rtref.materials.glossy import glossy_directions
-from rtref.util.vecmath import dot
+from rtref.util.vecmath import dot, take_rows
 
 __all__ = ["SecondaryRays", "ray_kinds"]
 

@@ -1,14 +1,15 @@
 """The lights of the scene format, behind one interface (:class:`rtref.base.light.Light`).
 
-``LIGHTS`` is the registry: the scene format's light ``type`` -> its class. Delta lights
-(point, directional) are in :mod:`rtref.lights.point`; area lights, which emit from the
-surface of a shape, in :mod:`rtref.lights.area`.
+``LIGHTS`` is the registry: the scene format's light ``type`` -> its class, the *source*
+that the renderer makes of each light's record (``PointSource`` of a ``PointLight``). Delta
+lights (point, directional) are in :mod:`rtref.lights.point`; area lights, which emit from
+the surface of a shape, in :mod:`rtref.lights.area`. Each record is beside its source.
 """
 
-from rtref.lights.area import DiskLight, RectLight, SphereLight
-from rtref.lights.point import DirectionalLight, PointLight
+from rtref.lights.area import DiskSource, RectSource, SphereSource
+from rtref.lights.point import DirectionalSource, PointSource
 
 __all__ = ["LIGHTS"]
 
-LIGHTS = {"point": PointLight, "directional": DirectionalLight,
-          "rect": RectLight, "disk": DiskLight, "sphere": SphereLight}
+LIGHTS = {"point": PointSource, "directional": DirectionalSource,
+          "rect": RectSource, "disk": DiskSource, "sphere": SphereSource}

@@ -42,17 +42,22 @@ point's density is that of the scheme it used, so the estimate stays unbiased.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field, replace
+from typing import Mapping
+
 import numpy as np
 
+import rtref.lights.keys as keys
 from rtref.base.light import Light, LightSample
-from rtref.integrator.rays import take_rows
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import DIRECTION, SIZE, orthogonal_up
 from rtref.lights.importance import BlockTable
-import rtref.scene.model as model
-from rtref.shapes import Disks, Rects, Spheres
-from rtref.util.vecmath import dot, norm
+from rtref.shapes.planar import Disk, Disks, Rect, Rects
+from rtref.shapes.sphere import Sphere, Spheres
+from rtref.util.vecmath import dot, norm, take_rows
 
-__all__ = ["AreaLight", "RectLight", "DiskLight", "SphereLight", "LightSampler", "TABLE_SIDE", "FLOOR",
-           "NEAR"]
+__all__ = ["RectLight", "DiskLight", "SphereLight", "AreaLight", "RectSource", "DiskSource", "SphereSource",
+           "LightSampler", "TABLE_SIDE", "FLOOR", "NEAR"]
 
 TABLE_SIDE = 6      # cells of the importance table along each axis
 FLOOR = 0.1         # each cell keeps at least this fraction of the mean cell weight (pdf > 0)
@@ -103,7 +108,7 @@ class AreaLight(Light):
 
         Examples
         --------
-        >>> rect = RectLight(model.RectLight(position=(0, 2, 0), size=(2.0, 1.0)), np.float64)
+        >>> rect = RectSource(RectLight(position=(0, 2, 0), size=(2.0, 1.0)), np.float64)
         >>> q, n = rect.points(np.array([[1.0, 0.5], [0.5, 1.0]]))
         >>> q.tolist(), n[0].tolist()
         ([[1.0, 2.0, 0.0], [0.0, 2.0, 0.5]], [0.0, -1.0, 0.0])
@@ -123,40 +128,88 @@ class AreaLight(Light):
         return LightSampler(self, point, normal, importance)
 
 
-class RectLight(AreaLight):
+@dataclass(frozen=True)
+class RectLight(Record):
+    """The record of a ``type = "rect"`` light: centred at ``position``, facing ``normal``, ``size[1]`` along ``up``."""
+
+    type: str = field(default="rect", init=False)
+    position: Vec3 = keys.position()
+    color: Vec3 = keys.color()
+    intensity: float = keys.intensity()
+    falloff: str = keys.falloff()
+    normal: Vec3 = keys.emitting_side()
+    up: Vec3 = key((0.0, 0.0, 1.0), check=DIRECTION,
+                   doc="the direction of the height; made orthogonal to `normal`")
+    size: tuple[float, float] = key((1.0, 1.0), check=SIZE, unit=WORLD,
+                                    doc="width and height; the height runs along `up`")
+    samples: int = keys.samples()
+
+    def checked(self, path: str, table: Mapping) -> RectLight:
+        """``up`` must not be parallel to ``normal``; it is made orthogonal to it."""
+        return replace(self, up=orthogonal_up(self.normal, self.up, path, table))
+
+
+class RectSource(AreaLight):
     """A rectangle ``size = [w, h]`` about ``position``, emitting on the side of ``normal``."""
 
     type_name = "rect"
-    record = model.RectLight
+    record = RectLight
     shape = Rects
 
     @staticmethod
     def emitter(light):
-        return model.Rect(light.position, light.normal, light.up, light.size, "")
+        return Rect(light.position, light.normal, light.up, light.size, "")
 
 
-class DiskLight(AreaLight):
+@dataclass(frozen=True)
+class DiskLight(Record):
+    """The record of a ``type = "disk"`` light: centred at ``position``, facing ``normal``."""
+
+    type: str = field(default="disk", init=False)
+    position: Vec3 = keys.position()
+    color: Vec3 = keys.color()
+    intensity: float = keys.intensity()
+    falloff: str = keys.falloff()
+    normal: Vec3 = keys.emitting_side()
+    radius: float = keys.radius()
+    samples: int = keys.samples()
+
+
+class DiskSource(AreaLight):
     """A disk of ``radius`` about ``position``, emitting on the side of ``normal``."""
 
     type_name = "disk"
-    record = model.DiskLight
+    record = DiskLight
     shape = Disks
 
     @staticmethod
     def emitter(light):
-        return model.Disk(light.position, light.normal, light.radius, "")
+        return Disk(light.position, light.normal, light.radius, "")
 
 
-class SphereLight(AreaLight):
+@dataclass(frozen=True)
+class SphereLight(Record):
+    """The record of a ``type = "sphere"`` light: centred at ``position``."""
+
+    type: str = field(default="sphere", init=False)
+    position: Vec3 = keys.position()
+    color: Vec3 = keys.color()
+    intensity: float = keys.intensity()
+    falloff: str = keys.falloff()
+    radius: float = keys.radius()
+    samples: int = keys.samples()
+
+
+class SphereSource(AreaLight):
     """A sphere of ``radius`` about ``position``, emitting from all of its surface."""
 
     type_name = "sphere"
-    record = model.SphereLight
+    record = SphereLight
     shape = Spheres
 
     @staticmethod
     def emitter(light):
-        return model.Sphere(light.position, light.radius, "")
+        return Sphere(light.position, light.radius, "")
 
 
 def _outer_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -2,17 +2,46 @@
 
 Each is seen from a shading point ``P`` along one direction ``L``, at one distance ``r``: one
 shadow ray per shading point, and the light brings ``I f(r)`` with ``I = intensity * color``.
+
+Each type has its record (the table of the scene format, :class:`PointLight`) and its
+source (the light in the render's dtype, :class:`PointSource`), side by side.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
+import rtref.lights.keys as keys
 from rtref.base.light import Light, LightSample
-import rtref.scene.model as model
+from rtref.base.record import Record, Vec3, key
+from rtref.base.schema import DIRECTION
 from rtref.util.vecmath import norm, normalize
 
-__all__ = ["PointLight", "DirectionalLight"]
+__all__ = ["PointLight", "DirectionalLight", "DeltaLight", "PointSource", "DirectionalSource"]
+
+
+@dataclass(frozen=True)
+class PointLight(Record):
+    """The record of a ``type = "point"`` light: a point light at ``position``."""
+
+    type: str = field(default="point", init=False)
+    position: Vec3 = keys.position()
+    color: Vec3 = keys.color()
+    intensity: float = keys.intensity()
+    falloff: str = keys.falloff()
+
+
+@dataclass(frozen=True)
+class DirectionalLight(Record):
+    """The record of a ``type = "directional"`` light: infinitely far away, its rays all along ``direction``."""
+
+    type: str = field(default="directional", init=False)
+    direction: Vec3 = key((0.0, -1.0, 0.0), check=DIRECTION,
+                          doc="the direction the light travels (not towards the light)")
+    color: Vec3 = keys.color()
+    intensity: float = keys.intensity()
 
 
 class _Seen:
@@ -34,14 +63,14 @@ class DeltaLight(Light):
         return _Seen(self.seen_from(point))
 
 
-class PointLight(DeltaLight):
+class PointSource(DeltaLight):
     """A point light at ``Q``: ``L = (Q - P) / r``, ``r = |Q - P|``.
 
     The falloff ``f(r)`` is 1, or ``1 / r^2`` with ``falloff = "inverse_square"``.
     """
 
     type_name = "point"
-    record = model.PointLight
+    record = PointLight
 
     def seen_from(self, point: np.ndarray) -> LightSample:
         """The direction, distance and falloff from each of the shading points ``point`` (N, 3)."""
@@ -52,11 +81,11 @@ class PointLight(DeltaLight):
         return LightSample(L, r, falloff)
 
 
-class DirectionalLight(DeltaLight):
+class DirectionalSource(DeltaLight):
     """A light at infinity travelling along ``D``: ``L = -D``, ``r = inf``, no falloff."""
 
     type_name = "directional"
-    record = model.DirectionalLight
+    record = DirectionalLight
 
     def seen_from(self, point: np.ndarray) -> LightSample:
         dtype = point.dtype

@@ -1,14 +1,18 @@
-"""Materials as arrays indexed by object id, and the checkerboard texture."""
+"""Phong shading, and materials: their record, and as arrays indexed by object id, with the checkerboard texture."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from rtref.scene.model import Scene
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import BOOLEAN, COEFFICIENT, COLOR, LENGTH, Number, Table
+from rtref.materials.ior import IOR, IorFormula
 from rtref.spectral.media import index_at_d
 from rtref.util.vecmath import dot
 
-__all__ = ["MaterialTable", "phong", "phong_terms", "phong_power"]
+__all__ = ["Material", "Checker", "MaterialTable", "phong", "phong_terms", "phong_power"]
 
 
 def phong_power(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -84,6 +88,43 @@ def phong_terms(n_dot_l, to_light, diffuse_color, glossy, mirror, ks, shininess,
     return term
 
 
+@dataclass(frozen=True)
+class Checker(Record):
+    """A second colour in a 3D checkerboard of cubes of edge ``size``."""
+
+    color: Vec3 = key((0.1, 0.1, 0.1), check=COLOR,
+                      doc="the second colour of the checkerboard (linear RGB)")
+    size: float = key(1.0, check=LENGTH, unit=WORLD, doc="edge of the checkerboard's cubes")
+
+
+@dataclass(frozen=True)
+class Material(Record):
+    """A Whitted/Phong material (``[materials.NAME]``); ``name`` is the table's name."""
+
+    name: str = "default"
+    color: Vec3 = key((0.8, 0.8, 0.8), check=COLOR, doc="diffuse colour `C` (linear RGB)")
+    ambient: float = key(0.1, check=COEFFICIENT, doc="ambient coefficient `ka`")
+    diffuse: float = key(0.7, check=COEFFICIENT, doc="diffuse coefficient `kd`")
+    specular: float = key(0.2, check=COEFFICIENT, doc="specular coefficient `ks`")
+    shininess: float = key(50.0, check=Number(lo=0, finite=(0, 1e6)), doc="Phong exponent `n`")
+    reflection: float = key(0.0, check=Number(lo=0, finite=(0, 1)),
+                            doc="`kr`, weight of the reflection ray")
+    transmission: float = key(0.0, check=Number(lo=0, finite=(0, 1)), doc=(
+        "`kt`, weight of the transmission ray; also the material's shadow transmittance"))
+    ior: float | str | IorFormula = key(1.0, check=IOR, doc=(
+        "index of refraction of the material's inside: a number, a dispersive medium's name "
+        "(`rtref optics --media`), or a formula table `{ sellmeier = { B = [...], C = [...] } }` "
+        "or `{ cauchy = { A = a, B = b } }` (C, B in square micrometres); see below"))
+    fresnel: bool = key(False, check=BOOLEAN,
+                        doc="weight `kr` and `kt` by the exact dielectric Fresnel term")
+    roughness: float = key(0.0, check=Number(lo=0, finite=(0, 1e3), nonzero_from=1e-6), doc=(
+        "> 0: fuzzy (glossy) reflection and transmission: rays drawn in the lobe "
+        "`cos^n` around the ideal ray, `n = 2 / roughness^2 - 2` (0 from 1 up); "
+        "for small values about the lobe's RMS angle in radians"))
+    checker: Checker | None = key(None, check=Table(Checker), doc=(
+        "a 3D checkerboard of `color` and a second colour (see below); absent: a plain colour"))
+
+
 class MaterialTable:
     """Each object's material coefficients, as arrays indexed by object id.
 
@@ -96,7 +137,8 @@ class MaterialTable:
     fresnel : ndarray of bool, shape (n_objects,)
     """
 
-    def __init__(self, scene: Scene, dtype=np.float64):
+    def __init__(self, scene, dtype=np.float64):
+        """``scene``: a :class:`rtref.scene.Scene`; its objects' materials by name."""
         mats = [scene.materials[o.material] for o in scene.objects]
 
         def arr(get, shape=()):

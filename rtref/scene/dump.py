@@ -5,8 +5,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
+from rtref.base.schema import keys_of
 from rtref.scene.model import Scene
-from rtref.scene.schema import keys_of
 
 __all__ = ["scene_to_dict", "keys_dict"]
 

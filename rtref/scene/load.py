@@ -1,6 +1,6 @@
 """Loading a scene: a TOML file or a dict, checked key by key into a :class:`Scene`.
 
-Every table is read against the keys of its record class (:mod:`rtref.scene.model`):
+Every table is read against the keys of its record class (:mod:`rtref.scene.model` says where each lives):
 a key that is not given keeps the default of its field, a key that the record does not
 have is an error, with the nearest valid key. Lights and objects have a ``type``
 (:func:`rtref.scene.types.record_types`), and each type takes only its own keys.
@@ -19,14 +19,15 @@ import warnings
 from collections.abc import Mapping
 from typing import Any
 
-from rtref.scene.errors import SceneError
-from rtref.scene.model import (
-    Camera, Material, Record, RenderSettings, Scene, typed_section,
-)
-from rtref.scene.schema import (
+from rtref.base.record import Record
+from rtref.base.schema import (
     Choice, Invalid, expect_array, expect_table, got, join, keys_of, quoted, read_record,
     toml_key, unknown_key,
 )
+from rtref.camera import Camera
+from rtref.materials.phong import Material
+from rtref.scene.errors import SceneError
+from rtref.scene.model import RenderSettings, Scene, typed_section
 from rtref.scene.types import record_types
 
 __all__ = ["load_scene", "type_keys", "error", "SceneWarning"]

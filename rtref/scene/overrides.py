@@ -7,10 +7,10 @@ from typing import Any
 
 import numpy as np
 
+from rtref.base.schema import Invalid
 from rtref.scene.dump import keys_dict
 from rtref.scene.load import error, read
 from rtref.scene.model import RenderSettings, Scene
-from rtref.scene.schema import Invalid
 
 __all__ = ["with_overrides"]
 

@@ -1,6 +1,6 @@
 """Triangle meshes: every mesh of a scene, each with its bounding volume hierarchy.
 
-A mesh object (``type = "mesh"``, :class:`rtref.scene.model.MeshObject`) is its file's
+A mesh object (``type = "mesh"``, :class:`MeshObject`) is its file's
 triangles placed in the scene: ``P = position + R (s * v)`` for each vertex ``v``
 (:func:`rotation`). Each mesh is intersected in a frame of its own, centred on its bounding
 box (:class:`Placed`): ray origins are moved into it, ``O' = O - c``, and the triangles there
@@ -18,15 +18,21 @@ by the barycentric coordinates of the hit, ``N_s = normalize((1 - u - v) n0 + u 
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field, replace
+from typing import Any, Mapping
+
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import VECTOR, Array, Invalid, Number, join
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import MeshObject
 from rtref.shapes.bvh import BVH
+from rtref.shapes.mesh_data import MeshData, MeshFile, OptionalBool, Rows, Scale, mesh_from_arrays, read_mesh_file
 from rtref.shapes.triangle import intersect_triangle
 from rtref.util.vecmath import cross, dot, normalize
 
-__all__ = ["Mesh", "Placed", "rotation", "placed"]
+__all__ = ["MeshObject", "Mesh", "Placed", "rotation", "placed"]
 
 
 def rotation(degrees) -> np.ndarray:
@@ -90,6 +96,59 @@ def placed(shape: MeshObject) -> Placed:
     if key not in cache:
         cache[key] = Placed(shape.data, shape.scale, shape.rotate, shape.smooth)
     return cache[key]
+
+
+@dataclass(frozen=True)
+class MeshObject(Record):
+    """A triangle mesh from a file (OBJ, PLY, STL, OFF) or from arrays, scaled, rotated, then moved to ``position``.
+
+    A point ``v`` of the file is at ``position + R_z R_y R_x (s * v)`` in the scene, ``R_a``
+    the rotations by ``rotate`` degrees about the axes. The geometry is read and checked
+    when the scene is loaded (:mod:`rtref.shapes.mesh_data`) and kept in ``data``.
+    """
+
+    material: str = keys.material()
+    file: str | None = key(None, check=MeshFile(), doc=(
+        "the mesh file, relative to the scene file; faces of more than three vertices are "
+        "triangulated, triangles of zero area dropped (counted in the render's stats)"))
+    vertices: Any = key(None, check=Rows(3), compare=False, doc=(
+        "instead of `file`, in a scene given as a dict: the vertices, (V, 3)"))
+    faces: Any = key(None, check=Rows(3, integer=True), compare=False, doc=(
+        "with `vertices`: the triangles as indices into them, (F, 3), counter-clockwise seen from outside"))
+    position: Vec3 = key((0.0, 0.0, 0.0), check=VECTOR, unit=WORLD,
+                         doc="translation, applied after the scale and the rotation")
+    scale: Vec3 = key((1.0, 1.0, 1.0), check=Scale(), doc="a number or [sx, sy, sz]")
+    rotate: Vec3 = key((0.0, 0.0, 0.0), check=Array(("x", "y", "z"), Number(finite=(-1e4, 1e4))),
+                       unit="degrees", doc="rotations about x, then y, then z")
+    smooth: bool | None = key(None, check=OptionalBool(), doc=(
+        "interpolate vertex normals (those of the file, else area-weighted ones); "
+        "default: true where the file has vertex normals"))
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="mesh", init=False)
+    data: MeshData | None = field(default=None, compare=False, repr=False)
+
+    def checked(self, path: str, table: Mapping) -> MeshObject:
+        """Exactly one of ``file`` and ``vertices`` with ``faces``."""
+        if (self.file is None) == (self.vertices is None):
+            raise Invalid(path, "expected either 'file' or 'vertices' with 'faces', "
+                                f"got {'both' if self.file is not None else 'neither'}")
+        if (self.vertices is None) != (self.faces is None):
+            missing = "faces" if self.faces is None else "vertices"
+            raise Invalid(path, f"missing required key {missing!r} ('vertices' and 'faces' go together)")
+        if self.vertices is not None:
+            return replace(self, data=mesh_from_arrays(self.vertices, self.faces, path))
+        return self
+
+    def resolved(self, path: str, base: str | None) -> MeshObject:
+        """The mesh file read, relative to ``base`` (see :func:`rtref.shapes.mesh_data.read_mesh_file`).
+
+        ``file`` becomes the path it was read from, so that the scene written back
+        (:func:`rtref.scene.dump.scene_to_dict`) loads from anywhere.
+        """
+        if self.data is not None:
+            return self
+        data = read_mesh_file(self.file, base, join(path, "file"))
+        return replace(self, file=data.origin, data=data)
 
 
 class Mesh(Shape):

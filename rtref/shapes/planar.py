@@ -7,15 +7,20 @@ hits that lie on them (:meth:`Planes.inside`).
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field, replace
+from typing import Mapping
+
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import DIRECTION, SIZE, VECTOR, orthogonal_up
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import Disk, Plane, Rect
 from rtref.shapes.instances import Instances, rows
 from rtref.util.vecmath import cross, dot, normalize, orthonormal_basis
 from rtref.util.warps import concentric_disk
 
-__all__ = ["Planes", "Rects", "Disks", "intersect_plane"]
+__all__ = ["Plane", "Rect", "Disk", "Planes", "Rects", "Disks", "intersect_plane"]
 
 
 def intersect_plane(origin: np.ndarray, direction: np.ndarray, point, normal) -> np.ndarray:
@@ -45,6 +50,17 @@ def _across(n: np.ndarray) -> np.ndarray:
     """For each axis ``k``, the length of the other two components of ``n`` (S, 3): ``sqrt(1 - n_k^2)`` for unit ``n``."""
     x, y, z = np.abs(n).T
     return np.stack([np.hypot(y, z), np.hypot(x, z), np.hypot(x, y)], axis=-1)
+
+
+@dataclass(frozen=True)
+class Plane(Record):
+    """The record of a ``type = "plane"`` object: the infinite plane through ``point`` with normal ``normal``."""
+
+    point: Vec3 = key(check=VECTOR, unit=WORLD, doc="a point on the plane")
+    normal: Vec3 = keys.normal()
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="plane", init=False)
 
 
 class Planes(Instances, Shape):
@@ -100,6 +116,24 @@ class Planes(Instances, Shape):
         return np.full(len(self), np.inf)
 
 
+@dataclass(frozen=True)
+class Rect(Record):
+    """The record of a ``type = "rect"`` object: centred at ``center``, facing ``normal``, ``size[1]`` tall along ``up``."""
+
+    center: Vec3 = keys.center()
+    normal: Vec3 = keys.normal()
+    up: Vec3 = key(check=DIRECTION, doc="the direction of the height; made orthogonal to `normal`")
+    size: tuple[float, float] = key(check=SIZE, unit=WORLD,
+                                    doc="width and height; the height runs along `up`")
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="rect", init=False)
+
+    def checked(self, path: str, table: Mapping) -> Rect:
+        """``up`` must not be parallel to ``normal``; it is made orthogonal to it."""
+        return replace(self, up=orthogonal_up(self.normal, self.up, path, table))
+
+
 class Rects(Planes):
     """Rectangles: centre, unit normal, unit ``up`` (height) and ``right`` (width) axes, size ``(w, h)``."""
 
@@ -141,6 +175,18 @@ class Rects(Planes):
 
     def projected_area(self, index=0):
         return self.area()[index]
+
+
+@dataclass(frozen=True)
+class Disk(Record):
+    """The record of a ``type = "disk"`` object: centred at ``center``, facing ``normal``, of radius ``radius``."""
+
+    center: Vec3 = keys.center()
+    normal: Vec3 = keys.normal()
+    radius: float = keys.radius()
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="disk", init=False)
 
 
 class Disks(Planes):

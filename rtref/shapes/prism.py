@@ -21,30 +21,29 @@ from typing import Mapping
 
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import DIRECTION, LENGTH, Number, orthogonal_up
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import WORLD, Record, _center, _material, _velocity, key
-from rtref.scene.schema import DIRECTION, LENGTH, Number, orthogonal_up
 from rtref.shapes.instances import Instances
 
 __all__ = ["Prism", "Prisms", "prism_planes"]
 
-Vec3 = tuple[float, float, float]
-
 
 @dataclass(frozen=True)
 class Prism(Record):
-    """A triangular prism: an isosceles triangle of apex angle ``apex_angle`` extruded along ``axis``."""
+    """The record of a ``type = "prism"`` object: an isosceles triangle of apex angle ``apex_angle`` extruded along ``axis``."""
 
-    center: Vec3 = _center()                 # the centroid of the cross-section, half-way along the axis
+    center: Vec3 = keys.center()                 # the centroid of the cross-section, half-way along the axis
     height: float = key(check=LENGTH, unit=WORLD, doc="from the base face to the apex edge")
     length: float = key(check=LENGTH, unit=WORLD, doc="the extent along `axis` (the length of the edges)")
-    material: str = _material()
+    material: str = keys.material()
     apex_angle: float = key(60.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True, finite=(1e-3, 179.999)),
                             unit="degrees", doc="the angle between the two refracting faces")
     axis: Vec3 = key((0.0, 0.0, 1.0), check=DIRECTION, doc="the direction of the prism's edges")
     apex_direction: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION, doc=(
         "from the base towards the apex edge; made orthogonal to `axis`"))
-    velocity: Vec3 = _velocity()
+    velocity: Vec3 = keys.velocity()
     type: str = field(default="prism", init=False)
 
     def checked(self, path: str, table: Mapping) -> "Prism":

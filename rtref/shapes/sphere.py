@@ -7,14 +7,17 @@ All spheres of a scene are one :class:`Spheres`. The ray-sphere test
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import Record, Vec3
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import Sphere
 from rtref.shapes.instances import Instances, rows
 from rtref.util.vecmath import normalize
 
-__all__ = ["Spheres", "intersect_sphere", "sphere_roots"]
+__all__ = ["Sphere", "Spheres", "intersect_sphere", "sphere_roots"]
 
 
 def _discriminant(origin, direction, center, radius):
@@ -89,6 +92,17 @@ def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) 
     result = np.full(len(delta), np.inf, dtype=delta.dtype)
     result[meets] = np.where(t > 0, t, np.inf)
     return result
+
+
+@dataclass(frozen=True)
+class Sphere(Record):
+    """The record of a ``type = "sphere"`` object: centre ``center`` and radius ``radius``."""
+
+    center: Vec3 = keys.center()
+    radius: float = keys.radius()
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="sphere", init=False)
 
 
 class Spheres(Instances, Shape):

@@ -13,10 +13,11 @@ when nothing moves); every ray sees the scene as it is at its own time. Without 
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from rtref.base.shape import Surface
-from rtref.scene.model import Scene, replace
 from rtref.shapes import SHAPES
 
 __all__ = ["World", "Motion"]
@@ -61,7 +62,7 @@ class World:
 
     Parameters
     ----------
-    scene : Scene
+    scene : rtref.scene.Scene
     dtype : numpy dtype
     instant : float
         The time the objects are placed at (``x + v instant``); rays with times of their own
@@ -70,7 +71,7 @@ class World:
         The intersection kernels (rtref's own by default).
     """
 
-    def __init__(self, scene: Scene, dtype=np.float64, instant: float = 0.0, kernels=None):
+    def __init__(self, scene, dtype=np.float64, instant: float = 0.0, kernels=None):
         self.dtype = np.dtype(dtype)
         self.groups = []  # (the shapes of one type, their object ids)
         objects = [_moved(o, instant) for o in scene.objects]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["as_vectors", "dot", "norm", "normalize", "cross", "orthonormal_basis"]
+__all__ = ["as_vectors", "dot", "norm", "normalize", "cross", "orthonormal_basis", "take_rows"]
 
 
 def as_vectors(v, name: str = "v", dtype=None) -> np.ndarray:
@@ -127,3 +127,12 @@ def orthonormal_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     u = np.stack([1 + sign * x * x * a, sign * b, -sign * x], axis=-1)
     v = np.stack([b, sign + y * y * a, -y], axis=-1)
     return u, v
+
+
+def take_rows(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """The rows ``a[idx]`` of an array, through ``np.take``.
+
+    Same result as ``a[idx]``; for 2-D arrays such as ``(N, 3)`` vectors NumPy's ``take``
+    runs several times faster than fancy indexing, and gathers are everywhere in a wavefront.
+    """
+    return np.take(a, idx, axis=0)

@@ -14,18 +14,23 @@ checked once, when the scene is loaded, with the scene format's one-line errors:
 
 Whether the mesh is closed (every edge shared by exactly two faces) is kept too: a glass
 mesh that is not closed has no inside, which the loader warns about.
+
+The value kinds of the mesh record's own keys (:class:`rtref.shapes.mesh.MeshObject`) are
+here too: :class:`Rows` (``vertices``, ``faces``), :class:`MeshFile`, :class:`Scale` and
+:class:`OptionalBool` (``smooth``).
 """
 
 from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from rtref.scene.schema import COORDINATE, Invalid, got
+from rtref.base.schema import BOOLEAN, COORDINATE, LENGTH, Array, Invalid, got
 
-__all__ = ["MeshData", "Rows", "read_mesh_file", "mesh_from_arrays"]
+__all__ = ["MeshData", "Rows", "MeshFile", "Scale", "OptionalBool", "read_mesh_file", "mesh_from_arrays"]
 
 FORMATS = ("obj", "ply", "stl", "off")
 
@@ -65,6 +70,44 @@ class Rows:
 
     def describe(self) -> str:
         return f"array of [{', '.join('abc' if self.integer else 'xyz')}] rows" if self.width == 3 else "array"
+
+
+class Scale:
+    """A number (the same along every axis) or three, ``[sx, sy, sz]``; each > 0."""
+
+    def check(self, value: Any, path: str) -> tuple[float, float, float]:
+        if isinstance(value, (list, tuple, np.ndarray)):
+            return SCALES.check(value, path)
+        x = LENGTH.check(value, path)
+        return (x, x, x)
+
+    def describe(self) -> str:
+        return f"float or {SCALES.describe()}"
+
+
+SCALES = Array(("sx", "sy", "sz"), LENGTH)
+
+
+class OptionalBool:
+    """``true``, ``false``, or absent (None: decided by the data)."""
+
+    def check(self, value: Any, path: str) -> bool:
+        return BOOLEAN.check(value, path)
+
+    def describe(self) -> str:
+        return "boolean (default: true where the file has vertex normals)"
+
+
+class MeshFile:
+    """The path of a mesh file (a non-empty string)."""
+
+    def check(self, value: Any, path: str) -> str:
+        if not isinstance(value, str) or not value:
+            raise Invalid(path, f"expected the path of a mesh file, {got(value)}")
+        return value
+
+    def describe(self) -> str:
+        return "path (.obj, .ply, .stl, .off)"
 
 
 @dataclass(eq=False)

@@ -1,7 +1,8 @@
 """The value checkers of the scene format, and the reading of one table into a record.
 
-Each key of the scene format is a field of a record of :mod:`rtref.scene.model` whose
-metadata holds a :class:`Key`: its meaning, its unit, and its *check*, one of the value
+Each key of the scene format is a field of a record (:class:`rtref.base.record.Record`, made
+with :func:`rtref.base.record.key`) whose metadata holds a :class:`Key`: its meaning, its
+unit, and its *check*, one of the value
 kinds below (:class:`Number`, :class:`Array`, :class:`Choice`, ...) that checks one
 value and converts it. :func:`read_record` checks a whole table against the keys of a
 record class; the loader, the writer and the generated documentation all read the same

@@ -1,10 +1,11 @@
-"""The scene format's ``ior``: a number, a named medium, or a dispersion formula table.
+"""The value kind of a material's ``ior``: a number, a named medium, or a dispersion formula table.
 
 ``ior = 1.5``, ``ior = "BK7"`` (one of :data:`rtref.spectral.media.MEDIA`),
 ``ior = { sellmeier = { B = [b1, b2, b3], C = [c1, c2, c3] } }`` (``C`` in square micrometres)
 or ``ior = { cauchy = { A = a, B = b } }`` (``B`` in square micrometres). The records
 below hold the formula tables as given, so that a scene written back
-(:func:`rtref.scene.dump.scene_to_dict`) reads the same.
+(:func:`rtref.scene.dump.scene_to_dict`) reads the same. The formulas themselves, and the
+media, are :mod:`rtref.spectral.media`.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from rtref.scene.schema import Invalid, Key, Number, Table, did_you_mean, got, join, quoted, read_record, show
+from rtref.base.schema import Invalid, Key, Number, Table, did_you_mean, got, join, quoted, read_record, show
 from rtref.spectral.media import MEDIA, Cauchy, Sellmeier, refractive_index
 from rtref.spectral.wavelengths import LAMBDA_MAX, LAMBDA_MIN
 
