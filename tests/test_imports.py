@@ -1,86 +1,54 @@
-"""The import graph, read from the source: no cycle; nothing imports the command line; the
-core imports the viewer only in the command that opens it.
+"""The import graph, read from the source: the layers hold, package by package; no cycle;
+nothing imports the command line; the core imports the viewer only in the command that opens it;
+the layer diagram of ``docs/architecture.md`` is the one the imports give.
 
 Every module of ``rtref/`` and of ``viewer/`` (installed as ``rtref.viewer``) is found by
-walking the folders, and every import counts, those inside functions included (a guard
-``if TYPE_CHECKING:`` does not).
+walking the folders, and every import counts: those inside functions, and those under
+``if TYPE_CHECKING:`` (a type hint is a dependency too). The layers and the reading of the
+imports are ``docs/make_architecture.py``, which also writes the diagram.
 """
 
 from __future__ import annotations
 
 import ast
+import importlib.util
+import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-#: Folder -> the package name it installs as.
-PACKAGES = {ROOT / "rtref": "rtref", ROOT / "viewer": "rtref.viewer"}
+_spec = importlib.util.spec_from_file_location("make_architecture", ROOT / "docs" / "make_architecture.py")
+architecture = sys.modules.setdefault(_spec.name, importlib.util.module_from_spec(_spec))
+_spec.loader.exec_module(architecture)
+
 #: The modules of the command line: they may import each other; nothing else may import them.
 COMMAND_LINE = ("rtref.cli", "rtref.__main__", "rtref.homework.cli", "rtref.homework.__main__")
+
+#: Imports against the layer order that the source still has, by file: each is to be removed
+#: (and its line here deleted) by the change that moves it. The test fails on any other such
+#: import, and on a line here whose import is gone.
+KNOWN_AGAINST_THE_ORDER = {
+    # The default kernels are rtref's own formulas, which live above base/: wired one layer up.
+    "rtref/base/kernels.py": {"rtref.integrator", "rtref.materials", "rtref.samplers", "rtref.shapes"},
+    # trace_pixel builds its render context through the renderer (one context object serves both).
+    "rtref/integrator/raytree.py": {"rtref.renderer"},
+    # The spectral path of the tracer sits with the spectral data; it belongs above the camera
+    # and the samplers (with the integrator), the data below the materials.
+    "rtref/spectral/transport.py": {"rtref.camera", "rtref.samplers"},
+    # The homework's command borrows the render flags of the command line (its place is rtref/cli/).
+    "rtref/homework/cli.py": {"rtref.cli"},
+}
+
+#: Module cycles that the source still has: each is to be removed by the change that breaks it.
+KNOWN_CYCLES = [
+    # The study's settings and targets name each other (targets' types under TYPE_CHECKING).
+    ["rtref.study.settings", "rtref.study.targets"],
+]
 
 
 def _is_under(name: str, packages) -> bool:
     return any(name == p or name.startswith(p + ".") for p in packages)
-
-
-def find_modules(packages: dict[Path, str]) -> dict[str, Path]:
-    """Module name -> file, for every ``.py`` file under the folders (templates are data)."""
-    modules = {}
-    for folder, package in packages.items():
-        for path in sorted(folder.rglob("*.py")):
-            rel = path.relative_to(folder).with_suffix("")
-            if "templates" in rel.parts or "__pycache__" in rel.parts:
-                continue
-            parts = [] if rel.parts == ("__init__",) else list(rel.parts)
-            if parts and parts[-1] == "__init__":
-                parts = parts[:-1]
-            modules[".".join([package, *parts])] = path
-    return modules
-
-
-def _type_checking_nodes(tree) -> set[int]:
-    guarded = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            guarded |= {id(sub) for stmt in node.body for sub in ast.walk(stmt)}
-    return guarded
-
-
-def imports_of(name: str, path: Path, known: set[str]) -> dict[str, bool]:
-    """The known modules that module ``name`` imports -> whether only inside functions."""
-    tree = ast.parse(path.read_text(), str(path))
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    guarded = _type_checking_nodes(tree)
-    in_function = {id(sub) for node in ast.walk(tree)
-                   if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
-                   for sub in ast.walk(node) if sub is not node}
-    out: dict[str, bool] = {}
-    for node in ast.walk(tree):
-        if id(node) in guarded:
-            continue
-        if isinstance(node, ast.Import):
-            targets = [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom):
-            base = node.module or ""
-            if node.level:
-                up = package.split(".")[: len(package.split(".")) - (node.level - 1)]
-                base = ".".join(up + ([base] if base else []))
-            targets = [base] + [f"{base}.{a.name}" for a in node.names]
-        else:
-            continue
-        for target in targets:
-            while target and target not in known:
-                target = target.rpartition(".")[0]
-            if target and target != name and not name.startswith(target + "."):
-                out[target] = out.get(target, True) and id(node) in in_function
-    return out
-
-
-def import_graph(packages=PACKAGES) -> dict[str, dict[str, bool]]:
-    modules = find_modules(packages)
-    known = set(modules)
-    return {name: imports_of(name, path, known) for name, path in modules.items()}
 
 
 def cycles(graph) -> list[list[str]]:
@@ -112,12 +80,25 @@ def cycles(graph) -> list[list[str]]:
     for v in list(graph):
         if v not in index:
             visit(v)
-    return out
+    return sorted(out)
+
+
+def _file(module: str, modules) -> str:
+    return modules[module].relative_to(ROOT).as_posix()
 
 
 @pytest.fixture(scope="module")
 def graph():
-    return import_graph()
+    return architecture.import_graph()
+
+
+def _package(tmp_path, files: dict[str, str]) -> Path:
+    pkg = tmp_path / "pkg"
+    for name, text in files.items():
+        path = pkg / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return pkg
 
 
 def test_the_walk_finds_the_modules_of_both_folders(graph):
@@ -126,22 +107,64 @@ def test_the_walk_finds_the_modules_of_both_folders(graph):
     assert not any(name.startswith("rtref.homework.templates") for name in graph)
 
 
+# --------------------------------------------------------------------------- the layers
+
+
+def test_every_module_belongs_to_a_unit_of_the_layers(graph):
+    assert architecture.unplaced(graph) == []
+    units = [u for _, us in architecture.LAYERS for u in us]
+    assert len(units) == len(set(units))
+
+
+def test_each_package_imports_only_the_layers_below_its_own(graph):
+    modules = architecture.find_modules()
+    found = {_file(m, modules): units for m, units in architecture.against_the_order(graph).items()}
+    new = {f: sorted(us - KNOWN_AGAINST_THE_ORDER.get(f, set())) for f, us in found.items()}
+    gone = {f: sorted(us - found.get(f, set())) for f, us in KNOWN_AGAINST_THE_ORDER.items()}
+    assert {f: us for f, us in new.items() if us} == {}, "imports a package of its own layer or above"
+    assert {f: us for f, us in gone.items() if us} == {}, "fixed: delete it from KNOWN_AGAINST_THE_ORDER"
+
+
+def test_the_layer_check_finds_an_import_of_a_layer_above_even_under_type_checking(tmp_path):
+    pkg = _package(tmp_path, {
+        "__init__.py": "",
+        "low/__init__.py": "",
+        "low/a.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from pkg.high import b\n",
+        "high/__init__.py": "",
+        "high/b.py": "def f():\n    from pkg.low import a\n",
+        "side/__init__.py": "from pkg import low\n",
+        "mid.py": "import pkg.side\n",
+    })
+    g = architecture.import_graph({pkg: "pkg"})
+    layers = [("low", ("pkg.low", "pkg.side")), ("top", ("pkg.high", "pkg.mid"))]
+    assert architecture.against_the_order(g, layers) == {"pkg.low.a": {"pkg.high"}, "pkg.side": {"pkg.low"}}
+    assert g["pkg.low.a"]["pkg.high.b"].guarded and g["pkg.high.b"]["pkg.low.a"].lazy
+
+
+def test_the_diagram_in_the_docs_is_the_one_the_imports_give(graph):
+    text = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
+    assert architecture.updated(text, graph) == text, "run: python docs/make_architecture.py"
+
+
+# --------------------------------------------------------------------------- cycles, the command line, the viewer
+
+
 def test_there_is_no_import_cycle(graph):
-    assert cycles(graph) == []
+    assert cycles(graph) == KNOWN_CYCLES
 
 
 def test_the_cycle_check_finds_a_cycle_through_an_import_inside_a_function(tmp_path):
-    pkg = tmp_path / "pkg"
-    pkg.mkdir()
-    (pkg / "__init__.py").write_text("")
-    (pkg / "a.py").write_text("from pkg import b\n")
-    (pkg / "b.py").write_text("def f():\n    from pkg.c import g\n")
-    (pkg / "c.py").write_text("from . import a\n")
-    (pkg / "d.py").write_text("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from pkg import a\n")
-    (pkg / "e.py").write_text("from pkg import d\n")
-    g = import_graph({pkg: "pkg"})
-    assert cycles(g) == [["pkg.a", "pkg.b", "pkg.c"]]
-    assert g["pkg.b"] == {"pkg.c": True} and "pkg.a" not in g["pkg.d"]
+    pkg = _package(tmp_path, {
+        "__init__.py": "",
+        "a.py": "from pkg import b\n",
+        "b.py": "def f():\n    from pkg.c import g\n",
+        "c.py": "from . import a\n",
+        "d.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from pkg import e\n",
+        "e.py": "from pkg import d\n",
+    })
+    g = architecture.import_graph({pkg: "pkg"})
+    assert cycles(g) == [["pkg.a", "pkg.b", "pkg.c"], ["pkg.d", "pkg.e"]]
+    assert g["pkg.b"]["pkg.c"].lazy and g["pkg.d"]["pkg.e"].guarded and not g["pkg.e"]["pkg.d"].guarded
 
 
 def test_nothing_outside_the_command_line_imports_it(graph):
@@ -156,11 +179,11 @@ def test_the_core_imports_the_viewer_only_when_the_view_command_runs(graph):
                  if any(_is_under(t, ("rtref.viewer",)) for t in targets)}
     assert set(importers) <= {"rtref.cli.view"}
     for name, targets in importers.items():
-        assert all(lazy for t, lazy in targets.items() if _is_under(t, ("rtref.viewer",))), name
+        assert all(edge.lazy for t, edge in targets.items() if _is_under(t, ("rtref.viewer",))), name
 
 
 def test_no_module_imports_a_top_level_viewer_package():
-    for name, path in find_modules(PACKAGES).items():
+    for name, path in architecture.find_modules().items():
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):
                 heads = [a.name.split(".")[0] for a in node.names]
