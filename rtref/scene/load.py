@@ -144,7 +144,7 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     path_or_dict : str, os.PathLike or mapping
         A TOML scene file, or a dict of the same shape (``docs/scene_format.md``).
         Every table is optional; a key that is not given takes the default of
-        its field in :mod:`rtref.scene.model`.
+        its field in its record (see :mod:`rtref.scene.model`).
     name : str, optional
         The name that messages give the scene (default: the file's path, or
         ``"<scene>"`` for a dict). It is also the scene's ``source``.
