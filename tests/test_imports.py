@@ -111,7 +111,7 @@ def test_the_walk_finds_the_modules_of_both_folders(graph):
 
 
 def test_every_module_belongs_to_a_unit_of_the_layers(graph):
-    assert architecture.unplaced(graph) == []
+    assert architecture.unplaced(graph) == [], "place it in LAYERS (docs/make_architecture.py)"
     units = [u for _, us in architecture.LAYERS for u in us]
     assert len(units) == len(set(units))
 
