@@ -187,8 +187,16 @@ def _short(unit: str) -> str:
     return unit.removeprefix("rtref.")
 
 
+def _contents(unit: str, modules: dict[str, Path]) -> str:
+    """The modules and subpackages of a package unit, by name (nothing for a module)."""
+    if unit == "rtref" or modules[unit].name != "__init__.py":
+        return ""
+    names = {m[len(unit) + 1:].split(".")[0] for m in modules if m.startswith(unit + ".")}
+    return " ".join(n + ("/" if modules[f"{unit}.{n}"].name == "__init__.py" else "") for n in sorted(names))
+
+
 def diagram(graph=None) -> str:
-    """The layers, highest first; beside each unit, the units it imports (``!``: against the order)."""
+    """The layers, highest first: each unit, what it holds, and the units it imports (``!``: against the order)."""
     graph = graph or import_graph()
     level = layer_of()
     rows = unit_imports(graph, level)
@@ -197,10 +205,14 @@ def diagram(graph=None) -> str:
     width = max(len(_path(u, modules)) for _, units in LAYERS for u in units)
     lines = []
     for i, (name, units) in reversed(list(enumerate(LAYERS))):
-        lines.append(f"{i:2d} {name} ".ljust(width + 6, "-"))
+        lines.append(f"{i:2d} {name}")
         for unit in units:
             names = [_short(t) + ("!" if (unit, t) in wrong else "") for t in sorted(rows.get(unit, {}))]
-            lines.append(f"     {_path(unit, modules).ljust(width)}  {' '.join(names) or '-'}".rstrip())
+            imports = f"-> {' '.join(names) or '(nothing of rtref)'}"
+            contents = _contents(unit, modules)
+            lines.append(f"     {_path(unit, modules).ljust(width)}  {contents or imports}")
+            if contents:
+                lines.append(f"     {''.ljust(width)}  {imports}")
     return "\n".join(lines)
 
 
