@@ -109,7 +109,7 @@ def test_invalid_arguments_are_named():
         samplers.pixel_samples("random", W, H, 1)
     with pytest.raises(ValueError, match="rows"):
         samplers.pixel_samples("center", W, H, 1, rows=(3, 9))
-    with pytest.raises(ValueError, match="adaptive_sample"):
+    with pytest.raises(ValueError, match="chooses its positions as it traces"):
         samplers.pixel_samples("adaptive", W, H, 1)
 
 

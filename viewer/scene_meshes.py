@@ -231,8 +231,9 @@ def light_meshes(light, extent: Extent) -> list[tuple[pv.PolyData, dict]]:
         return [(pv.Sphere(radius=0.03 * r, center=anchor), emissive)]
     curved = type(surface).curved
     items = [(surface_mesh(surface, (48, 32) if curved else (8, 8)), emissive)]
-    if not curved:   # a flat light emits from one side: show which
-        items.append((pv.Line(anchor, anchor + 0.1 * r * _unit(light.normal)), emissive))
+    if not curved:   # a flat light emits from one side, that of its shape's normal: show which
+        _, normal = surface.sample(np.full(2, 0.5), 0)
+        items.append((pv.Line(anchor, anchor + 0.1 * r * _unit(normal)), emissive))
     return items
 
 

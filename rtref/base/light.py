@@ -34,12 +34,16 @@ class Light(ABC):
     """One light of a scene, in the render's dtype.
 
     Class attributes: ``type_name`` (the scene format's ``type``), ``record`` (the scene's
-    dataclass), ``delta`` (True: one direction per shading point, no samples drawn).
+    dataclass), ``delta`` (True: one direction per shading point, no samples drawn),
+    ``stand_in``.
     """
 
     type_name: ClassVar[str]
     record: ClassVar[type]
     delta: ClassVar[bool]
+    stand_in: ClassVar[str | None] = None
+    """The type of the delta light that takes this light's place, with the keys they share, where
+    soft shadows are switched off (the study's ``soft_shadows`` switch); None: none does."""
 
     def __init__(self, light, dtype, kernels=None):
         self.light = light

@@ -4,6 +4,12 @@ A sampler renders a band of rows given ``trace(xy, rows)``, which traces eye ray
 image-plane positions ``xy`` (N, 2) (pixel units, ``y`` down) and returns their radiance
 (N, 3). Fixed patterns (center, regular, random, jittered) choose all positions first and
 box-filter them (:class:`rtref.samplers.FixedSampler`); the adaptive one refines as it goes.
+
+What a tool needs to know of a sampler, it asks the class: the effect it adds to the plan
+(:meth:`PixelSampler.effect`), the sample counts that suit it (:meth:`PixelSampler.spp_problem`,
+which the scene loader checks, and :meth:`PixelSampler.sweep_spp`, which the study sweeps),
+whether it refines as it goes (:attr:`PixelSampler.refines`) and what a pixel costs
+(:meth:`PixelSampler.eye_rays_per_pixel`). Each has a default here.
 """
 
 from __future__ import annotations
@@ -44,6 +50,14 @@ class PixelSampler(ABC):
     def spp_problem(spp: int) -> str | None:
         """Why ``spp`` samples per pixel do not suit this sampler (the end of a scene error), or None."""
         return None
+
+    @classmethod
+    def sweep_spp(cls, counts: list[int]) -> list[int]:
+        """The sample counts of ``counts`` that a study sweeps it at: those that suit it (:meth:`spp_problem`).
+
+        A sampler that refines (:attr:`refines`) is swept by its thresholds and levels instead.
+        """
+        return [n for n in counts if cls.spp_problem(n) is None]
 
     @staticmethod
     def eye_rays_per_pixel(spp: int) -> int:

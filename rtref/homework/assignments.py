@@ -143,7 +143,7 @@ _register(Assignment(
     4, "sampling", "Jittered and adaptive pixel sampling", "sampling.py",
     (
         Function("jittered", "one random sample in each cell of a grid of strata per pixel",
-                 "jittered", own=("rtref.samplers.patterns.pixel_samples",
+                 "jittered", own=("rtref.samplers.pixel_samples",
                                   "rtref.samplers.patterns.jittered_offsets")),
         Function("adaptive_sample", "Whitted's adaptive supersampling: corners and centre, subdivide",
                  "adaptive_sample"),

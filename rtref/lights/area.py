@@ -79,6 +79,7 @@ class AreaLight(Light):
     """
 
     delta = False
+    stand_in = "point"      # the point light at its centre, where soft shadows are switched off
     shape: type
 
     def __init__(self, light, dtype, kernels=None):

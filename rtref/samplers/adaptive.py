@@ -6,10 +6,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from rtref.base.sampler import PixelSampler
 from rtref.util.arguments import as_seed, check_dtype, check_rows, check_size
 from rtref.util.hashing import hash_uniform
 
-__all__ = ["adaptive_sample"]
+__all__ = ["adaptive_sample", "AdaptiveSampler"]
 
 _CORNERS_AND_CENTRE = np.array([[0, 0], [2, 0], [0, 2], [2, 2], [1, 1]])  # in half-sides of a square
 
@@ -216,3 +217,31 @@ def adaptive_sample(
 
     shape = (r1 - r0, width) if scalar else (r1 - r0, width, sums.shape[1])
     return sums.reshape(shape).astype(out_dtype), counts.reshape(r1 - r0, width)
+
+
+class AdaptiveSampler(PixelSampler):
+    """Whitted's adaptive supersampling (the ``adaptive_sample`` kernel); ``spp`` is not used."""
+
+    type_name = "adaptive"
+    refines = True
+
+    @staticmethod
+    def effect(spp):
+        return "adaptive_sampling"
+
+    @staticmethod
+    def eye_rays_per_pixel(spp):
+        return 4
+
+    def render_rows(self, trace, rows):
+        s = self.settings
+        dtype = np.dtype(s.dtype)
+        image, spp_image = self.kernels.adaptive_sample(
+            lambda xy: trace(np.asarray(xy, dtype=dtype), None), s.width, s.height, s.adaptive_threshold,
+            s.adaptive_max_level, dtype=dtype, rng=s.seed, min_level=s.adaptive_min_level,
+            jitter=s.adaptive_jitter, rows=rows)
+        return image, spp_image
+
+    def pixel_positions(self, x, y):
+        """The pixel's centre sample alone (the adaptive sampler's positions depend on their neighbours)."""
+        return np.array([[x + 0.5, y + 0.5]], dtype=np.dtype(self.settings.dtype)), None, None

@@ -42,7 +42,8 @@ from rtref.util.arguments import as_seed, check_dtype, check_rows, check_size
 from rtref.util.hashing import chunk_rng
 from rtref.util.warps import stratum_offsets
 
-__all__ = ["PATTERNS", "PIXEL_SAMPLERS", "pixel_samples", "jittered"]
+__all__ = ["center_offsets", "regular_offsets", "random_offsets", "jittered_offsets", "fixed_positions",
+           "jittered"]
 
 
 def _row_uniforms(rng, r0: int, r1: int, per_row: int, dtype) -> np.ndarray:
@@ -93,87 +94,47 @@ def jittered_offsets(spp, width, rows, rng, dtype):
     return stratum_offsets(spp, u, np.arange(spp))
 
 
-PATTERNS = {"center": center_offsets, "regular": regular_offsets, "random": random_offsets,
-            "jittered": jittered_offsets}
-"""The fixed patterns: name -> the offsets ``(P or 1, spp, 2)`` of the samples within their pixels."""
-
-PIXEL_SAMPLERS = tuple(PATTERNS)
-
-
-def pixel_samples(
-    sampler: str,
-    width: int,
-    height: int,
-    spp: int,
-    rng=None,
-    rows: tuple[int, int] | None = None,
-    dtype=np.float64,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Sample positions on the image plane for every pixel of the image, or of a band of rows.
+def fixed_positions(offsets, width: int, height: int, spp: int, rng=None, rows: tuple[int, int] | None = None,
+                    dtype=np.float64) -> tuple[np.ndarray, np.ndarray]:
+    """The image-plane positions of a fixed pattern, for every pixel of the image or of a band of rows.
 
     Parameters
     ----------
-    sampler : {"center", "regular", "random", "jittered"}
-    width, height : int
-        The image size in pixels.
-    spp : int
-        Samples per pixel. ``center`` needs 1; ``regular`` a square ``n^2``;
-        ``random`` and ``jittered`` take any positive count (``jittered``
-        stratifies it on the grid :func:`grid_shape`, e.g. 8 = 2 x 4).
-    rng : numpy.random.Generator or int, optional
-        Needed by ``random`` and ``jittered``. An integer seed makes the
-        samples independent of the chunking (see the module notes).
-    rows : (int, int), optional
-        Only the rows ``r0 <= row < r1``. Default: the whole image.
-    dtype : float32 or float64
-        The dtype of ``xy``.
+    offsets : callable
+        ``offsets(spp, width, rows, rng, dtype) -> (P or 1, spp, 2)``: where the samples lie
+        within their pixels, in ``[0, 1)^2`` (one of the ``*_offsets`` above, or a sampler's
+        :meth:`rtref.samplers.FixedSampler.offsets`); ``P`` the pixels of ``rows``.
+    width, height, spp, rng, rows, dtype
+        As in :func:`rtref.samplers.pixel_samples`.
 
     Returns
     -------
     xy : ndarray, shape (N, 2)
-        Positions ``(x, y)`` in pixel units, ``x`` right from the left edge,
-        ``y`` down from the top edge; ``N = (r1 - r0) * width * spp``.
+        ``corner + offset`` of each sample, ``N = (r1 - r0) * width * spp``, clamped below
+        the pixel's far edges so that rounding in float32 never moves a sample into the next pixel.
     pixel : ndarray of int64, shape (N,)
-        The flat index ``row * width + col`` of the pixel each sample lies in.
-
-    Notes
-    -----
-    Pixel ``(i, j)`` covers ``[j, j + 1) x [i, i + 1)``. With ``n = sqrt(spp)``
-    the regular grid is ``(j + (b + 1/2)/n, i + (a + 1/2)/n)`` for
-    ``a, b = 0 .. n-1``. Jittered sampling with ``(ny, nx) = grid_shape(spp)``
-    puts sample ``s`` of a pixel in stratum ``(a, b) = divmod(s, nx)``, at
-    ``(j + (b + u)/nx, i + (a + v)/ny)`` with ``u, v`` uniform in ``[0, 1)``,
-    so each of the ``spp`` strata holds exactly one sample (a prime ``spp``
-    stratifies in ``x`` only, ``1 x spp`` strips; prefer square counts).
-    Positions are clamped below ``j + 1`` and ``i + 1`` so that rounding in
-    float32 never moves a sample into the next pixel.
+        The flat index ``row * width + col`` of each sample's pixel.
 
     Examples
     --------
-    >>> xy, pixel = pixel_samples("regular", 2, 1, 4)
-    >>> xy[:4].tolist()
-    [[0.25, 0.25], [0.75, 0.25], [0.25, 0.75], [0.75, 0.75]]
-    >>> pixel.tolist()
-    [0, 0, 0, 0, 1, 1, 1, 1]
+    >>> xy, pixel = fixed_positions(center_offsets, 2, 1, 1)
+    >>> xy.tolist(), pixel.tolist()
+    ([[0.5, 0.5], [1.5, 0.5]], [0, 1])
     """
     width = check_size(width, "width")
     height = check_size(height, "height")
     spp = check_size(spp, "spp")
     dtype = check_dtype(dtype)
     r0, r1 = check_rows(rows, height)
-
-    if sampler not in PATTERNS:
-        hint = " (use adaptive_sample)" if sampler == "adaptive" else ""
-        raise ValueError(f"sampler: expected one of {PIXEL_SAMPLERS}{hint}, got {sampler!r}")
-    offsets = PATTERNS[sampler](spp, width, (r0, r1), rng, dtype)
+    within = offsets(spp, width, (r0, r1), rng, dtype)
 
     flat = np.arange(r0 * width, r1 * width, dtype=np.int64)
     row, col = np.divmod(flat, width)
     corner = np.stack([col, row], axis=-1).astype(dtype)[:, None, :]  # (P, 1, 2)
-    xy = np.minimum(corner + offsets, np.nextafter(corner + 1, corner))
+    xy = np.minimum(corner + within, np.nextafter(corner + 1, corner))
     return xy.reshape(-1, 2), np.repeat(flat, spp)
 
 
 def jittered(width, height, spp, rng, rows=None, dtype=np.float64):
     """The jittered pattern, ``pixel_samples("jittered", ...)``: the kernel a student may replace."""
-    return pixel_samples("jittered", width, height, spp, rng, rows=rows, dtype=dtype)
+    return fixed_positions(jittered_offsets, width, height, spp, rng, rows=rows, dtype=dtype)

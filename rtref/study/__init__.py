@@ -3,8 +3,9 @@
 A study sweeps the settings that trade accuracy for time, measures each one, and reports
 the trade-off as a table and two plots:
 
-- the **sampler** (``center``, ``regular``, ``random``, ``jittered``, ``adaptive``) times the
-  samples per pixel ``1, 4, 16, 64, ...`` up to a limit; the adaptive sampler does not take
+- the **sampler** (every sampler of :data:`rtref.samplers.SAMPLERS`: ``center``, ``regular``,
+  ``random``, ``jittered``, ``adaptive``) times the samples per pixel ``1, 4, 16, 64, ...``
+  that suit it, up to a limit; the adaptive sampler does not take
   a sample count, so its threshold and deepest level are swept instead, and its cost is
   the mean number of samples it spent per pixel;
 - the **recursion depth** ``0 .. max_depth``, the **weight cutoff**, and **float32**
@@ -50,7 +51,8 @@ a variance of at most ``1/(4 N^2)``).
 
 The package, by concept:
 
-- :mod:`rtref.study.settings`: the sweep (:class:`Setting`) and its extension points;
+- :mod:`rtref.study.model`: what a study renders (:class:`Target`) and how (:class:`Setting`);
+- :mod:`rtref.study.settings`: the sweep and its extension points;
 - :mod:`rtref.study.targets`: what is rendered (a scene, or a 2D pattern);
 - :mod:`rtref.study.reference`: the cached reference render of a scene;
 - :mod:`rtref.study.measure`: measuring one setting (time, rays, memory, error);
@@ -71,11 +73,11 @@ import importlib
 
 _LAZY = {
     "scene_study": "run", "pattern_study": "run", "run_study": "run", "StudyResult": "run",
-    "Setting": "settings", "scene_settings": "settings", "pattern_settings": "settings",
-    "SAMPLERS": "settings", "CUTOFFS": "settings",
+    "Setting": "model", "scene_settings": "settings", "pattern_settings": "settings",
+    "CUTOFFS": "settings", "sampler_settings": "settings", "Target": "model",
     "SampleKnob": "settings", "SAMPLE_KNOBS": "settings", "register_sample_knob": "settings",
     "EffectSwitch": "settings", "EFFECT_SWITCHES": "settings", "register_effect_switch": "settings",
-    "SceneTarget": "targets", "PatternTarget": "targets", "PATTERNS": "targets",
+    "SceneTarget": "targets", "PatternTarget": "targets", "EXACT_PATTERNS": "targets",
     "reference_image": "reference", "scene_hash": "reference",
     "image_errors": "measure", "measure_setting": "measure",
     "COLUMNS": "rows", "read_rows": "rows",

@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from rtref.study.settings import SAMPLERS, Setting
+from rtref.study.model import Setting
 
 __all__ = ["CLOCKS", "fit_slopes", "pareto_front", "best_within_budget", "costs_at_least", "eligible",
-           "finite"]
+           "finite", "samplers_of"]
 
 CLOCKS = {"wall": "seconds", "cpu": "cpu_seconds"}
 """The time columns a study can rank by: the median wall time (what a user waits), or the
@@ -18,6 +18,11 @@ median CPU time of the process (steadier on a machine shared with other work).""
 def finite(*values) -> bool:
     """True if every value is a number other than NaN and infinity (None is not)."""
     return all(v is not None and math.isfinite(v) for v in values)
+
+
+def samplers_of(rows: Sequence[dict]) -> list[str]:
+    """The samplers of the ``sampler`` group's rows, in the order they first appear (the sweep's)."""
+    return list(dict.fromkeys(r["sampler"] for r in rows if "sampler" in r["groups"].split("+")))
 
 
 def fit_slopes(rows: Sequence[dict], x: str = "seconds", y: str = "rmse") -> dict[str, float]:
@@ -43,7 +48,7 @@ def fit_slopes(rows: Sequence[dict], x: str = "seconds", y: str = "rmse") -> dic
     import numpy as np
 
     out = {}
-    for sampler in SAMPLERS:
+    for sampler in samplers_of(rows):
         pts = [(r[x], r[y]) for r in rows if r["sampler"] == sampler and "sampler" in r["groups"].split("+")
                and finite(r[x], r[y]) and r[x] > 0 and r[y] > 0]
         if not pts:

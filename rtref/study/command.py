@@ -1,7 +1,7 @@
 """The ``rtref study`` command: :func:`add_study_parser` adds it to the ``rtref`` command line.
 
-Building the parser imports nothing but the standard library, so that it costs every other
-command nothing.
+Building the parser reads the registries it offers choices from: the pixel samplers
+(:data:`rtref.samplers.SAMPLERS`) and the study's patterns (:data:`rtref.study.targets.EXACT_PATTERNS`).
 """
 
 from __future__ import annotations
@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from rtref.samplers import SAMPLERS
 from rtref.study.analysis import CLOCKS
-from rtref.study.settings import SAMPLERS
-from rtref.study.targets import PATTERNS
+from rtref.study.targets import EXACT_PATTERNS
 
 __all__ = ["add_study_parser"]
 
@@ -42,14 +42,14 @@ def add_study_parser(subparsers):
                     "memory, error against a reference. Writes study.csv, study.md and two plots; "
                     "an interrupted study resumes from the rows it finished.")
     p.add_argument("scene", nargs="?", help="a scene file (TOML) or the name of a bundled scene")
-    p.add_argument("--pattern", choices=sorted(PATTERNS),
+    p.add_argument("--pattern", choices=sorted(EXACT_PATTERNS),
                    help="study a 2D pattern with an exact reference instead of a scene")
     p.add_argument("--size", type=_size, metavar="WxH",
                    help="image size (default: the scene's own; 64x64 for a pattern)")
     p.add_argument("--max-spp", type=int, default=None, metavar="N",
                    help="the largest samples per pixel swept (default 64; 256 for a pattern)")
-    p.add_argument("--samplers", default=",".join(SAMPLERS), metavar="LIST",
-                   help=f"comma-separated samplers (default {','.join(SAMPLERS)})")
+    p.add_argument("--samplers", metavar="LIST",
+                   help=f"comma-separated samplers (default: every one, {','.join(SAMPLERS)})")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="timed renders per setting (median)")
     p.add_argument("--reference-spp", type=int, metavar="N",
                    help="samples per pixel of a scene's reference (default 16 x max-spp)")
@@ -82,7 +82,7 @@ def cmd_study(args) -> int:
 
     if (args.scene is None) == (args.pattern is None):
         raise ValueError("study: give either a SCENE or --pattern NAME")
-    samplers = tuple(s.strip() for s in args.samplers.split(",") if s.strip())
+    samplers = None if args.samplers is None else tuple(s.strip() for s in args.samplers.split(",") if s.strip())
     for name, value in (("--max-spp", args.max_spp), ("--repeat", args.repeat),
                         ("--reference-spp", args.reference_spp), ("--workers", args.workers)):
         if value is not None and value < 1:

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from rtref.bench.timing import peak_memory_mib, repeat_timed
-from rtref.study.settings import Setting
+from rtref.study.model import Setting
 
 __all__ = ["image_errors", "measure_setting"]
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Sequence
 
 from rtref.study import measure
-from rtref.study.settings import Setting
+from rtref.study.model import Setting
 
 __all__ = ["measure_rows_here", "measure_rows_on_cluster"]
 

@@ -13,17 +13,16 @@ from pathlib import Path
 
 import numpy as np
 
-from rtref.study.analysis import eligible, finite, fit_slopes, pareto_front
-from rtref.samplers import SAMPLERS as SAMPLER_CLASSES
-from rtref.study.settings import SAMPLERS
+from rtref.samplers import SAMPLERS
+from rtref.study.analysis import eligible, finite, fit_slopes, pareto_front, samplers_of
 
 __all__ = ["markdown_table", "slopes_table", "label", "plot_error_vs_time", "plot_costs", "effect_costs"]
 
 
 def label(row: dict) -> str:
     """A short description of a row's setting."""
-    if SAMPLER_CLASSES[row["sampler"]].refines:
-        text = f"adaptive t={row['adaptive_threshold']:g} L={row['adaptive_max_level']}"
+    if SAMPLERS[row["sampler"]].refines:
+        text = f"{row['sampler']} t={row['adaptive_threshold']:g} L={row['adaptive_max_level']}"
     else:
         text = f"{row['sampler']} {row['spp']}"
     groups = row["groups"].split("+")
@@ -103,11 +102,16 @@ def slopes_table(slopes_time: dict, slopes_spp: dict, time: str = "seconds") -> 
     return "\n".join(lines)
 
 
+COLORS = ("0.3", "tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink",
+          "tab:olive", "tab:cyan")
+MARKERS = ("s", "o", "v", "^", "D", "P", "X", "*", "<", ">")
+
+
 def _style(sampler: str):
-    colors = {"center": "0.3", "regular": "tab:blue", "random": "tab:orange", "jittered": "tab:green",
-              "adaptive": "tab:red"}
-    markers = {"center": "s", "regular": "o", "random": "v", "jittered": "^", "adaptive": "D"}
-    return colors[sampler], markers[sampler]
+    """The colour and marker of a sampler's line: by its place in the registry (the same in every plot)."""
+    names = list(SAMPLERS)
+    i = names.index(sampler) if sampler in names else len(names)
+    return COLORS[i % len(COLORS)], MARKERS[i % len(MARKERS)]
 
 
 def _sampler_lines(rows):
@@ -136,7 +140,7 @@ def plot_error_vs_time(rows: Sequence[dict], path, title: str = "", time: str = 
     for ax, x, xlabel in ((axes[0], time, f"{_TIME_NAMES[time]} per render, s (median)"),
                           (axes[1], "mean_spp", "samples per pixel (mean)")):
         slopes = fit_slopes(rows, x=x)
-        for sampler in SAMPLERS:
+        for sampler in samplers_of(rows):
             pts = sorted(lines.get(sampler, []), key=lambda r: r[x])
             if not pts:
                 continue
@@ -195,7 +199,7 @@ def plot_costs(rows: Sequence[dict], path, title: str = "", time: str = "seconds
 
     ax = axes.pop(0)
     lines = _sampler_lines(rows)
-    for sampler in (s for s in SAMPLERS if s in lines):
+    for sampler in (s for s in samplers_of(rows) if s in lines):
         pts = sorted(lines[sampler], key=lambda r: r["mean_spp"])
         color, marker = _style(sampler)
         ax.plot([r["mean_spp"] for r in pts], [r[time] for r in pts], marker=marker, color=color,
@@ -255,7 +259,8 @@ def effect_costs(rows, time: str = "seconds") -> dict[str, tuple[float, float]]:
     """``name -> (seconds added, fraction added)`` for the effects a study could measure.
 
     Each effect is the difference between two rows: the base and the base with the effect
-    switched off; float64 and float32; the base grid and one sample per pixel (``center``);
+    switched off; float64 and float32; the base grid and one sample per pixel (the first
+    sampler measured at 1, ``center`` in the registry's order);
     the largest and the smallest value of each sampling setting.
     """
     by_key = {r["key"]: r for r in rows}
@@ -275,9 +280,9 @@ def effect_costs(rows, time: str = "seconds") -> dict[str, tuple[float, float]]:
     f64 = by_key.get(base["key"].replace(f"dtype={base['dtype']}", "dtype=float64"))
     if base["dtype"] in ("float32", "float64"):
         add("float64 over float32", f64, f32)
-    one = next((r for r in rows if r["sampler"] == "center" and r["max_depth"] == base["max_depth"]
-                and r["weight_cutoff"] == base["weight_cutoff"] and r["dtype"] == base["dtype"]
-                and not r["knob"] and not r["off"]), None)
+    one = next((r for r in rows if r["spp"] == 1 and not SAMPLERS[r["sampler"]].refines
+                and r["max_depth"] == base["max_depth"] and r["weight_cutoff"] == base["weight_cutoff"]
+                and r["dtype"] == base["dtype"] and not r["knob"] and not r["off"] and not r["spectral"]), None)
     add(f"supersampling {base['spp']} over 1", base, one)
     for knob in sorted({r["knob"] for r in rows if r["knob"]}):
         pts = sorted((r for r in rows if r["knob"] == knob), key=lambda r: r["knob_value"])

@@ -13,7 +13,8 @@ from rtref.study.analysis import CLOCKS, best_within_budget, costs_at_least, eli
 from rtref.study.remote import measure_rows_here, measure_rows_on_cluster
 from rtref.study.report import label, markdown_table, plot_costs, plot_error_vs_time, slopes_table
 from rtref.study.rows import RowLog, read_rows
-from rtref.study.settings import CUTOFFS, SAMPLERS, Setting, pattern_settings, scene_settings
+from rtref.study.model import Setting
+from rtref.study.settings import CUTOFFS, pattern_settings, scene_settings
 from rtref.study.targets import PatternTarget, SceneTarget
 
 __all__ = ["StudyResult", "run_study", "scene_study", "pattern_study", "budget_text"]
@@ -226,7 +227,7 @@ def budget_text(rows, budget, best, skipped, time: str = "seconds") -> str:
 
 
 def scene_study(scene, out_dir=None, *, width=None, height=None, max_spp: int = 64,
-                samplers: Sequence[str] = SAMPLERS, base_spp: int | None = None,
+                samplers: Sequence[str] | None = None, base_spp: int | None = None,
                 cutoffs: Sequence[float] = CUTOFFS, depths: Sequence[int] | None = None,
                 reference_spp: int | None = None, cache_dir=".rtref-cache/study", seed=None,
                 repeat: int = 3, memory: bool = True, budget: float | None = None, clock: str = "wall",
@@ -272,11 +273,11 @@ def scene_study(scene, out_dir=None, *, width=None, height=None, max_spp: int = 
 
 
 def pattern_study(pattern: str = "edge", out_dir=None, *, width: int = 64, height: int = 64,
-                  max_spp: int = 256, samplers: Sequence[str] = SAMPLERS, base_spp: int | None = None,
+                  max_spp: int = 256, samplers: Sequence[str] | None = None, base_spp: int | None = None,
                   seed: int = 0, repeat: int = 3, memory: bool = True, budget: float | None = None,
                   clock: str = "wall", progress: bool = False, plots: bool = True,
                   fresh: bool = False, workers: int = 1, scheduler: str | None = None) -> StudyResult:
-    """Study a 2D pattern of :data:`PATTERNS` against its exact pixel coverage.
+    """Study a 2D pattern of :data:`rtref.study.targets.EXACT_PATTERNS` against its exact pixel coverage.
 
     Each sampler renders the pattern with :func:`rtref.signals.demos.render_pattern` (the
     samplers and box filter of the tracer, without the rays), so the error is the
@@ -285,7 +286,7 @@ def pattern_study(pattern: str = "edge", out_dir=None, *, width: int = 64, heigh
     Parameters
     ----------
     pattern : str
-        A name from :data:`rtref.study.targets.PATTERNS`.
+        A name from :data:`rtref.study.targets.EXACT_PATTERNS`.
     out_dir : str or Path, optional
         Default ``out/study/pattern-NAME``.
     width, height : int

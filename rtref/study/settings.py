@@ -8,12 +8,12 @@ groups:
   adaptive sampler at each threshold and deepest level instead), at the scene's own
   depth, cutoff and dtype: the convergence lines;
 - ``depth``, ``cutoff``, ``dtype``: one of these varied at the *base* setting, a regular
-  grid of 16 samples per pixel (deterministic, so that the differences between rows
-  come from the setting varied, not from noise);
+  grid of 16 samples per pixel (:data:`BASE_SAMPLER`; deterministic, so that the differences
+  between rows come from the setting varied, not from noise);
 - ``samples``: each distributed effect's sample count (:data:`SAMPLE_KNOBS`);
 - ``off``: the base with each effect switched off (:data:`EFFECT_SWITCHES`), which
   renders a different scene and shows what the effect costs;
-- ``spectral``: the jittered sampler at each sample count rendered spectrally
+- ``spectral``: the jittered sampler (:data:`SPECTRAL_SAMPLER`) at each sample count rendered spectrally
   (``spectral=True``, :mod:`rtref.spectral`): wavelength samples per pixel against error and
   time, beside the ``sampler`` group's jittered line; for a scene that disperses (already
   spectral by default), the base in RGB too (``spectral=False``): the error of one index.
@@ -21,118 +21,41 @@ groups:
 Two registries are the extension points for the distributed effects: a sample count
 that a scene has joins the sweep (a ``[render]`` setting whose name ends in
 ``_samples`` is found without registering it), and an effect that a scene change can
-switch off joins the cost plot.
+switch off joins the cost plot. What the sweep needs to know of a sampler or a light it
+asks the registries (:data:`rtref.samplers.SAMPLERS`, :data:`rtref.lights.LIGHTS`): the
+sample counts that suit a sampler, whether it refines, whether a light is a delta light and
+which delta light stands in for it.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 from rtref.lights import LIGHTS
-from rtref.samplers import SAMPLERS as PIXEL_SAMPLERS
-
-if TYPE_CHECKING:
-    from rtref.study.targets import SceneTarget
+from rtref.samplers import SAMPLERS
+from rtref.study.model import Setting, Target
 
 __all__ = [
-    "SAMPLERS", "CUTOFFS", "Setting", "sample_counts", "scene_settings", "pattern_settings",
-    "SampleKnob", "SAMPLE_KNOBS", "register_sample_knob", "sample_knobs",
+    "CUTOFFS", "BASE_SAMPLER", "SPECTRAL_SAMPLER", "Setting", "sample_counts", "sampler_settings",
+    "scene_settings", "pattern_settings", "SampleKnob", "SAMPLE_KNOBS", "register_sample_knob", "sample_knobs",
     "EffectSwitch", "EFFECT_SWITCHES", "register_effect_switch",
 ]
-
-SAMPLERS = tuple(PIXEL_SAMPLERS)
-"""The pixel samplers a study compares (every sampler of the registry), in the order of its table and legend."""
 
 CUTOFFS = (0.0, 1 / 1024, 1 / 256, 1 / 64, 1 / 16, 1 / 4)
 """The weight cutoffs swept (0: every ray of non-zero weight is traced)."""
 
 ADAPTIVE_THRESHOLDS = (0.1, 0.025)
-"""The contrast thresholds of the adaptive sampler swept at each of its levels."""
+"""The contrast thresholds of a sampler that refines, swept at each of its levels."""
 
-@dataclass(frozen=True)
-class Setting:
-    """One point of the sweep: a complete set of render settings.
+BASE_SAMPLER = "regular"
+"""The sampler of the base setting, at which the depth, cutoff, dtype, samples and off sweeps
+vary one thing each: a grid, the same at every seed, so that the differences between rows come
+from the setting varied, not from noise."""
 
-    Attributes
-    ----------
-    sampler : str
-    spp : int
-        Samples per pixel (1 for ``adaptive``, which does not use it).
-    max_depth : int or None
-        None for a 2D pattern, which has no rays to recurse.
-    weight_cutoff : float or None
-    dtype : str
-        ``"float64"`` or ``"float32"``.
-    adaptive_threshold, adaptive_max_level : float, int or None
-        Set for ``adaptive`` only.
-    knob : str
-        The name of a :class:`SampleKnob` set to ``knob_value``, or ``""``.
-    knob_value : int or None
-    off : str
-        The name of an :class:`EffectSwitch` applied to the scene, or ``""``.
-    spectral : bool or None
-        ``rtref.render``'s ``spectral`` (None: spectral exactly where the scene disperses).
-    groups : tuple of str
-        The parts of the sweep this setting belongs to (``"sampler"``, ``"depth"``, ...);
-        not part of its identity: a setting shared by two parts is measured once.
-    """
-
-    sampler: str
-    spp: int = 1
-    max_depth: int | None = None
-    weight_cutoff: float | None = None
-    dtype: str = "float64"
-    adaptive_threshold: float | None = None
-    adaptive_max_level: int | None = None
-    knob: str = ""
-    knob_value: int | None = None
-    off: str = ""
-    spectral: bool | None = None
-    groups: tuple[str, ...] = field(default=(), compare=False)
-
-    @property
-    def refines(self) -> bool:
-        """Whether its sampler refines as it goes (the adaptive one): set by thresholds, not ``spp``."""
-        return PIXEL_SAMPLERS[self.sampler].refines
-
-    @property
-    def key(self) -> str:
-        """The setting's identity in the CSV: every field that changes the render, as text."""
-        parts = [f"sampler={self.sampler}"]
-        if self.refines:
-            parts += [f"threshold={self.adaptive_threshold!r}", f"level={self.adaptive_max_level}"]
-        else:
-            parts.append(f"spp={self.spp}")
-        if self.max_depth is not None:
-            parts.append(f"depth={self.max_depth}")
-        if self.weight_cutoff is not None:
-            parts.append(f"cutoff={self.weight_cutoff!r}")
-        parts.append(f"dtype={self.dtype}")
-        if self.knob:
-            parts.append(f"{self.knob}={self.knob_value}")
-        if self.off:
-            parts.append(f"off={self.off}")
-        if self.spectral is not None:
-            parts.append(f"spectral={self.spectral}")
-        return " ".join(parts)
-
-    def overrides(self) -> dict:
-        """The render settings to apply to the scene (``[render]`` keys)."""
-        out = {"sampler": self.sampler, "dtype": self.dtype}
-        if self.refines:
-            out |= {"adaptive_threshold": self.adaptive_threshold,
-                    "adaptive_max_level": self.adaptive_max_level}
-        else:
-            out["spp"] = self.spp
-        if self.max_depth is not None:
-            out["max_depth"] = self.max_depth
-        if self.weight_cutoff is not None:
-            out["weight_cutoff"] = self.weight_cutoff
-        return out
+SPECTRAL_SAMPLER = "jittered"
+"""The sampler of the ``spectral`` group: stratified, the sampler whose line it is drawn beside."""
 
 
 def _merge_groups(settings: Iterable[Setting]) -> list[Setting]:
@@ -165,52 +88,56 @@ def sample_counts(max_spp: int) -> list[int]:
     return counts
 
 
-def sampler_settings(samplers: Sequence[str], max_spp: int, base: dict,
+def sampler_settings(samplers: Sequence[str] | None, max_spp: int, base: dict,
                      thresholds: Sequence[float] = ADAPTIVE_THRESHOLDS) -> list[Setting]:
     """The convergence lines: each sampler at each sample count, cheapest first.
 
     Parameters
     ----------
-    samplers : sequence of str
+    samplers : sequence of str, or None
+        Names of the registry :data:`rtref.samplers.SAMPLERS` (None: all of them, in its order).
     max_spp : int
     base : dict
         The other fields of every :class:`Setting` (``max_depth``, ``weight_cutoff``, ``dtype``).
     thresholds : sequence of float
-        The adaptive sampler's thresholds, swept at each of its levels.
+        The thresholds of a sampler that refines, swept at each of its levels.
 
     Notes
     -----
-    ``center`` has one sample per pixel only; ``regular`` starts at 4 (with 1 it is
-    ``center``); ``random`` and ``jittered`` start at 1. The adaptive sampler runs to the
-    deepest levels ``L = 1, 2, ...`` with ``4^L <= max_spp``, each placed beside the sample
-    count ``4^L`` so that the list runs roughly cheapest first: a pixel subdivided to level
-    ``L`` everywhere holds ``(2^L + 1)^2 + 4^L`` samples, about ``2 * 4^L``, and an adaptive
-    pixel spends that only where it subdivides.
+    Each sampler runs at the counts ``1, 4, 16, ...`` that suit it (its
+    :meth:`~rtref.base.sampler.PixelSampler.sweep_spp`: ``center`` at 1 only, ``regular``
+    from 4, since with one sample it is ``center``). A sampler that refines (the adaptive
+    one) runs to the deepest levels ``L = 1, 2, ...`` with ``4^L <= max_spp``, each placed
+    beside the sample count ``4^L`` so that the list runs roughly cheapest first: a pixel
+    subdivided to level ``L`` everywhere holds ``(2^L + 1)^2 + 4^L`` samples, about
+    ``2 * 4^L``, and an adaptive pixel spends that only where it subdivides.
     """
+    samplers = tuple(SAMPLERS) if samplers is None else tuple(samplers)
     unknown = [s for s in samplers if s not in SAMPLERS]
     if unknown:
         raise ValueError(f"samplers: expected names from {', '.join(SAMPLERS)}, got {', '.join(unknown)}")
+    counts = sample_counts(max_spp)
+    swept = {name: SAMPLERS[name].sweep_spp(counts) for name in samplers}
     out = []
-    for level, spp in enumerate(sample_counts(max_spp)):  # spp = 4^level
+    for level, spp in enumerate(counts):  # spp = 4^level
         for sampler in samplers:
-            if PIXEL_SAMPLERS[sampler].refines:
+            if SAMPLERS[sampler].refines:
                 out += [Setting(sampler, 1, adaptive_threshold=float(t), adaptive_max_level=level,
                                 groups=("sampler",), **base)
                         for t in sorted(thresholds, reverse=True) if level >= 1]
-            elif sampler == "center" and spp > 1 or sampler == "regular" and spp == 1:
-                continue  # center takes one sample per pixel; regular with one is center
-            else:
+            elif spp in swept[sampler]:
                 out.append(Setting(sampler, spp, groups=("sampler",), **base))
     return out
 
 
 def _base_spp(max_spp: int, base_spp: int | None) -> int:
-    """The samples per pixel of the regular grid the other sweeps use: 16, or less if the limit is lower."""
-    if base_spp is not None:
-        if math.isqrt(base_spp) ** 2 != base_spp:
-            raise ValueError(f"base_spp: expected a square number (regular grid), got {base_spp}")
-        return base_spp
-    return max(n for n in sample_counts(max_spp) if n <= 16)
+    """The samples per pixel of the base setting: ``base_spp``, else 16, or less if the limit is lower."""
+    if base_spp is None:
+        return max(n for n in sample_counts(max_spp) if n <= 16)
+    problem = SAMPLERS[BASE_SAMPLER].spp_problem(base_spp)
+    if problem:
+        raise ValueError(f"base_spp: {problem}")
+    return base_spp
 
 
 # --------------------------------------------------------------------------- extension points: distributed effects
@@ -361,12 +288,13 @@ def _set_camera(key: str, value) -> Callable[[dict], dict]:
     return apply
 
 
-def _area_lights_to_points(d: dict) -> dict:
+def _area_lights_to_delta_lights(d: dict) -> dict:
+    """Each light that has a delta stand-in (:attr:`rtref.base.light.Light.stand_in`) replaced by it, with the keys they share."""
     from rtref.scene.load import type_keys
 
-    point_keys = type_keys("lights")["point"]
-    d["lights"] = [{k: v for k, v in light.items() if k in point_keys} | {"type": "point"}
-                   if not LIGHTS[light["type"]].delta else light for light in d["lights"]]
+    keys = type_keys("lights")
+    d["lights"] = [{k: v for k, v in light.items() if k in keys[stand_in]} | {"type": stand_in}
+                   if (stand_in := LIGHTS[light["type"]].stand_in) else light for light in d["lights"]]
     return d
 
 
@@ -379,7 +307,7 @@ EFFECT_SWITCHES: list[EffectSwitch] = [
                  "every light's falloff = none"),
     EffectSwitch("glossy", GLOSSY, _set_materials("roughness", 0.0),
                  "every material's roughness = 0"),
-    EffectSwitch("soft_shadows", ("soft_shadows",), _area_lights_to_points,
+    EffectSwitch("soft_shadows", ("soft_shadows",), _area_lights_to_delta_lights,
                  "area lights replaced by point lights at their centres"),
     EffectSwitch("depth_of_field", ("depth_of_field",), _set_camera("aperture", 0.0), "camera aperture = 0"),
     EffectSwitch("motion_blur", ("motion_blur",), _set_camera("shutter", lambda c: [c["shutter"][0]] * 2),
@@ -400,22 +328,23 @@ def effect_switches(effects: Iterable[str]) -> list[EffectSwitch]:
     return [s for s in EFFECT_SWITCHES if effects & set(s.effects)]
 
 
-
-
-def scene_settings(target: SceneTarget, max_spp: int = 64, samplers: Sequence[str] = SAMPLERS,
+def scene_settings(target: Target, max_spp: int = 64, samplers: Sequence[str] | None = None,
                    base_spp: int | None = None, cutoffs: Sequence[float] = CUTOFFS,
                    depths: Sequence[int] | None = None) -> list[Setting]:
     """The whole sweep of a scene, cheapest first within each line.
 
     Parameters
     ----------
-    target : SceneTarget
+    target : Target
+        A scene target (:class:`rtref.study.targets.SceneTarget`).
     max_spp : int
         The largest number of samples per pixel.
-    samplers : sequence of str
+    samplers : sequence of str, optional
+        Default: every sampler of the registry (:func:`sampler_settings`).
     base_spp : int, optional
-        The regular grid of the depth, cutoff, dtype, samples and off sweeps (default 16,
-        or the largest square power of 4 up to ``max_spp``).
+        The samples per pixel of the base setting (:data:`BASE_SAMPLER`), at which the depth,
+        cutoff, dtype, samples and off sweeps vary (default 16, or the largest power of 4 up
+        to ``max_spp``).
     cutoffs : sequence of float
     depths : sequence of int, optional
         Default ``0 .. max_depth`` of the scene.
@@ -428,7 +357,7 @@ def scene_settings(target: SceneTarget, max_spp: int = 64, samplers: Sequence[st
     r = target.scene.render
     own = dict(max_depth=r.max_depth, weight_cutoff=r.weight_cutoff, dtype=r.dtype)
     settings = sampler_settings(samplers, max_spp, own)
-    base = Setting("regular", _base_spp(max_spp, base_spp), **own)
+    base = Setting(BASE_SAMPLER, _base_spp(max_spp, base_spp), **own)
     depths = range(r.max_depth + 1) if depths is None else depths
     settings += [dataclasses.replace(base, max_depth=d, groups=("depth",)) for d in depths]
     settings += [dataclasses.replace(base, weight_cutoff=float(c), groups=("cutoff",)) for c in cutoffs]
@@ -444,17 +373,18 @@ def scene_settings(target: SceneTarget, max_spp: int = 64, samplers: Sequence[st
 
 
 def spectral_settings(max_spp: int, own: dict, base: Setting, disperses: bool) -> list[Setting]:
-    """The ``spectral`` group: jittered at ``1, 4, 16, ...`` spp rendered spectrally; and the base in RGB where the scene disperses."""
-    out = [Setting("jittered", n, spectral=True, groups=("spectral",), **own) for n in sample_counts(max_spp)]
+    """The ``spectral`` group: :data:`SPECTRAL_SAMPLER` at ``1, 4, 16, ...`` spp rendered spectrally; the base in RGB where the scene disperses."""
+    out = [Setting(SPECTRAL_SAMPLER, n, spectral=True, groups=("spectral",), **own)
+           for n in SAMPLERS[SPECTRAL_SAMPLER].sweep_spp(sample_counts(max_spp))]
     if disperses:
         out.append(dataclasses.replace(base, spectral=False, groups=("spectral",)))
     return out
 
 
-def pattern_settings(max_spp: int = 256, samplers: Sequence[str] = SAMPLERS,
+def pattern_settings(max_spp: int = 256, samplers: Sequence[str] | None = None,
                      base_spp: int | None = None) -> list[Setting]:
     """The sweep of a 2D pattern: the samplers, and float32 against float64 at the base grid."""
     settings = sampler_settings(samplers, max_spp, {})
-    base = Setting("regular", _base_spp(max_spp, base_spp))
+    base = Setting(BASE_SAMPLER, _base_spp(max_spp, base_spp))
     settings += [dataclasses.replace(base, dtype=t, groups=("dtype",)) for t in ("float32", "float64")]
     return _merge_groups(settings)

@@ -1,9 +1,9 @@
 """What a study renders: a scene, or a 2D pattern with an exact reference.
 
-A target has a ``name``, a ``hash`` (its identity: rows with another hash are not
-resumed), a ``reference_hash``, ``effects()``, ``reference()`` (the image every row is
-compared with) and ``runner(setting)``, a function that renders the setting once and
-returns ``(image, rays by kind, mean samples per pixel)``. Rendering a setting needs
+Each is a :class:`rtref.study.model.Target`: a ``name``, a ``hash`` (its identity: rows with
+another hash are not resumed), a ``reference_hash``, ``effects()``, ``reference()`` (the
+image every row is compared with) and ``runner(setting)``, a function that renders the
+setting once and returns ``(image, rays by kind, mean samples per pixel)``. Rendering a setting needs
 nothing but the target and the setting, so rows can be measured in any order, or
 elsewhere.
 """
@@ -16,13 +16,17 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from rtref.study.model import Setting
 from rtref.study.reference import REFERENCE_SEED_OFFSET, digest, reference_image, scene_hash
-from rtref.study.settings import EFFECT_SWITCHES, Setting, sample_knobs
+from rtref.study.settings import EFFECT_SWITCHES, sample_knobs
 
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["SceneTarget", "PatternTarget", "PATTERNS"]
+__all__ = ["SceneTarget", "PatternTarget", "EXACT_PATTERNS", "REFERENCE_SAMPLER"]
+
+REFERENCE_SAMPLER = "jittered"
+"""The sampler of a scene's reference render: stratified, so that it converges fastest."""
 
 
 class SceneTarget:
@@ -37,7 +41,8 @@ class SceneTarget:
     seed : int, optional
         The seed of every row (default the scene's own).
     reference_spp : int
-        Samples per pixel of the reference (jittered, weight cutoff 0, float64, the scene's depth).
+        Samples per pixel of the reference (:data:`REFERENCE_SAMPLER`, weight cutoff 0, float64,
+        the scene's depth).
     cache_dir : str or Path
         Where references are cached.
     name : str, optional
@@ -58,10 +63,10 @@ class SceneTarget:
         self.width, self.height = self.scene.render.width, self.scene.render.height
         self.hash = scene_hash(self.scene)
         self.reference_scene = with_overrides(
-            self.scene, sampler="jittered", spp=reference_spp, weight_cutoff=0.0, dtype="float64",
+            self.scene, sampler=REFERENCE_SAMPLER, spp=reference_spp, weight_cutoff=0.0, dtype="float64",
             seed=self.scene.render.seed + REFERENCE_SEED_OFFSET, origin="study reference")
         self.reference_hash = scene_hash(self.reference_scene)
-        self.reference_kind = f"jittered {reference_spp} spp render"
+        self.reference_kind = f"{REFERENCE_SAMPLER} {reference_spp} spp render"
         self.cache_dir = Path(cache_dir)
 
     def effects(self) -> set[str]:
@@ -133,7 +138,7 @@ def _zone_plate(width: int, height: int):
     return (lambda xy: patterns.zone_plate(xy, k, center), references.zone_plate_pixel_average(width, height, k, center))
 
 
-PATTERNS = {"edge": _edge, "disk": _disk, "comb": _comb, "zone_plate": _zone_plate}
+EXACT_PATTERNS = {"edge": _edge, "disk": _disk, "comb": _comb, "zone_plate": _zone_plate}
 """The 2D patterns of :mod:`rtref.signals.patterns` with exact references:
 ``name -> f(width, height) -> (pattern(xy), exact pixel averages (H, W))``.
 
@@ -152,18 +157,18 @@ class PatternTarget:
     Parameters
     ----------
     pattern : str
-        A name from :data:`PATTERNS`.
+        A name from :data:`EXACT_PATTERNS`.
     width, height : int
     seed : int
     """
 
     def __init__(self, pattern: str = "edge", width: int = 64, height: int = 64, seed: int = 0):
-        if pattern not in PATTERNS:
-            raise ValueError(f"pattern: expected one of {', '.join(PATTERNS)}, got {pattern!r}")
+        if pattern not in EXACT_PATTERNS:
+            raise ValueError(f"pattern: expected one of {', '.join(EXACT_PATTERNS)}, got {pattern!r}")
         self.pattern, self.seed = pattern, seed
         self.name = f"pattern-{pattern}"
         self.width, self.height = width, height
-        self.function, self.exact = PATTERNS[pattern](width, height)
+        self.function, self.exact = EXACT_PATTERNS[pattern](width, height)
         import rtref
 
         self.hash = digest({"pattern": pattern, "width": width, "height": height, "seed": seed,
