@@ -9,14 +9,16 @@ The rules, effect by effect (the names are those of ``result.stats["effects"]``)
   some material transmits and either uses Fresnel weighting or some index differs from 1
   (then reflection rays carry the Fresnel part, or the weight of total internal reflection);
 - ``transmission``: ``max_depth > 0`` and some material has ``transmission > 0``;
-- ``attenuation``: some light has ``falloff = "inverse_square"``;
+- ``attenuation``: some light falls off with distance (``falloff = "inverse_square"``: each
+  light class says, ``Light.falls_off``);
 - ``supersampling``: more than one sample per pixel with the regular, random or jittered
-  sampler; ``adaptive_sampling``: the adaptive sampler (each sampler names its effect);
+  sampler; ``adaptive_sampling``: the adaptive sampler (each sampler class names its effect,
+  ``PixelSampler.effect``);
 - ``glossy_reflection``: reflection, and some material with ``roughness > 0`` reflects
   (``reflection > 0``, or it transmits and reflection rays carry a part of that);
 - ``glossy_transmission``: transmission, and some material with ``roughness > 0`` transmits;
-- ``soft_shadows``: there is an object and an area light (a light that is not a delta light:
-  ``rect``, ``disk``, ``sphere``);
+- ``soft_shadows``: there is an object and an area light (a light class that is not a delta
+  light, ``Light.delta``: ``rect``, ``disk``, ``sphere``);
 - ``depth_of_field``: the camera's ``aperture > 0`` (with 0 it is exactly the pinhole camera,
   and no lens samples are drawn);
 - ``motion_blur``: the shutter is open (``close > open``) and some object has a non-zero
@@ -79,10 +81,11 @@ def plan_effects(scene: Scene, *, max_depth: int | None = None, spp: int | None 
         if any(is_dispersive(m.ior) for m in transparent):
             effects.add("dispersion")
     effects |= _distributed_effects(scene, mats, effects)
-    if any(getattr(light, "falloff", "none") == "inverse_square" for light in scene.lights):
+    if any(LIGHTS[light.type].falls_off(light) for light in scene.lights):
         effects.add("attenuation")
-    if SAMPLERS[sampler].effect(spp):
-        effects.add(SAMPLERS[sampler].effect(spp))
+    sampling = SAMPLERS[sampler].effect(spp)
+    if sampling:
+        effects.add(sampling)
     return effects
 
 

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given, reject, settings, strategies as st
 
+from rtref import samplers
 from rtref.base.kernels import Kernels
 from rtref.samplers import SAMPLERS, FixedSampler
 from rtref.scene.model import RenderSettings
@@ -102,9 +103,9 @@ def test_each_pixel_averages_its_own_samples(cls, data):
     image, _ = cls(s, Kernels()).render_rows(trace, rows)
     column = np.arange(s.width)[None, :]
     slack = 8 * np.finfo(dtype).eps * s.width
-    if cls.type_name == "adaptive" and not s.adaptive_jitter:
+    if cls.refines and not s.adaptive_jitter:
         np.testing.assert_allclose(image[..., 0], np.broadcast_to(column + 0.5, image.shape[:2]), atol=slack)
-    elif cls.type_name != "adaptive":
+    elif not cls.refines:
         assert ((image[..., 0] >= column - slack) & (image[..., 0] <= column + 1 + slack)).all()
     assert (image[..., 0] == image[..., 2]).all()
 
@@ -140,6 +141,39 @@ def test_fixed_positions_lie_in_their_pixels(cls, data):
     np.testing.assert_array_equal(pixel, np.repeat(band, s.spp))
     row, col = np.divmod(pixel, s.width)
     assert ((xy[:, 0] >= col) & (xy[:, 0] < col + 1) & (xy[:, 1] >= row) & (xy[:, 1] < row + 1)).all()
+
+
+@pytest.mark.parametrize("cls", FIXED, ids=FIXED_IDS)
+@given(data=st.data())
+@SOME
+def test_fixed_offsets_lie_within_the_pixel_and_name_the_pattern(cls, data):
+    """offsets(...) is (P or 1, spp, 2) in ``[0, 1)``, of the render's dtype, and
+    ``pixel_samples(name)`` places exactly the positions that the sampler traces."""
+    s, (r0, r1) = data.draw(render_settings(cls))
+    dtype = np.dtype(s.dtype)
+    within = cls.offsets(s.spp, s.width, (r0, r1), s.seed, dtype)
+    assert within.dtype == dtype and within.shape[1:] == (s.spp, 2)
+    assert within.shape[0] in (1, (r1 - r0) * s.width)
+    assert ((within >= 0) & (within < 1)).all()
+    xy, pixel = samplers.pixel_samples(cls.type_name, s.width, s.height, s.spp, s.seed, rows=(r0, r1), dtype=dtype)
+    traced, traced_pixel = cls(s, Kernels()).positions((r0, r1))
+    np.testing.assert_array_equal(xy, traced)
+    np.testing.assert_array_equal(pixel, traced_pixel)
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=IDS)
+def test_the_counts_a_study_sweeps_suit_the_sampler(cls):
+    """sweep_spp keeps counts that the scene format accepts with the sampler, in their order."""
+    counts = [1, 2, 4, 9, 16, 64]
+    swept = cls.sweep_spp(counts)
+    assert swept == [n for n in counts if n in swept]
+    assert all(cls.spp_problem(n) is None for n in swept)
+
+
+def test_the_counts_a_study_sweeps_by_sampler():
+    counts = [1, 4, 16, 64]
+    assert {name: SAMPLERS[name].sweep_spp(counts) for name in ("center", "regular", "random", "jittered")} == {
+        "center": [1], "regular": [4, 16, 64], "random": counts, "jittered": counts}   # regular at 1 is center
 
 
 @pytest.mark.parametrize("cls", CLASSES, ids=IDS)

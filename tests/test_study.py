@@ -134,6 +134,25 @@ def test_scene_sweep_groups_and_keys():
     assert [s.spp for s in sweep if s.sampler == "random"] == [1, 4, 16]
 
 
+def test_the_sweep_and_the_report_ask_the_sampler_registry():
+    """Every sampler of the registry, in its order, at the counts its class says suit it."""
+    sweep = study.pattern_settings(max_spp=16)
+    assert {s.sampler for s in sweep if "sampler" in s.groups} == set(samplers.SAMPLERS)
+    for name, cls in samplers.SAMPLERS.items():
+        counts = [s.spp for s in sweep if s.sampler == name and "sampler" in s.groups]
+        assert counts == ([1] * 4 if cls.refines else cls.sweep_spp([1, 4, 16]))   # adaptive: 2 levels x 2 thresholds
+    with pytest.raises(ValueError, match="samplers: expected names from center, regular, .*got poisson"):
+        study.pattern_settings(samplers=("center", "poisson"))
+    with pytest.raises(ValueError, match="base_spp: must be a square number .* got 8"):
+        study.pattern_settings(base_spp=8)
+    from rtref.study.report import _style
+
+    styles = [_style(name) for name in samplers.SAMPLERS]
+    assert len(set(styles)) == len(styles)
+    rows = [{"sampler": name, "groups": "sampler"} for name in ("jittered", "gone", "center", "jittered")]
+    assert study.samplers_of(rows) == ["center", "jittered", "gone"]     # the registry's order, then the rest
+
+
 def test_sample_knobs_pick_up_distributed_settings(monkeypatch):
     """A ``*_samples`` render setting joins the sweep when its effect is called for; so does a registered knob."""
 

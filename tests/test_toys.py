@@ -238,6 +238,9 @@ def test_plan_effects_of_the_toys(toys):
     assert rtref.plan_effects(scene, sampler="diagonal", spp=4) == {"shadows", "soft_shadows", "reflection",
                                                                      "supersampling"}
     assert rtref.plan_effects(scene, sampler="diagonal", spp=1) == rtref.plan_effects(scene)
+    d = toy_scene()
+    d["lights"][0]["falloff"] = "inverse_square"
+    assert "attenuation" in rtref.plan_effects(rtref.load_scene(d))
 
 
 @SCENE_FORMAT_COPIES_SAMPLERS

@@ -35,7 +35,8 @@ class Light(ABC):
 
     Class attributes: ``type_name`` (the scene format's ``type``), ``record`` (the scene's
     dataclass), ``delta`` (True: one direction per shading point, no samples drawn),
-    ``stand_in``.
+    ``stand_in``; what a tool needs to know of a light beyond these it asks the class
+    (:meth:`falls_off`).
     """
 
     type_name: ClassVar[str]
@@ -50,6 +51,12 @@ class Light(ABC):
         self.dtype = np.dtype(dtype)
         self.color = np.asarray(light.color, dtype=self.dtype) * light.intensity   # I
         self.samples = getattr(light, "samples", 1)
+
+    @staticmethod
+    def falls_off(light) -> bool:
+        """Whether the light of record ``light`` falls off with distance as ``1 / r^2`` (the plan's
+        ``attenuation``); a light without a ``falloff`` key (a directional light) does not."""
+        return False
 
     @property
     def kind(self) -> str:

@@ -91,13 +91,17 @@ class AreaLight(Light):
         self.kappa = self.area / float(exact.projected_area(0))
         self.extent = exact.bounding_sphere(0)[1]
         self.center = np.asarray(light.position, dtype=self.dtype)
-        self.exponent = 2 if light.falloff == "inverse_square" else 0
+        self.exponent = 2 if self.falls_off(light) else 0
         self._corners = {}
 
     @staticmethod
     def emitter(light):
         """The shape record of the light's surface."""
         raise NotImplementedError
+
+    @staticmethod
+    def falls_off(light):
+        return light.falloff == "inverse_square"
 
     def points(self, uv: np.ndarray):
         """Points ``Q(u)`` (..., 3) on the light and its unit normals there, for ``uv`` (..., 2).

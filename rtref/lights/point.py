@@ -43,12 +43,16 @@ class PointLight(DeltaLight):
     type_name = "point"
     record = model.PointLight
 
+    @staticmethod
+    def falls_off(light):
+        return light.falloff == "inverse_square"
+
     def seen_from(self, point: np.ndarray) -> LightSample:
         """The direction, distance and falloff from each of the shading points ``point`` (N, 3)."""
         to_light = np.asarray(self.light.position, dtype=point.dtype) - point
         r = norm(to_light)
         L = to_light / np.where(r > 0, r, 1)[:, None]
-        falloff = 1 / (r * r) if self.light.falloff == "inverse_square" else None
+        falloff = 1 / (r * r) if self.falls_off(self.light) else None
         return LightSample(L, r, falloff)
 
 

@@ -81,7 +81,7 @@ _LAZY = {
     "reference_image": "reference", "scene_hash": "reference",
     "image_errors": "measure", "measure_setting": "measure",
     "COLUMNS": "rows", "read_rows": "rows",
-    "fit_slopes": "analysis", "pareto_front": "analysis", "best_within_budget": "analysis",
+    "fit_slopes": "analysis", "samplers_of": "analysis", "pareto_front": "analysis", "best_within_budget": "analysis",
     "markdown_table": "report", "plot_error_vs_time": "report", "plot_costs": "report",
     "add_study_parser": "command",
 }

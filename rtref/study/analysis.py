@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from rtref.samplers import SAMPLERS
 from rtref.study.model import Setting
 
 __all__ = ["CLOCKS", "fit_slopes", "pareto_front", "best_within_budget", "costs_at_least", "eligible",
@@ -21,8 +22,9 @@ def finite(*values) -> bool:
 
 
 def samplers_of(rows: Sequence[dict]) -> list[str]:
-    """The samplers of the ``sampler`` group's rows, in the order they first appear (the sweep's)."""
-    return list(dict.fromkeys(r["sampler"] for r in rows if "sampler" in r["groups"].split("+")))
+    """The samplers of the ``sampler`` group's rows, in the registry's order (any it no longer holds last)."""
+    names, order = dict.fromkeys(r["sampler"] for r in rows if "sampler" in r["groups"].split("+")), list(SAMPLERS)
+    return sorted(names, key=lambda s: order.index(s) if s in order else len(order))
 
 
 def fit_slopes(rows: Sequence[dict], x: str = "seconds", y: str = "rmse") -> dict[str, float]:
