@@ -1,8 +1,9 @@
 """Regenerate the key reference in ``docs/scene_format.md`` from the scene's records.
 
 Every key's type, range, default, unit and meaning is read from the field metadata of
-the records of ``rtref.scene.model`` (the same metadata the loader checks with), and the
-light and object types from ``rtref.scene.record_types`` (the registries). Run from the repository
+the records of ``rtref.scene.model`` (the same metadata the loader checks with), the
+light and object types from ``rtref.scene.record_types`` and the pixel samplers from
+``rtref.samplers.SAMPLERS`` (the registries). Run from the repository
 root::
 
     python docs/make_scene_format.py          # rewrite the reference in place
@@ -90,10 +91,24 @@ def _typed_table(kind: str) -> list[str]:
     return _lines(["key", "type", "default", "taken by", "unit", "meaning"], rows)
 
 
+def _summary(cls) -> str:
+    """The first line of a class's docstring, its ````code```` in Markdown's backticks."""
+    return (cls.__doc__ or "").strip().splitlines()[0].replace("``", "`")
+
+
+def _samplers_table() -> list[str]:
+    """The pixel samplers of the registry (``sampler``), each with the first line of its class's docstring."""
+    from rtref.samplers import SAMPLERS
+
+    return _lines(["`sampler`", "where the samples of a pixel go"],
+                  [[f'`"{name}"`', _summary(cls)] for name, cls in SAMPLERS.items()])
+
+
 def reference() -> str:
     """The generated reference: one table per section."""
     parts = [
         ("### `[render]`", _table(model.RenderSettings)),
+        ("### `sampler = \"...\"` (in `[render]`)", _samplers_table()),
         ("### `[camera]`", _table(model.Camera)),
         ("### `[materials.NAME]`", _table(model.Material)),
         ("### `checker = { ... }` (in a material)", _table(model.Checker)),

@@ -355,27 +355,23 @@ def test_the_scene_docs_list_the_toys_keys(toys):
     assert '"tile"' in objects and "| `faces_up` | boolean |" in objects and "the side of the square" in objects
     assert '"panel"' in lights and "the side of the square light" in lights
     assert "rect, disk, sphere, panel" in lights        # the area lights' shared keys, taken by the toy too
+    samplers = text.split("### `sampler = ")[1].split("### ")[0]
+    assert '| `"diagonal"` | `spp` samples evenly spaced on each pixel\'s diagonal' in samplers
 
 
-def test_the_command_line_offers_the_toy_sampler(toys):
-    from rtref.cli import build_parser
+def test_the_command_line_offers_the_toy_sampler(toys, tmp_path, capsys):
+    from rtref.cli import build_parser, main
 
-    args = build_parser().parse_args(["render", "toy.toml", "--sampler", "diagonal"])
-    assert args.sampler == "diagonal"
-    study = build_parser().parse_args(["study", "toy.toml", "--samplers", "center,diagonal"])
-    assert study.samplers == "center,diagonal"
-    assert "diagonal" in build_parser().format_help() or "diagonal" in _subcommand_help("study")
-
-
-def _subcommand_help(name: str) -> str:
-    from rtref.cli import build_parser
-
-    parser = build_parser()
-    sub = next(a for a in parser._actions if a.dest == "command")
-    return sub.choices[name].format_help()
+    assert build_parser().parse_args(["render", "toy.toml", "--sampler", "diagonal"]).sampler == "diagonal"
+    assert main(["study", "--pattern", "edge", "--size", "16x12", "--max-spp", "4", "--samplers", "center,diagonal",
+                 "--repeat", "1", "--no-memory", "--quiet", "-o", str(tmp_path)]) == 0
+    assert "diagonal  slope" in capsys.readouterr().out
+    assert "| sampler | diagonal 4 |" in (tmp_path / "study.md").read_text()
 
 
 @SCENE_FORMAT_COPIES_SAMPLERS
 def test_the_scene_format_takes_the_toy_sampler(toys):
     assert rtref.load_scene(toy_scene(sampler="diagonal", spp=4)).render.sampler == "diagonal"
-    assert '"diagonal"' in _scene_format_generator().reference().split("### `[camera]`")[0]
+    sampler_key = next(line for line in _scene_format_generator().reference().splitlines()
+                       if line.startswith("| `sampler` |"))
+    assert '"diagonal"' in sampler_key
