@@ -67,7 +67,7 @@ STAGES = {
     "shading (Phong)": "shade",
     "secondary rays (spawn)": "spawn",
     "eye rays": "eye_rays",
-    "sampling": "pixel_samples",
+    "sampling": "fixed_positions",
     "film (box filter)": "box_filter",
 }
 
