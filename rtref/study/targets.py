@@ -3,9 +3,9 @@
 Each is a :class:`rtref.study.model.Target`: a ``name``, a ``hash`` (its identity: rows with
 another hash are not resumed), a ``reference_hash``, ``effects()``, ``reference()`` (the
 image every row is compared with) and ``runner(setting)``, a function that renders the
-setting once and returns ``(image, rays by kind, mean samples per pixel)``. Rendering a setting needs
-nothing but the target and the setting, so rows can be measured in any order, or
-elsewhere.
+setting once and returns ``(image, rays by kind, mean samples per pixel)``. Rendering a
+setting needs nothing but the target and the setting, so rows can be measured in any
+order, or elsewhere.
 """
 
 from __future__ import annotations
