@@ -41,10 +41,7 @@ KNOWN_AGAINST_THE_ORDER = {
 }
 
 #: Module cycles that the source still has: each is to be removed by the change that breaks it.
-KNOWN_CYCLES = [
-    # The study's settings and targets name each other (targets' types under TYPE_CHECKING).
-    ["rtref.study.settings", "rtref.study.targets"],
-]
+KNOWN_CYCLES: list[list[str]] = []
 
 
 def _is_under(name: str, packages) -> bool:

@@ -34,18 +34,29 @@ class Light(ABC):
     """One light of a scene, in the render's dtype.
 
     Class attributes: ``type_name`` (the scene format's ``type``), ``record`` (the scene's
-    dataclass), ``delta`` (True: one direction per shading point, no samples drawn).
+    dataclass), ``delta`` (True: one direction per shading point, no samples drawn),
+    ``stand_in``; what a tool needs to know of a light beyond these it asks the class
+    (:meth:`falls_off`).
     """
 
     type_name: ClassVar[str]
     record: ClassVar[type]
     delta: ClassVar[bool]
+    stand_in: ClassVar[str | None] = None
+    """The type of the delta light that takes this light's place, with the keys they share, where
+    soft shadows are switched off (the study's ``soft_shadows`` switch); None: none does."""
 
     def __init__(self, light, dtype, kernels=None):
         self.light = light
         self.dtype = np.dtype(dtype)
         self.color = np.asarray(light.color, dtype=self.dtype) * light.intensity   # I
         self.samples = getattr(light, "samples", 1)
+
+    @staticmethod
+    def falls_off(light) -> bool:
+        """Whether the light of record ``light`` falls off with distance as ``1 / r^2`` (the plan's
+        ``attenuation``); a light without a ``falloff`` key (a directional light) does not."""
+        return False
 
     @property
     def kind(self) -> str:

@@ -287,9 +287,10 @@ class Bool:
 
 @dataclasses.dataclass(frozen=True)
 class Choice:
-    """One of a fixed set of strings."""
+    """One of a set of strings: a tuple, or a registry (a dict read at each check, so that a
+    name registered after the records were defined is known)."""
 
-    options: tuple[str, ...]
+    options: tuple[str, ...] | Mapping[str, Any]
 
     def check(self, value: Any, path: str) -> str:
         if isinstance(value, str) and value in self.options:

@@ -3,7 +3,10 @@
 ``LIGHTS`` is the registry: the scene format's light ``type`` -> its class, the *source*
 that the renderer makes of each light's record (``PointSource`` of a ``PointLight``). Delta
 lights (point, directional) are in :mod:`rtref.lights.point`; area lights, which emit from
-the surface of a shape, in :mod:`rtref.lights.area`. Each record is beside its source.
+the surface of a shape, in :mod:`rtref.lights.area`. Each record is beside its source. The
+scene loader, the renderer, :func:`rtref.plan_effects`, the viewer, the study and the
+generated docs read the registry; adding a light is a class (its record, ``delta``, and what
+else :class:`rtref.base.light.Light` declares) and one line below.
 """
 
 from rtref.lights.area import DiskSource, RectSource, SphereSource

@@ -34,7 +34,7 @@ from rtref.camera import Camera
 from rtref.lights.area import DiskLight, RectLight, SphereLight
 from rtref.lights.point import DirectionalLight, PointLight
 from rtref.materials.phong import Material
-from rtref.samplers import SAMPLERS as PIXEL_SAMPLERS
+from rtref.samplers import SAMPLERS
 from rtref.shapes.mesh import MeshObject
 from rtref.shapes.planar import Disk, Plane, Rect
 from rtref.shapes.prism import Prism
@@ -44,10 +44,6 @@ __all__ = ["RenderSettings", "Scene", "LightRecord", "ObjectRecord", "TypedSecti
 
 
 # --------------------------------------------------------------------------- render, the unions of records
-
-
-SAMPLERS = tuple(PIXEL_SAMPLERS)
-"""The names of ``sampler``: the registry of pixel samplers, ``rtref.samplers.SAMPLERS``."""
 
 
 @dataclass(frozen=True)
@@ -60,8 +56,8 @@ class RenderSettings(Record):
         "samples per pixel: 1 with `sampler = \"center\"`, a square number (n x n grid) "
         "with `\"regular\"`; the adaptive sampler chooses its own"))
     sampler: str = key("center", check=Choice(SAMPLERS), doc=(
-        "where the samples of a pixel go: its centre, a regular grid, uniform random, "
-        "jittered (one random sample per grid cell), or adaptive (see `adaptive_*`)"))
+        "where the samples of a pixel go: one of the registered pixel samplers (the table "
+        "below); the adaptive sampler reads `adaptive_*`"))
     max_depth: int = key(5, check=count(0, 64), doc=(
         "recursion depth: 0 = eye rays and local shading only, no reflection or "
         "transmission rays"))
@@ -92,7 +88,7 @@ class RenderSettings(Record):
 
     def checked(self, path: str, table: Mapping) -> RenderSettings:
         """The settings must agree: ``spp`` with the sampler (each sampler says), the levels."""
-        problem = PIXEL_SAMPLERS[self.sampler].spp_problem(self.spp)
+        problem = SAMPLERS[self.sampler].spp_problem(self.spp)
         if problem:
             raise Invalid(join(path, "spp"), problem)
         if self.adaptive_min_level > self.adaptive_max_level:
