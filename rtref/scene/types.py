@@ -15,7 +15,7 @@ def record_types(kind: str) -> dict[str, type]:
     """The record class of each type name of ``kind`` ("lights" or "objects"), in registry order.
 
     >>> list(record_types("objects"))
-    ['sphere', 'plane', 'rect', 'disk', 'prism']
+    ['sphere', 'plane', 'rect', 'disk', 'prism', 'mesh']
     """
     if kind == "objects":
         from rtref.shapes import SHAPES as registry

@@ -53,7 +53,7 @@ def psnr(rendered, reference, data_range: float = 1.0) -> float:
 
     Examples
     --------
-    >>> psnr(np.full(4, 0.6), np.full(4, 0.5))   # an error of 0.1 everywhere: 20 dB
+    >>> round(psnr(np.full(4, 0.6), np.full(4, 0.5)), 9)   # an error of 0.1 everywhere: 20 dB
     20.0
     """
     from skimage.metrics import peak_signal_noise_ratio

@@ -80,7 +80,7 @@ def hero_wavelengths(u, heroes: int = HEROES):
     --------
     >>> lam = hero_wavelengths(np.array([0.5]))
     >>> lam.shape, round(float(lam[0, 0]), 3)
-    ((1, 3), 546.824)
+    ((1, 8), 546.824)
     """
     u = np.asarray(u, dtype=np.float64)
     rotated = np.mod(u[:, None] + np.arange(heroes) / heroes, 1.0)
