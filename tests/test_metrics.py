@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from rtref.homework.checks.render import image_metrics, srgb
+from rtref.film import encode_srgb
+from rtref.homework.checks.render import srgb_comparison
 from rtref.signals import metrics
 
 
@@ -72,14 +73,32 @@ def test_error_measures_put_a_constant_error_in_the_structured_part():
     assert m["structured"] == pytest.approx(0.2) and m["noise"] == pytest.approx(0.0, abs=1e-12)
 
 
-def test_the_graders_metrics_are_taken_in_srgb():
+def test_image_errors_take_the_rendered_image_first():
+    reference = np.zeros((16, 16, 3))
+    rendered = reference.copy()
+    rendered[::2, :, 1] = 0.5                                       # stripes along the rows: aliasing
+    m = metrics.image_errors(rendered, reference)
+    assert m["rmse"] == metrics.rmse(rendered, reference) and m["psnr"] == metrics.psnr(rendered, reference)
+    assert m["ssim"] == metrics.ssim(rendered, reference)
+    luminance = metrics.error_measures(rendered @ np.asarray(metrics.LUMINANCE), reference[..., 0])
+    assert m["aliasing"] == luminance["peak_to_mean"] and m["noise"] == luminance["noise"]
+    assert m["aliasing"] > 10 * m["aliasing_noise"]
+    with pytest.raises(ValueError, match=r"rendered: expected the reference's shape \(16, 16, 3\), got \(8, 16, 3\)"):
+        metrics.image_errors(rendered[:8], reference)
+
+
+def test_the_graders_metrics_are_taken_in_8_bit_srgb():
     rng = np.random.default_rng(1)
     reference = rng.random((10, 12, 3))
-    same = image_metrics(reference, reference.copy())
+    reference[2, 3] = 0.5                                           # level 188
+    same = srgb_comparison(reference.copy(), reference)
     assert same["psnr"] == math.inf and same["ssim"] == pytest.approx(1.0) and same["max_error"] == 0
     broken = reference.copy()
     broken[2, 3] = np.nan
-    m = image_metrics(reference, broken)
+    broken[5, 5] = reference[5, 5] + 1e-9                          # below half a level: not seen
+    m = srgb_comparison(broken, reference)
     assert m["nonfinite"] == 1
-    a, b = srgb(reference), srgb(np.nan_to_num(broken))            # NaN compared as black
+    a, b = encode_srgb(reference) / 255, encode_srgb(np.nan_to_num(broken)) / 255     # NaN compared as black
     assert m["psnr"] == pytest.approx(10 * math.log10(1 / np.mean((a - b) ** 2)), rel=1e-12)
+    assert m["max_error"] == np.abs(a - b).max() and m["errors"][1] == 0
+    assert m["max_error"] == 188 / 255 and m["differ"] == 1 / 120   # one pixel of 120 is off

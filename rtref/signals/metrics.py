@@ -3,10 +3,13 @@
 - :func:`rmse`, :func:`psnr` and :func:`ssim` (scikit-image's PSNR and SSIM underneath);
 - :func:`aliasing_measure`, the peak-to-mean ratio of the error's power spectrum, with
   :func:`noise_peak_to_mean` its value for white noise, and :func:`error_measures`, the
-  error split into a structured (low-passed) part and noise.
+  error split into a structured (low-passed) part and noise;
+- :func:`image_errors`, all of them at once: what the study records of each setting and
+  what the grader compares a student's render by.
 
-Every function takes the reference and the rendered image as arrays of the same shape.
-scikit-image and SciPy are imported by the functions that use them.
+Every function takes the rendered image first and the reference second
+(``rendered, reference``), as arrays of the same shape. scikit-image and SciPy are
+imported by the functions that use them.
 """
 
 from __future__ import annotations
@@ -22,7 +25,12 @@ __all__ = [
     "aliasing_measure",
     "noise_peak_to_mean",
     "error_measures",
+    "image_errors",
+    "LUMINANCE",
 ]
+
+LUMINANCE = (0.2126, 0.7152, 0.0722)
+"""Rec. 709 weights of linear RGB: :func:`image_errors` takes the aliasing measures on the luminance."""
 
 
 # --------------------------------------------------------------------------- distance
@@ -174,3 +182,55 @@ def error_measures(rendered, reference, sigma: float = 2.0) -> dict:
         "peak_to_mean": aliasing_measure(rendered, reference),
         "noise_peak_to_mean": noise_peak_to_mean(e.shape),
     }
+
+
+# --------------------------------------------------------------------------- all at once
+
+
+def image_errors(rendered, reference, sigma: float = 2.0, data_range: float = 1.0) -> dict:
+    """RMSE, PSNR, SSIM and the aliasing measure of ``rendered`` against ``reference``.
+
+    Parameters
+    ----------
+    rendered, reference : array_like, shape (H, W) or (H, W, 3)
+        Linear values (or sRGB values in ``[0, 1]``), white = ``data_range``.
+    sigma : float
+        The low-pass of :func:`error_measures`, pixels.
+    data_range : float
+
+    Returns
+    -------
+    dict
+        ``rmse``; ``psnr`` ``= 20 log10(data_range / rmse)`` dB (inf for a perfect image,
+        :func:`psnr`); ``ssim`` (:func:`ssim`, colour channels averaged); ``aliasing``, the
+        peak-to-mean ratio of the error's power spectrum (:func:`aliasing_measure`) and
+        ``aliasing_noise`` its value for white noise; ``structured`` and ``noise``, the RMS
+        of the error's low-passed part and of the rest. The aliasing measures are taken on
+        the luminance (:data:`LUMINANCE`) of a colour image.
+
+    Raises
+    ------
+    ValueError
+        If the shapes differ.
+
+    Notes
+    -----
+    A high ``aliasing`` with respect to ``aliasing_noise`` means that the error is
+    periodic (aliasing), a value near it that the error is noise.
+
+    Examples
+    --------
+    >>> m = image_errors(np.full((8, 8), 0.75), np.full((8, 8), 0.5))   # 0.25 everywhere
+    >>> m["rmse"], round(m["psnr"], 4), m["structured"], m["noise"]
+    (0.25, 12.0412, 0.25, 0.0)
+    """
+    image = np.asarray(rendered, dtype=np.float64)
+    ref = np.asarray(reference, dtype=np.float64)
+    if image.shape != ref.shape:
+        raise ValueError(f"rendered: expected the reference's shape {ref.shape}, got {image.shape}")
+    out = {"rmse": rmse(image, ref), "psnr": psnr(image, ref, data_range), "ssim": ssim(image, ref, data_range)}
+    if image.ndim == 3:
+        image, ref = image @ np.asarray(LUMINANCE), ref @ np.asarray(LUMINANCE)
+    m = error_measures(image, ref, sigma)
+    return {**out, "aliasing": m["peak_to_mean"], "aliasing_noise": m["noise_peak_to_mean"],
+            "structured": m["structured"], "noise": m["noise"]}

@@ -1,4 +1,8 @@
-"""Measuring one setting: wall time, rays by kind, peak memory, and the error against the reference."""
+"""Measuring one setting: wall time, rays by kind, peak memory, and the error against the reference.
+
+The error is :func:`rtref.signals.metrics.image_errors` of the setting's image against the
+reference (the image first), in linear values; it is also ``rtref.study.image_errors``.
+"""
 
 from __future__ import annotations
 
@@ -8,62 +12,10 @@ import math
 import numpy as np
 
 from rtref.bench.timing import peak_memory_mib, repeat_timed
+from rtref.signals.metrics import image_errors
 from rtref.study.settings import Setting
 
 __all__ = ["image_errors", "measure_setting"]
-
-DATA_RANGE = 1.0
-"""The white of the linear images: PSNR and SSIM are computed for values in ``[0, 1]``."""
-
-LUMINANCE = (0.2126, 0.7152, 0.0722)
-"""Rec. 709 weights of linear RGB: the aliasing measure is taken on the luminance."""
-
-
-def image_errors(image, reference, sigma: float = 2.0) -> dict:
-    """RMSE, PSNR, SSIM and the aliasing measure of ``image`` against ``reference``.
-
-    Parameters
-    ----------
-    image, reference : ndarray, shape (H, W) or (H, W, 3)
-        Linear values, white = 1.
-    sigma : float
-        The low-pass of :func:`rtref.signals.metrics.error_measures`, pixels.
-
-    Returns
-    -------
-    dict
-        ``rmse``; ``psnr`` ``= 20 log10(1 / rmse)`` dB (inf for a perfect image,
-        :func:`rtref.signals.metrics.psnr`); ``ssim`` (:func:`rtref.signals.metrics.ssim`,
-        data range 1, colour channels averaged); ``aliasing``, the peak-to-mean ratio of the
-        error's power spectrum (:func:`rtref.signals.metrics.aliasing_measure`) and
-        ``aliasing_noise`` its value for white noise; ``structured`` and ``noise``, the RMS
-        of the error's low-passed part and of the rest. The aliasing measures are taken on the luminance.
-
-    Notes
-    -----
-    A high ``aliasing`` with respect to ``aliasing_noise`` means that the error is
-    periodic (aliasing), a value near it that the error is noise.
-    """
-    from rtref.signals import metrics
-
-    img = np.asarray(image, dtype=np.float64)
-    ref = np.asarray(reference, dtype=np.float64)
-    if img.shape != ref.shape:
-        raise ValueError(f"image: expected the reference's shape {ref.shape}, got {img.shape}")
-    rmse = metrics.rmse(img, ref)
-    psnr, ssim = metrics.psnr(img, ref, DATA_RANGE), metrics.ssim(img, ref, DATA_RANGE)
-    if img.ndim == 3:
-        img, ref = img @ np.asarray(LUMINANCE), ref @ np.asarray(LUMINANCE)
-    m = metrics.error_measures(img, ref, sigma)
-    return {
-        "rmse": rmse,
-        "psnr": psnr,
-        "ssim": ssim,
-        "aliasing": m["peak_to_mean"],
-        "aliasing_noise": m["noise_peak_to_mean"],
-        "structured": m["structured"],
-        "noise": m["noise"],
-    }
 
 
 def _spectral_columns(target, setting: Setting, mean_spp: float) -> dict:

@@ -1,7 +1,7 @@
 """Render comparison: a scene rendered with the student's kernels against rtref's render.
 
-Both renders are tiny (tens of pixels on a side) and compared in sRGB, the way the images
-are seen, with scikit-image's PSNR and SSIM (:mod:`rtref.signals.metrics`). A correct
+Both renders are tiny (tens of pixels on a side) and compared in 8-bit sRGB, the way the
+images are seen, with scikit-image's PSNR and SSIM (:func:`srgb_comparison`). A correct
 implementation differs from rtref's only by rounding (PSNR of 60 dB or more); a wrong one
 shows as wrong pixels. The student's render gets the student's functions as its kernels
 (:func:`rtref.homework.kernels.kernels_of`), and the check makes sure that the render called
@@ -26,33 +26,32 @@ def scene_path(name: str) -> Path:
     return TEMPLATE_SCENES / name
 
 
-def image_metrics(reference: np.ndarray, image: np.ndarray) -> dict:
-    """PSNR (dB) and SSIM of ``image`` against ``reference`` (linear RGB), and the bad pixels.
+def srgb_comparison(rendered: np.ndarray, reference: np.ndarray) -> dict:
+    """``rendered`` against ``reference`` (linear RGB) as they are seen: both in 8-bit sRGB.
 
-    Both are encoded to sRGB in ``[0, 1]`` first (data range 1); NaN and infinite pixels are
-    counted and compared as black. :func:`rtref.signals.metrics.psnr` is ``inf`` for equal
-    images, :func:`rtref.signals.metrics.ssim` uses a window of 7 pixels (smaller for a
-    smaller image).
+    Both are encoded by :func:`rtref.film.encode_srgb` (the encoding of a saved PNG);
+    NaN and infinite pixels of ``rendered`` are counted and compared as black.
+
+    Returns
+    -------
+    dict
+        :func:`rtref.signals.metrics.image_errors` of the two, taken on the levels divided
+        by 255 (``psnr`` is ``inf`` for equal images; ``ssim`` uses a window of 7 pixels,
+        smaller for a smaller image); ``nonfinite``, the count of NaN or infinite pixels;
+        ``errors``, each pixel's largest channel difference in ``[0, 1]``, largest first;
+        ``max_error``, the largest; ``differ``, the fraction of pixels more than 2 of 255
+        levels off.
     """
-    from rtref.signals import metrics
+    from rtref.film import encode_srgb
+    from rtref.signals.metrics import image_errors
 
-    bad = ~np.isfinite(image).all(axis=-1)
-    clean = np.where(bad[..., None], 0.0, image)
-    a, b = srgb(reference), srgb(clean)
-    error = np.abs(a - b).max(axis=-1)
-    return {"psnr": metrics.psnr(b, a), "ssim": metrics.ssim(b, a), "nonfinite": int(bad.sum()),
-            "differ": float(np.mean(error > 2 / 255)), "max_error": float(error.max()), "errors": np.sort(error.ravel())[::-1]}
-
-
-def srgb(linear) -> np.ndarray:
-    """The sRGB transfer function on linear values clipped to ``[0, 1]``.
-
-    ``V = 12.92 L`` for ``L <= 0.0031308``, else ``1.055 L^(1/2.4) - 0.055``: the curve of
-    :func:`rtref.film.encode_srgb`, written out here because the grader's worker would
-    otherwise import colour-science (seconds) for two lines.
-    """
-    x = np.clip(np.asarray(linear, np.float64), 0, 1)
-    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+    bad = ~np.isfinite(rendered).all(axis=-1)
+    seen = encode_srgb(np.where(bad[..., None], 0.0, rendered)).astype(np.int16)
+    expected = encode_srgb(reference).astype(np.int16)
+    levels = np.abs(seen - expected).max(axis=-1)
+    return {**image_errors(seen / 255, expected / 255), "nonfinite": int(bad.sum()),
+            "differ": float(np.mean(levels > 2)), "max_error": float(levels.max() / 255),
+            "errors": np.sort(levels.ravel())[::-1] / 255}
 
 
 def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_min: float = 0.98,
@@ -122,7 +121,7 @@ def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_
         raise RuntimeError(f"render check of {scene}: the render did not use the student's {', '.join(functions)} "
                            f"(replaced: {', '.join(sorted(replaced)) or 'none'})")
     fallbacks = [f.name for f in used if f.mode == "reference"]
-    m = image_metrics(reference, image)
+    m = srgb_comparison(image, reference)
     measured = f"PSNR {m['psnr']:.1f} dB, SSIM {m['ssim']:.3f}"
     what = f"{scene} at {width}x{height}"
     if fallbacks:
