@@ -64,10 +64,13 @@ def without_monitor(bar_class):
 
 def render_png(image) -> bytes:
     """PNG bytes of a linear ``(H, W, 3)`` image, encoded to 8-bit sRGB (``rtref.film.encode_srgb``)."""
-    import imageio.v3 as iio
+    import io
 
-    from rtref.film import encode_srgb
-    return iio.imwrite("<bytes>", encode_srgb(image), extension=".png")
+    from rtref.film import encode_srgb, write_8bit
+
+    png = io.BytesIO()
+    write_8bit(png, encode_srgb(image))
+    return png.getvalue()
 
 
 def rays_caption(rays: dict) -> str:

@@ -14,7 +14,7 @@ import numpy as np
 
 from rtref.util.arguments import check_rows, check_size
 
-__all__ = ["pixel_sums", "box_filter", "accumulate", "encode_srgb", "check_image_path", "save_image", "write_atomically", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
+__all__ = ["pixel_sums", "box_filter", "accumulate", "encode_srgb", "check_image_path", "save_image", "write_8bit", "write_atomically", "LINEAR_SUFFIXES", "DISPLAY_SUFFIXES"]
 
 DISPLAY_SUFFIXES = (".png", ".jpg", ".jpeg")
 LINEAR_SUFFIXES = (".npy", ".tif", ".tiff")
@@ -198,7 +198,17 @@ def _write(tmp: str, suffix: str, linear: np.ndarray) -> None:
         import tifffile
 
         tifffile.imwrite(tmp, np.ascontiguousarray(linear, dtype=np.float32), photometric="rgb")
-    else:   # Pillow itself: imageio's writer loads every format plugin of Pillow (50 ms a run)
-        from PIL import Image
+    else:
+        write_8bit(tmp, encode_srgb(linear), "PNG" if suffix == ".png" else "JPEG")
 
-        Image.fromarray(encode_srgb(linear)).save(tmp, format="PNG" if suffix == ".png" else "JPEG")
+
+def write_8bit(file, pixels: np.ndarray, format: str = "PNG") -> None:
+    """Write 8-bit pixels, ``(H, W, 3)`` uint8, as a PNG (or a ``"JPEG"``) into ``file``.
+
+    ``file`` is a path or a binary file object (``io.BytesIO`` for the bytes of a notebook's
+    inline image). The one image writer of rtref: Pillow itself, because imageio's writer
+    loads every format plugin of Pillow (50 ms a run).
+    """
+    from PIL import Image
+
+    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(file, format=format)

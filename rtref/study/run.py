@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from rtref.display import progress_bar
 from rtref.study.analysis import CLOCKS, best_within_budget, costs_at_least, eligible, fit_slopes, pareto_front
 from rtref.study.remote import measure_rows_here, measure_rows_on_cluster
 from rtref.study.report import label, markdown_table, plot_costs, plot_error_vs_time, slopes_table
@@ -56,20 +57,6 @@ class StudyResult:
     markdown: str
 
 
-def _progress(total: int, initial: int, enabled: bool):
-    from rtref.display import in_notebook, without_monitor
-
-    if in_notebook():
-        from tqdm.auto import tqdm
-
-        return without_monitor(tqdm)(total=total, initial=initial, desc="study", unit="setting",
-                                     disable=not enabled, leave=True)
-    from tqdm import tqdm
-
-    return without_monitor(tqdm)(total=total, initial=initial, desc="study", unit="setting",
-                                 file=sys.stderr, disable=not enabled, dynamic_ncols=True, leave=True)
-
-
 def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, memory: bool = True,
               budget: float | None = None, clock: str = "wall", progress: bool = False,
               plots: bool = True, fresh: bool = False, workers: int = 1,
@@ -96,7 +83,8 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
         wall time (default), or the median CPU time of the process, which stays steady
         when other work shares the machine (both are in the table and the CSV).
     progress : bool
-        A progress bar on stderr.
+        A progress bar (:func:`rtref.display.progress_bar`: in a notebook, or on stderr when
+        it is a terminal).
     plots : bool
     fresh : bool
         Ignore the rows of an earlier run.
@@ -147,7 +135,8 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
 
     try:
         reference = target.reference(workers, scheduler) if todo else None
-        bar = _progress(len(settings), len(settings) - len(todo), progress)
+        bar = progress_bar(len(settings), "study", "setting", progress, initial=len(settings) - len(todo),
+                           leave=True, dynamic_ncols=True)
         try:
             for setting, row in _rows(target, todo, reference, skip, repeat=repeat, memory=memory,
                                       scheduler=scheduler):
@@ -157,10 +146,12 @@ def run_study(target, settings: Sequence[Setting], out_dir, *, repeat: int = 3, 
                     row["groups"] = "+".join(setting.groups)
                     done[setting.key] = log.append(row)
                     computed += 1
-                bar.set_postfix_str(setting.key, refresh=False)
-                bar.update()
+                if bar:
+                    bar.set_postfix_str(setting.key, refresh=False)
+                    bar.update()
         finally:
-            bar.close()
+            if bar:
+                bar.close()
     except KeyboardInterrupt:
         print(f"study: interrupted; {len(done)} of {len(settings)} settings are in {csv_path} "
               f"and a new run resumes from them", file=sys.stderr)
