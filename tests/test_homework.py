@@ -21,16 +21,17 @@ import numpy as np
 import pytest
 
 import rtref
-from rtref.homework import assignments, grader, plugin, scaffold
+from rtref.homework import assignments, grader, scaffold, student_folder
 from rtref.homework import kernels as hw_kernels
 from rtref.homework.kernels import student_functions, student_kernels
 from rtref.homework.checks.render import scene_path
+from rtref.homework.errors import HomeworkError
 
 FAST = dict(max_examples=8, render_scale=0.5)  # the grader's settings for end-to-end runs here
 
 # --------------------------------------------------------------------------- submissions
 
-REFERENCE = """from rtref.homework.plugin import reference_functions as _reference
+REFERENCE = """from rtref.homework.reference_functions import reference_functions as _reference
 globals().update({{k: v for k, v in _reference().items() if k in {names!r}}})
 """
 
@@ -88,7 +89,7 @@ BUGS = {  # name: (assignment, source, [(find, replace)])
 def write_student(folder: Path, assignment: str, source: str) -> Path:
     a = assignments.get_assignment(assignment)
     folder.mkdir(parents=True, exist_ok=True)
-    (folder / plugin.MARKER).write_text(f'assignment = "{a.name}"\nmodule = "{a.module}"\n')
+    (folder / student_folder.MARKER).write_text(f'assignment = "{a.name}"\nmodule = "{a.module}"\n')
     (folder / a.module).write_text(source)
     return folder
 
@@ -109,8 +110,8 @@ def run_here(folder: Path, only=(), max_examples: int = 30) -> dict:
     """Run the checks of a folder in this process (as the worker does); rows by check id."""
     from rtref.homework.worker import run_check
 
-    a, path = plugin.read_marker(folder)
-    module = plugin.import_path(path)
+    a, path = student_folder.read_marker(folder)
+    module = student_folder.import_path(path)
     job = {"timeout": 30.0, "max_examples": max_examples, "render_scale": 0.5}
     rows = {}
     with np.errstate(all="ignore"), warnings.catch_warnings():  # as in the worker: student code may warn
@@ -176,20 +177,20 @@ def test_new_writes_a_student_folder(tmp_path, name):
     folder = tmp_path / "hw"
     written = scaffold.new_folder(name, folder)
     names = {p.relative_to(folder).as_posix() for p in written}
-    assert {a.module, f"test_{a.module}", "README.md", plugin.MARKER} <= names
+    assert {a.module, f"test_{a.module}", "README.md", student_folder.MARKER} <= names
     assert {f"scenes/{s}" for s in a.scenes} <= names
     for scene in a.scenes:
         rtref.load_scene(folder / "scenes" / scene)
     readme = (folder / "README.md").read_text()
     assert "$" not in readme and a.module in readme and "rtref homework grade ." in readme
-    module = plugin.import_path(folder / a.module)
+    module = student_folder.import_path(folder / a.module)
     for f in a.functions:
         func = getattr(module, f.name)
         doc = func.__doc__
         assert "Parameters" in doc and "Returns" in doc and "Notes" in doc and "Examples" in doc
         with pytest.raises(NotImplementedError):
             func(*([None] * func.__code__.co_argcount))
-    assert plugin.read_marker(folder) == (a, folder / a.module)
+    assert student_folder.read_marker(folder) == (a, folder / a.module)
     with pytest.raises(ValueError, match="not empty"):
         scaffold.new_folder(name, folder)
     scaffold.new_folder(name, folder, force=True)
@@ -313,7 +314,7 @@ def test_a_wrong_function_is_a_wrong_picture_and_nothing_in_rtref_is_replaced(tm
         render(scene, kernels=kernels, **settings)
         assert any(f.calls for f in student_functions(kernels).values())
     during = []  # and while a student's function runs, inside the tracer
-    source = ("from rtref.homework.plugin import reference_phong, reference_shadow_origin as shadow_origin\n"
+    source = ("from rtref.homework.reference_functions import reference_phong, reference_shadow_origin as shadow_origin\n"
               "def phong(*args):\n    look()\n    return reference_phong(*args)\n")
     kernels = student_kernels(write_student(tmp_path / "looks", "shading", source), notify=None)
     kernels.phong.func.__globals__["look"] = lambda: during or during.append(_rtref_objects())
@@ -328,23 +329,23 @@ def test_a_wrong_function_is_a_wrong_picture_and_nothing_in_rtref_is_replaced(tm
 def test_a_wrong_signature_or_return_shape_is_an_error_that_says_what_was_expected(tmp_path):
     folder = write_student(tmp_path / "sig", "optics", OPTICS.replace("def refract(d, n, n1, n2):",
                                                                       "def refract(d, n, eta):"))
-    with pytest.raises(plugin.HomeworkError, match=r"optics.py, line \d+: refract\(d, n, eta\) cannot be called as "
+    with pytest.raises(HomeworkError, match=r"optics.py, line \d+: refract\(d, n, eta\) cannot be called as "
                                                    r"the tracer calls it, refract\(d, n, n1, n2\)"):
         student_kernels(folder, notify=None)
     folder = write_student(tmp_path / "kw", "sampling", "def jittered(width, height, spp, rng, rows=None):\n"
                                                         "    return None\n")
-    with pytest.raises(plugin.HomeworkError, match=r"jittered\(width, height, spp, rng, rows=..., dtype=...\): "
+    with pytest.raises(HomeworkError, match=r"jittered\(width, height, spp, rng, rows=..., dtype=...\): "
                                                    r"got an unexpected keyword argument 'dtype'"):
         student_kernels(folder, notify=None)
     # a result of the wrong shape, even one rtref could recover from, is an error, never rtref's own in its place
     folder = write_student(tmp_path / "shape", "optics", OPTICS + "\n_mine = reflect\n"
                            "def reflect(d, n):\n    return _mine(d, n)[:, :2]\n")
-    with pytest.raises((plugin.HomeworkError, RuntimeError), match=r"reflect's result has shape \(\d+, 2\), "
+    with pytest.raises((HomeworkError, RuntimeError), match=r"reflect's result has shape \(\d+, 2\), "
                                                                     r"expected a float array of shape \(\d+, 3\)"):
         render("glass_ball.toml", kernels=student_kernels(folder, notify=None))
     folder = write_student(tmp_path / "pair", "optics", OPTICS + "\n_mine = refract\n"
                            "def refract(d, n, n1, n2):\n    return _mine(d, n, n1, n2)[0]\n")
-    with pytest.raises((plugin.HomeworkError, RuntimeError), match="refract must return a tuple of 2 values"):
+    with pytest.raises((HomeworkError, RuntimeError), match="refract must return a tuple of 2 values"):
         render("glass_ball.toml", kernels=student_kernels(folder, notify=None))
 
 
@@ -377,14 +378,14 @@ def test_errors_in_student_code_name_the_function_and_the_line(tmp_path):
     folder = write_student(tmp_path / "hw", "optics", OPTICS.replace("def refract(d, n, n1, n2):\n",
                                                                      "def refract(d, n, n1, n2):\n    1 / 0\n"))
     # a HomeworkError (a ValueError), which rtref's tile runner may wrap into its own error, with the message kept
-    with pytest.raises((plugin.HomeworkError, RuntimeError), match=r"refract raised ZeroDivisionError.*optics.py, line \d+"):
+    with pytest.raises((HomeworkError, RuntimeError), match=r"refract raised ZeroDivisionError.*optics.py, line \d+"):
         render("glass_ball.toml", kernels=student_kernels(folder, notify=None))
     (tmp_path / "bad").mkdir()
     write_student(tmp_path / "bad", "optics", "def reflect(d, n)\n    return d\n")
-    with pytest.raises(plugin.HomeworkError, match=r"could not import .*SyntaxError.*line 1"):
+    with pytest.raises(HomeworkError, match=r"could not import .*SyntaxError.*line 1"):
         student_kernels(tmp_path / "bad", notify=None)
-    with pytest.raises(plugin.HomeworkError, match="no such folder"):
-        plugin.load_student(tmp_path / "missing")
+    with pytest.raises(HomeworkError, match="no such folder"):
+        student_folder.load_student(tmp_path / "missing")
 
 
 def test_homework_render_command_renders_with_the_folder(tmp_path, capsys, monkeypatch):

@@ -38,7 +38,7 @@ from pathlib import Path
 
 from rtref.homework.limits import WALL_FACTOR, Limits
 from rtref.homework.ownwork import verdict
-from rtref.homework.plugin import read_marker
+from rtref.homework.student_folder import read_marker
 
 __all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT", "status_word"]
 

@@ -378,7 +378,7 @@ def run(root) -> dict:
     """Grade ``root/submission`` with the autograder in ``root/source``; write ``root/results/results.json``."""
     from rtref.homework.assignments import get_assignment
     from rtref.homework.grader import grade
-    from rtref.homework.plugin import MARKER
+    from rtref.homework.student_folder import MARKER
 
     root = Path(root)
     source = root / "source"

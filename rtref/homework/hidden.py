@@ -150,7 +150,7 @@ def run_hidden(job, emit, alarm) -> None:
     """Run the hidden tests of ``job["hidden"]`` with pytest, in this process."""
     import pytest
 
-    from rtref.homework.plugin import load_student
+    from rtref.homework.student_folder import load_student
 
     folder = Path(job["hidden"]).resolve()
     plugin = HiddenPlugin(job, emit, alarm)

@@ -2,7 +2,7 @@
 
 :func:`student_kernels` reads a student folder (written by ``rtref homework new``) and
 returns a :class:`rtref.base.kernels.Kernels` whose fields are the student's functions,
-each wrapped in a :class:`rtref.homework.plugin.StudentFunction`; the fields the
+each wrapped in a :class:`rtref.homework.student_function.StudentFunction`; the fields the
 assignment does not touch stay rtref's own::
 
     kernels = student_kernels("hw1")
@@ -39,7 +39,10 @@ from pathlib import Path
 from typing import Callable
 
 from rtref.base.kernels import KERNEL_NAMES, Kernels
-from rtref.homework.plugin import OUTPUT_CHECKS, HomeworkError, Student, StudentFunction, load_student
+from rtref.homework.errors import HomeworkError
+from rtref.homework.output_checks import OUTPUT_CHECKS
+from rtref.homework.student_folder import Student, load_student
+from rtref.homework.student_function import StudentFunction
 
 __all__ = ["student_kernels", "kernels_of", "student_functions", "TRACER_CALLS"]
 

@@ -10,7 +10,7 @@ reports the function and gives 0 points to every check of it.
 
 rtref's own functions "of the same formula" as a student function ``f`` are:
 
-- rtref's own version of it, ``reference_functions()[f]`` (:mod:`rtref.homework.plugin`);
+- rtref's own version of it, ``reference_functions()[f]`` (:mod:`rtref.homework.reference_functions`);
 - the default of the ``Kernels`` field it fills (its ``stands_for``);
 - the further functions its assignment names in ``Function.own`` (dotted names).
 
@@ -47,7 +47,7 @@ def own_code(assignment) -> dict[str, dict]:
         ``{function name: {code object: "module.qualname"}}``.
     """
     from rtref.base.kernels import Kernels
-    from rtref.homework.plugin import reference_functions
+    from rtref.homework.reference_functions import reference_functions
 
     references, defaults = reference_functions(), Kernels()
     out = {}

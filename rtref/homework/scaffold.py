@@ -22,7 +22,7 @@ from pathlib import Path
 
 from rtref.homework.assignments import Assignment, get_assignment
 from rtref.homework.grader import DEFAULT_TIMEOUT
-from rtref.homework.plugin import MARKER
+from rtref.homework.student_folder import MARKER
 
 __all__ = ["new_folder", "TEMPLATES"]
 

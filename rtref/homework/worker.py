@@ -197,7 +197,8 @@ def main(argv=None) -> int:
 
     np.seterr(all="ignore")
     from rtref.homework.assignments import get_assignment
-    from rtref.homework.plugin import describe_exception, import_path
+    from rtref.homework.errors import describe_exception
+    from rtref.homework.student_folder import import_path
 
     from rtref.homework.limits import CpuLimit, Limits, apply_worker_limits, limit_reason
     from rtref.homework.ownwork import OwnWork

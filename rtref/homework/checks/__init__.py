@@ -111,7 +111,7 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
     Unimplemented
         If none of the functions is written yet.
     """
-    from rtref.homework.plugin import describe_exception
+    from rtref.homework.errors import describe_exception
 
     done = 0
     for name, args, shapes in calls:
@@ -228,12 +228,12 @@ class Graded:
     It records the last call (the example reported when a check fails), turns
     ``NotImplementedError`` into :class:`Unimplemented` and an exception in the student's
     code into :class:`StudentError`. Like the renderer, it calls a function written for
-    one ray at a time once per ray (see :class:`rtref.homework.plugin.StudentFunction`);
+    one ray at a time once per ray (see :class:`rtref.homework.student_function.StudentFunction`);
     the ``vectorized`` checks call the raw function on whole batches.
     """
 
     def __init__(self, spec, func, path, ctx: "Context"):
-        from rtref.homework.plugin import StudentFunction
+        from rtref.homework.student_function import StudentFunction
 
         self.spec, self.raw, self.ctx = spec, func, ctx
 
@@ -242,13 +242,13 @@ class Graded:
 
         checker = None
         if spec.args is None:
-            from rtref.homework import plugin
+            from rtref.homework.output_checks import OUTPUT_CHECKS
 
-            checker = plugin.OUTPUT_CHECKS.get(spec.name)
+            checker = OUTPUT_CHECKS.get(spec.name)
         self.adapter = StudentFunction(spec, func, unimplemented, path, ctx.notes.append, checker, ctx.watch)
 
     def __call__(self, *args, **kwargs):
-        from rtref.homework.plugin import HomeworkError
+        from rtref.homework.errors import HomeworkError
 
         self.ctx.last_call = (self.spec.name, args, kwargs)
         self.adapter.mode = "batch" if self.adapter.mode == "reference" else self.adapter.mode

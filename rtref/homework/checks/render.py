@@ -84,7 +84,8 @@ def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_
     """
     import rtref
     from rtref.homework.kernels import kernels_of, student_functions
-    from rtref.homework.plugin import HomeworkError, Student
+    from rtref.homework.errors import HomeworkError
+    from rtref.homework.student_folder import Student
 
     width = max(8, round(size[0] * ctx.render_scale))
     height = max(8, round(size[1] * ctx.render_scale))

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 from rtref.homework.checks import CheckList, call_text, check_batch, fail, fmt
 from rtref.homework.checks.render import compare_render
-from rtref.homework.plugin import reference_phong
+from rtref.homework.reference_functions import reference_phong
 from rtref.scene import Plane, Sphere
 from rtref.shapes import Planes, Spheres
 from rtref.util.vecmath import dot, normalize, orthonormal_basis
