@@ -196,6 +196,25 @@ def test_new_writes_a_student_folder(tmp_path, name):
     scaffold.new_folder(name, folder, force=True)
 
 
+@pytest.mark.parametrize("name", list(assignments.ASSIGNMENTS))
+def test_the_examples_a_student_reads_hold_for_the_solution(name):
+    # the docstrings' examples of the student's module, run on the instructor's solution (the
+    # suite's doctests leave the templates out: there, every function raises NotImplementedError)
+    import doctest
+
+    a = assignments.get_assignment(name)
+    template = student_folder.import_path(scaffold.TEMPLATES / name / a.module)
+    solution = student_folder.import_path(scaffold.solution_path(a))
+    parser, runner, report = doctest.DocTestParser(), doctest.DocTestRunner(), []
+    examples = 0
+    for f in a.functions:
+        test = parser.get_doctest(getattr(template, f.name).__doc__, dict(vars(solution)),
+                                  f"{a.module}:{f.name}", template.__file__, 0)
+        examples += len(test.examples)
+        runner.run(test, out=report.append)
+    assert examples >= len(a.functions) and runner.failures == 0, "".join(report)
+
+
 @pytest.mark.parametrize("name", ["optics", "intersect", "shading", "sampling", "disk", "triangle"])
 def test_visible_tests_pass_for_rtrefs_functions(tmp_path, name):
     a = assignments.get_assignment(name)
