@@ -52,6 +52,21 @@ def test_files_round_trip(tmp_path, suffix):
     assert [p.name for p in tmp_path.iterdir()] == [path.name]   # no temporary left behind
 
 
+def test_8_bit_pixels_go_into_a_file_object_as_a_png_or_a_jpeg():
+    import io
+
+    import imageio.v3 as iio
+
+    pixels = np.random.default_rng(1).integers(0, 256, (4, 5, 3), dtype=np.uint8)
+    png = io.BytesIO()
+    film.write_8bit(png, pixels)
+    assert png.getvalue().startswith(b"\x89PNG\r\n\x1a\n")
+    np.testing.assert_array_equal(iio.imread(png.getvalue()), pixels)
+    jpeg = io.BytesIO()
+    film.write_8bit(jpeg, np.full((8, 8, 3), 128, np.uint8), "JPEG")
+    assert jpeg.getvalue().startswith(b"\xff\xd8") and iio.imread(jpeg.getvalue()).shape == (8, 8, 3)
+
+
 def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
     target = tmp_path / "out.png"
     target.write_bytes(b"old")
