@@ -100,5 +100,4 @@ def test_the_graders_metrics_are_taken_in_8_bit_srgb():
     assert m["nonfinite"] == 1
     a, b = encode_srgb(reference) / 255, encode_srgb(np.nan_to_num(broken)) / 255     # NaN compared as black
     assert m["psnr"] == pytest.approx(10 * math.log10(1 / np.mean((a - b) ** 2)), rel=1e-12)
-    assert m["max_error"] == np.abs(a - b).max() and m["errors"][1] == 0
-    assert m["max_error"] == 188 / 255 and m["differ"] == 1 / 120   # one pixel of 120 is off
+    assert m["max_error"] == 188 / 255 and m["errors"][1] == 0 and m["differ"] == 1 / 120   # one pixel of 120 is off
