@@ -45,7 +45,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("measuring", ("rtref.bench",)),
     ("tools", ("rtref.study", "rtref.homework", "rtref.viewer")),
     ("command line", ("rtref.cli",)),
-    ("entry points", ("rtref", "rtref.__main__")),
+    ("entry points", ("rtref", "rtref.__main__", "rtref.homework.__main__")),
 ]
 
 
@@ -188,10 +188,12 @@ def _short(unit: str) -> str:
 
 
 def _contents(unit: str, modules: dict[str, Path]) -> str:
-    """The modules and subpackages of a package unit, by name (nothing for a module)."""
+    """The modules and subpackages of a package unit, by name (nothing for a module), those
+    that are units of their own left out."""
     if unit == "rtref" or modules[unit].name != "__init__.py":
         return ""
-    names = {m[len(unit) + 1:].split(".")[0] for m in modules if m.startswith(unit + ".")}
+    units = layer_of()
+    names = {m[len(unit) + 1:].split(".")[0] for m in modules if m.startswith(unit + ".") and m not in units}
     return " ".join(n + ("/" if modules[f"{unit}.{n}"].name == "__init__.py" else "") for n in sorted(names))
 
 

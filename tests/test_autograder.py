@@ -110,7 +110,7 @@ def test_the_zip_has_what_gradescope_needs(zips, wheel):
 
 
 def test_the_autograder_command_and_its_errors(tmp_path, wheel, capsys):
-    from rtref.homework.cli import main
+    from rtref.cli.homework import main
 
     hidden = tmp_path / "hidden"
     hidden.mkdir()

@@ -153,7 +153,7 @@ def test_a_function_that_is_not_vectorized_fails_the_batch_check(tmp_path, bug):
 
 
 def test_the_registry_lists_six_assignments_with_their_checks(capsys):
-    from rtref.homework.cli import main
+    from rtref.cli.homework import main
 
     names = list(assignments.ASSIGNMENTS)
     assert names == ["optics", "intersect", "shading", "sampling", "disk", "triangle"]
@@ -388,7 +388,7 @@ def test_errors_in_student_code_name_the_function_and_the_line(tmp_path):
 
 
 def test_homework_render_command_renders_with_the_folder(tmp_path, capsys, monkeypatch):
-    from rtref.homework.cli import main
+    from rtref.cli.homework import main
 
     folder = tmp_path / "hw"
     scaffold.new_folder("optics", folder)
@@ -618,7 +618,7 @@ def test_forever():
 
 
 def test_grade_command_prints_a_table_or_json(tmp_path, capsys):
-    from rtref.homework.cli import main
+    from rtref.cli.homework import main
 
     folder = buggy(tmp_path, "far_root")
     assert main(["grade", str(folder), "--examples", "8", "--only", "sphere.first"]) == 1

@@ -22,8 +22,8 @@ _spec = importlib.util.spec_from_file_location("make_architecture", ROOT / "docs
 architecture = sys.modules.setdefault(_spec.name, importlib.util.module_from_spec(_spec))
 _spec.loader.exec_module(architecture)
 
-#: The modules of the command line: they may import each other; nothing else may import them.
-COMMAND_LINE = ("rtref.cli", "rtref.__main__", "rtref.homework.cli", "rtref.homework.__main__")
+#: The command line and the entry points into it: they may import it; nothing else may.
+COMMAND_LINE = ("rtref.cli", "rtref.__main__", "rtref.homework.__main__")
 
 #: Imports against the layer order that the source still has, by file: each is to be removed
 #: (and its line here deleted) by the change that moves it. The test fails on any other such
@@ -36,8 +36,6 @@ KNOWN_AGAINST_THE_ORDER = {
     # The spectral path of the tracer sits with the spectral data; it belongs above the camera
     # and the samplers (with the integrator), the data below the materials.
     "rtref/spectral/transport.py": {"rtref.camera", "rtref.samplers"},
-    # The homework's command borrows the render flags of the command line (its place is rtref/cli/).
-    "rtref/homework/cli.py": {"rtref.cli"},
 }
 
 #: Module cycles that the source still has: each is to be removed by the change that breaks it.
@@ -102,7 +100,7 @@ def _package(tmp_path, files: dict[str, str]) -> Path:
 
 
 def test_the_walk_finds_the_modules_of_both_folders(graph):
-    assert {"rtref", "rtref.cli", "rtref.cli.flags", "rtref.resources", "rtref.homework.cli",
+    assert {"rtref", "rtref.cli", "rtref.cli.flags", "rtref.resources", "rtref.cli.homework",
             "rtref.viewer", "rtref.viewer.app", "rtref.viewer.state"} <= set(graph)
     assert not any(name.startswith("rtref.homework.templates") for name in graph)
 

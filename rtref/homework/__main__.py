@@ -1,7 +1,7 @@
-"""``python -m rtref.homework list | new | render | grade``: the homework commands."""
+"""``python -m rtref.homework list | new | render | grade``: the homework commands (``rtref.cli.homework``)."""
 
 import sys
 
-from rtref.homework.cli import main
+from rtref.cli.homework import main
 
 sys.exit(main())

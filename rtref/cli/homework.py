@@ -1,6 +1,6 @@
 """The ``homework`` command of the rtref command line.
 
-``add_homework_parser(subparsers)`` adds it to rtref's parser (``rtref.cli``)::
+``add_homework_parser(subparsers)`` adds it to rtref's parser (``rtref.cli.build_parser``)::
 
     rtref homework list [-v]                    the assignments (-v: their checks and points)
     rtref homework new ASSIGNMENT DIR [--force] write a student folder
@@ -8,7 +8,7 @@
     rtref homework grade DIR [--json] [--hidden FOLDER] [--timeout S] [--examples N] [--only ID]
     rtref homework autograder ASSIGNMENT -o autograder.zip [--hidden FOLDER] [--points FILE]
 
-The same commands run without it as ``python -m rtref.homework ...``. Every command is a
+The same commands run without it as ``python -m rtref.homework ...`` (``main``). Every command is a
 function ``cmd_NAME(args) -> int``; bad input raises ``ValueError``, which the command line
 prints as one line (exit status 2). ``grade`` exits with 0 when every check passes, else 1.
 """
@@ -20,13 +20,13 @@ import json
 import sys
 from pathlib import Path
 
+from rtref.cli.flags import Parser, add_render_flags, format_stats, render_overrides, run_command
+
 __all__ = ["add_homework_parser", "main"]
 
 
 def add_homework_parser(subparsers) -> argparse.ArgumentParser:
     """Add ``homework`` and its commands to the subparsers of rtref's command line."""
-    from rtref.cli.flags import add_render_flags
-
     hw = subparsers.add_parser("homework", help="assignments: write a student folder, render with it, grade it",
                                description="Homework on top of rtref (see docs/homework.md).")
     sub = hw.add_subparsers(dest="homework_command", required=True, parser_class=type(hw))
@@ -125,7 +125,6 @@ def resolve_scene(text: str, folder) -> Path:
 
 def cmd_render(args) -> int:
     import rtref
-    from rtref.cli.flags import format_stats, render_overrides
     from rtref.film import check_image_path
     from rtref.homework.kernels import student_kernels
 
@@ -174,8 +173,6 @@ def cmd_autograder(args) -> int:
 
 def main(argv=None) -> int:
     """``python -m rtref.homework ...``: the homework commands, without rtref's other ones."""
-    from rtref.cli.flags import Parser, run_command
-
     parser = Parser(prog="rtref", description="Homework on top of rtref (see docs/homework.md).")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     add_homework_parser(sub)
