@@ -27,45 +27,6 @@ __all__ = ["Camera", "CAMERAS", "PerspectiveCamera", "OrthographicCamera", "came
            "screen_coordinates", "eye_rays", "thin_lens", "shutter_times"]
 
 
-@dataclass(frozen=True)
-class Camera(Record):
-    """The ``[camera]`` table."""
-
-    type: str = key("perspective", check=Choice(("perspective", "orthographic")), doc=(
-        "projection: perspective (rays from `position`) or orthographic (parallel rays)"))
-    position: Vec3 = key((0.0, 1.0, 5.0), check=VECTOR, unit=WORLD,
-                         doc="eye point (perspective), centre of the view (orthographic)")
-    look_at: Vec3 = key((0.0, 1.0, 0.0), check=VECTOR, unit=WORLD,
-                        doc="the point the camera looks at; must differ from `position`")
-    up: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION,
-                   doc="the image's up direction; must not be parallel to `look_at - position`")
-    fov: float = key(45.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True,
-                                        finite=(1e-3, 179.999)),
-                     doc="perspective: vertical field of view", unit="degrees")
-    view_height: float = key(4.0, check=LENGTH, unit=WORLD,
-                             doc="orthographic: height of the view")
-    aperture: float = key(0.0, check=Number(lo=0, finite=(0, COORDINATE)), unit=WORLD,
-                          doc="lens radius; > 0 gives depth of field")
-    focus_distance: float = key(5.0, check=LENGTH, unit=WORLD,
-                                doc="distance from `position` to the plane in focus")
-    shutter: tuple[float, float] = key(
-        (0.0, 0.0), check=Array(("open", "close"), Number(finite=(-1e3, 1e3)), ordered=True),
-        doc="open and close times; motion blur when close > open and an object moves",
-        unit="units of time")
-
-    def checked(self, path: str, table: Mapping) -> Camera:
-        """The view direction must be defined and not along ``up``."""
-        view = tuple(a - p for a, p in zip(self.look_at, self.position))
-        if not any(view):
-            raise Invalid(join(path, "look_at"),
-                          f"must differ from position, got {show(self.look_at)} for both")
-        if parallel(self.up, view):
-            raise Invalid(join(path, "up"),
-                          f"must not be parallel to the view direction look_at - position = "
-                          f"{show(view)}, got {as_given('up', self.up, table)}")
-        return self
-
-
 def camera_frame(camera: Camera, dtype=np.float64) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The camera's orthonormal frame ``(u, v, w)``: right, up, backwards."""
     position = np.asarray(camera.position, dtype=np.float64)
@@ -145,6 +106,46 @@ class OrthographicCamera(_ImagePlane):
 
 CAMERAS = {"perspective": PerspectiveCamera, "orthographic": OrthographicCamera}
 """The registry of projections: the ``[camera] type`` name -> its class."""
+
+
+@dataclass(frozen=True)
+class Camera(Record):
+    """The ``[camera]`` table; its ``type`` is a name of :data:`CAMERAS` (read when a scene is checked)."""
+
+    type: str = key("perspective", check=Choice(CAMERAS), doc=(
+        "the projection, a name of `rtref.camera.CAMERAS` (perspective: rays from `position`; "
+        "orthographic: parallel rays)"))
+    position: Vec3 = key((0.0, 1.0, 5.0), check=VECTOR, unit=WORLD,
+                         doc="eye point (perspective), centre of the view (orthographic)")
+    look_at: Vec3 = key((0.0, 1.0, 0.0), check=VECTOR, unit=WORLD,
+                        doc="the point the camera looks at; must differ from `position`")
+    up: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION,
+                   doc="the image's up direction; must not be parallel to `look_at - position`")
+    fov: float = key(45.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True,
+                                        finite=(1e-3, 179.999)),
+                     doc="perspective: vertical field of view", unit="degrees")
+    view_height: float = key(4.0, check=LENGTH, unit=WORLD,
+                             doc="orthographic: height of the view")
+    aperture: float = key(0.0, check=Number(lo=0, finite=(0, COORDINATE)), unit=WORLD,
+                          doc="lens radius; > 0 gives depth of field")
+    focus_distance: float = key(5.0, check=LENGTH, unit=WORLD,
+                                doc="distance from `position` to the plane in focus")
+    shutter: tuple[float, float] = key(
+        (0.0, 0.0), check=Array(("open", "close"), Number(finite=(-1e3, 1e3)), ordered=True),
+        doc="open and close times; motion blur when close > open and an object moves",
+        unit="units of time")
+
+    def checked(self, path: str, table: Mapping) -> Camera:
+        """The view direction must be defined and not along ``up``."""
+        view = tuple(a - p for a, p in zip(self.look_at, self.position))
+        if not any(view):
+            raise Invalid(join(path, "look_at"),
+                          f"must differ from position, got {show(self.look_at)} for both")
+        if parallel(self.up, view):
+            raise Invalid(join(path, "up"),
+                          f"must not be parallel to the view direction look_at - position = "
+                          f"{show(view)}, got {as_given('up', self.up, table)}")
+        return self
 
 
 def eye_rays(camera: Camera, xy: np.ndarray, width: int, height: int, lens=None):

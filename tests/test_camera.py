@@ -123,3 +123,35 @@ def test_the_registry_names_the_projections():
     assert set(CAMERAS) == set(Camera.__dataclass_fields__["type"].metadata["key"].checker.options)
     for name, cls in CAMERAS.items():
         assert cls.type_name == name
+
+
+
+class _Mirror(CAMERAS["perspective"]):
+    """A toy projection: the perspective camera's image mirrored left to right."""
+
+    type_name = "mirror"
+
+    def pinhole_rays(self, xy):
+        return super().pinhole_rays(np.stack([self.width - xy[:, 0], xy[:, 1]], axis=1))
+
+
+def test_a_camera_is_one_class_and_one_registry_line(monkeypatch):
+    """The scene format, its reference and the renderer take a camera as soon as it is registered."""
+    import importlib.util
+    from pathlib import Path
+
+    import rtref
+
+    monkeypatch.setitem(CAMERAS, "mirror", _Mirror)
+    spec = importlib.util.spec_from_file_location(
+        "make_scene_format", Path(__file__).resolve().parent.parent / "docs" / "make_scene_format.py")
+    docs = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(docs)
+    assert '"perspective" \\| "orthographic" \\| "mirror"' in docs.reference()
+    scene = {"render": {"width": 16, "height": 12}, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+             "materials": {"m": {"color": [1, 1, 1]}}, "lights": [{"type": "point", "position": [0, 0, 5]}],
+             "objects": [{"type": "sphere", "center": [1, 0, 0], "radius": 0.5, "material": "m"}]}
+    image = rtref.render(scene, progress=False).image
+    mirrored = rtref.render({**scene, "camera": {**scene["camera"], "type": "mirror"}}, progress=False).image
+    assert image[:, 8:].sum() > 0 and image[:, :8].sum() == 0          # the sphere on the right
+    np.testing.assert_allclose(mirrored, image[:, ::-1], atol=1e-12)
