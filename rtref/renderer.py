@@ -167,16 +167,16 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
 def prepare_shapes(scene) -> dict:
     """What the shapes build before the tiles (a mesh's BVH), once, so that every tile shares it; its stats.
 
-    A shape class with a ``prepare(records)`` classmethod builds there; the built structures
-    travel with the scene to the tiles and the worker processes. Nothing is built for a scene
-    without such shapes (spheres and planes need nothing).
+    Each shape class builds in its ``prepare(records)`` (:meth:`rtref.base.shape.Shape.prepare`);
+    the built structures travel with the scene to the tiles and the worker processes. The
+    shapes that need nothing (spheres, planes) build nothing and add no stats.
     """
     from rtref.shapes import SHAPES
 
     stats = {}
     for name, cls in SHAPES.items():
         records = [o for o in scene.objects if o.type == name]
-        if records and hasattr(cls, "prepare"):
+        if records:
             stats.update(cls.prepare(records))
     return stats
 

@@ -7,9 +7,10 @@ asks each mesh of a scene for the nodes one ray visits (``BVH.visits``) and keep
 boxes with the level they were visited at, so that the viewer can reveal them one level per
 step: step ``k`` shows the boxes of levels ``0 .. k``, those of level ``k`` in bold.
 
-The meshes are found through the engine's interfaces: every scene object whose shape can
-say which boxes a ray visits (``visits`` and ``boxes``, :class:`rtref.shapes.mesh.Mesh`, in
-scene coordinates; ``bvh.size`` the triangles of each leaf), whatever its type name.
+The meshes are found through the engine's interface (:class:`rtref.base.shape.Shape`):
+every scene object whose shape has boxes to show (``boxes``, in scene coordinates, with
+``leaf_triangles`` and ``visits``: those of :class:`rtref.shapes.mesh.Mesh`), whatever its
+type name; the other shapes have none.
 """
 
 from __future__ import annotations
@@ -73,11 +74,11 @@ class BoxLevels:
 
 
 def mesh_bvhs(scene) -> dict[int, object]:
-    """The shape of every scene object that has a BVH to show (its ``visits``), by object index."""
+    """The shape of every scene object that has boxes to show (``Shape.boxes``), by object index."""
     out = {}
     for i, record in enumerate(scene.objects):
         shape = shape_of(record)
-        if callable(getattr(shape, "visits", None)):
+        if len(shape.boxes(0)[0]):
             out[i] = shape
     return out
 
@@ -105,18 +106,13 @@ def visited_boxes(scene, origin, direction, bvhs: dict | None = None) -> BoxLeve
         for level, nodes in enumerate(shape.visits(o, d)):
             nodes = np.asarray(nodes, dtype=np.int64)
             parts.append((lower[nodes], upper[nodes], np.full(len(nodes), level),
-                          np.full(len(nodes), index), nodes, leaf_sizes(shape.bvh, nodes)))
+                          np.full(len(nodes), index), nodes, shape.leaf_triangles(0)[nodes]))
     if not parts:
         empty = np.zeros((0, 3))
         none = np.zeros(0, dtype=np.int64)
         return BoxLevels(empty, empty, none, none, none, none)
     columns = [np.concatenate(c) for c in zip(*parts)]
     return BoxLevels(*columns)
-
-
-def leaf_sizes(bvh, nodes) -> np.ndarray:
-    """The number of triangles in each of ``nodes`` that is a leaf, 0 for inner nodes."""
-    return np.asarray(bvh.size[nodes], dtype=np.int64)  # a leaf's triangle count; 0 for inner nodes
 
 
 def first_mesh_ray(tree, bvhs) -> int | None:

@@ -1,9 +1,10 @@
 """What the viewer needs to know of each shape and light, asked of the engine's interfaces.
 
 Pure NumPy, no display. Every answer comes from the registries ``rtref.shapes.SHAPES`` and
-``rtref.lights.LIGHTS`` and the :class:`rtref.base.shape.Shape` protocol (``bounds()``,
-``area()``, ``sample()``): the viewer never tests a type name, so a new shape or light is
-drawn as soon as it is in its registry.
+``rtref.lights.LIGHTS`` and the :class:`rtref.base.shape.Shape` interface (``bounds()``,
+``mesh()``, ``smooth()``, ``triangles()``, ``bounding_sphere()``): the viewer never tests a
+type name, nor probes a shape for a method, so a new shape or light is drawn as soon as it is
+in its registry.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from rtref.lights import LIGHTS
 from rtref.shapes import SHAPES
 
 __all__ = ["shape_of", "emitter_of", "shape_bounds", "light_anchor", "shape_frame", "is_curved",
-           "is_smooth", "shape_triangles", "surface_grid"]
+           "is_smooth", "shape_triangles", "surface_polygons"]
 
 
 def shape_of(record):
@@ -55,11 +56,7 @@ def shape_frame(shape) -> tuple[np.ndarray, float] | None:
     shapes, which are framed around the rays' hits on them instead."""
     if not is_curved(shape):
         return None
-    try:
-        center, radius = shape_of(shape).bounding_sphere(0)
-    except NotImplementedError:     # a curved shape that emits no light: the sphere around its box
-        lo, hi = shape_bounds(shape)
-        center, radius = (lo + hi) / 2, float(np.linalg.norm(hi - lo)) / 2
+    center, radius = shape_of(shape).bounding_sphere(0)
     return np.asarray(center, float), 1.6 * float(radius)
 
 
@@ -69,20 +66,15 @@ def is_curved(shape) -> bool:
 
 
 def is_smooth(shape) -> bool:
-    """True for a shape drawn with smooth shading: a curved one, but of the shapes made of triangles
-    (:func:`shape_triangles`) only those whose normals are interpolated (``smooth``, by default
-    where the mesh's file has vertex normals)."""
-    if getattr(shape_of(shape), "triangles", None) is not None:
-        smooth = getattr(shape, "smooth", None)
-        if smooth is None:  # the scene format's default: smooth where the file has vertex normals
-            smooth = getattr(getattr(shape, "data", None), "normals", None) is not None
-        return bool(smooth)
-    return is_curved(shape)
+    """True for a shape drawn with smooth shading (``Shape.smooth``): a curved one, but of the
+    meshes only those whose normals are interpolated (``smooth``, by default where the mesh's
+    file has vertex normals)."""
+    return bool(shape_of(shape).smooth(0))
 
 
 def shape_triangles(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """The corners ``(v0, v1, v2)``, each (F, 3), of a shape made of triangles (its ``triangles``);
-    None for the others, which are meshed from their ``sample`` map instead.
+    """The corners ``(v0, v1, v2)``, each (F, 3), of a shape made of triangles (``Shape.triangles``);
+    None for the others.
 
     Examples
     --------
@@ -90,28 +82,27 @@ def shape_triangles(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     >>> shape_triangles(Sphere((0.0, 0.0, 0.0), 1.0, "m")) is None
     True
     """
-    triangles = getattr(shape_of(shape), "triangles", None)
-    if triangles is None:
-        return None
-    if callable(triangles):
-        triangles = triangles()
-    return tuple(np.asarray(v, dtype=np.float64) for v in triangles)
+    triangles = shape_of(shape).triangles(0)
+    return None if triangles is None else tuple(np.asarray(v, dtype=np.float64) for v in triangles)
 
 
-def surface_grid(surface, resolution: tuple[int, int]):
-    """Points ``Q(u)`` on a ``(n1 + 1) x (n2 + 1)`` grid of the unit square, through the shape's ``sample``.
-
-    Any shape with a finite area maps the unit square onto its surface (``Shape.sample``), so
-    the grid of those points is a mesh of the surface: quads between neighbouring points.
+def surface_polygons(surface, resolution: tuple[int, int], around=None) -> tuple[np.ndarray, np.ndarray]:
+    """The polygons of instance 0 of an engine shape (``Shape.mesh``), as pyvista's flat face list.
 
     Returns
     -------
-    points : ndarray, shape ((n1 + 1) (n2 + 1), 3)
-    quads : ndarray of int, shape (n1 n2, 4)
+    points : ndarray, shape (V, 3)
+    faces : ndarray of int, shape (F (k + 1),)
+        Each face as its vertex count ``k`` followed by its ``k`` vertices.
+
+    Examples
+    --------
+    >>> from rtref.scene import Rect
+    >>> points, faces = surface_polygons(shape_of(Rect((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0),
+    ...                                                 (2.0, 1.0), "m")), (1, 1))
+    >>> points.shape, faces.tolist()
+    ((4, 3), [4, 0, 2, 3, 1])
     """
-    n1, n2 = resolution
-    u1, u2 = np.meshgrid(np.linspace(0, 1, n1 + 1), np.linspace(0, 1, n2 + 1), indexing="ij")
-    points, _ = surface.sample(np.stack([u1.ravel(), u2.ravel()], axis=-1), 0)
-    i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
-    p0 = (i * (n2 + 1) + j).ravel()
-    return np.asarray(points, float), np.column_stack([p0, p0 + n2 + 1, p0 + n2 + 2, p0 + 1])
+    points, faces = surface.mesh(0, resolution, around)
+    faces = np.asarray(faces)
+    return np.asarray(points, float), np.column_stack([np.full(len(faces), faces.shape[1]), faces]).ravel()

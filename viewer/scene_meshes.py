@@ -16,9 +16,9 @@ import pyvista as pv
 from rtref.film import encode_srgb
 from rtref.viewer.geometry import ImagePlane
 from rtref.viewer.scene_kinds import (emitter_of, is_curved, is_smooth, light_anchor, shape_bounds, shape_of,
-                                      shape_triangles, surface_grid)
+                                      surface_polygons)
 
-__all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style", "triangle_mesh",
+__all__ = ["Extent", "scene_extent", "to_srgb8", "shape_mesh", "material_style",
            "box_wireframes", "light_meshes", "camera_meshes", "image_plane_mesh", "image_texture"]
 
 _DEFAULT_COLOR = (0.8, 0.8, 0.8)
@@ -68,45 +68,13 @@ def _unit(v) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def _tangents(normal, up=None) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors spanning the plane of ``normal``: ``a`` and ``b = up`` (if given)."""
-    n = _unit(normal)
-    if up is None:
-        e = np.eye(3)[int(np.argmin(np.abs(n)))]   # the world axis least along n
-        a = _unit(np.cross(n, e))
-        return a, np.cross(n, a)
-    b = np.asarray(up, dtype=np.float64)
-    b = _unit(b - (b @ n) * n)
-    return np.cross(b, n), b
+def surface_mesh(surface, resolution: tuple[int, int], around=None) -> pv.PolyData:
+    """The mesh of an engine shape's instance 0, from its ``mesh`` (:func:`surface_polygons`).
 
-
-def _grid(center, a, b, size_a, size_b, res_a, res_b) -> pv.PolyData:
-    """A rectangle of ``res_a`` x ``res_b`` quads centred at ``center`` along ``a`` and ``b``."""
-    sa = np.linspace(-0.5, 0.5, res_a + 1) * size_a
-    sb = np.linspace(-0.5, 0.5, res_b + 1) * size_b
-    A, B = np.meshgrid(sa, sb, indexing="ij")
-    pts = np.asarray(center, float) + A.reshape(-1, 1) * a + B.reshape(-1, 1) * b
-    i, j = np.meshgrid(np.arange(res_a), np.arange(res_b), indexing="ij")
-    p0 = (i * (res_b + 1) + j).ravel()
-    quads = np.column_stack([np.full_like(p0, 4), p0, p0 + res_b + 1, p0 + res_b + 2, p0 + 1])
-    return pv.PolyData(pts, faces=quads.ravel())
-
-
-def surface_mesh(surface, resolution: tuple[int, int]) -> pv.PolyData:
-    """The mesh of a bounded surface, from its ``sample`` map of the unit square (:func:`surface_grid`)."""
-    points, quads = surface_grid(surface, resolution)
-    return pv.PolyData(points, faces=np.column_stack([np.full(len(quads), 4), quads]).ravel()).clean()
-
-
-def triangle_mesh(v0, v1, v2) -> pv.PolyData:
-    """The triangles ``(v0[i], v1[i], v2[i])`` (each (F, 3)) as one surface, shared corners merged.
-
-    Corners that are the same point become one vertex (``clean``), so that smooth shading
-    averages the normals of the triangles around it.
+    Points that are the same (the poles and the seam of a sphere's grid) become one vertex
+    (``clean``), so that smooth shading averages the normals of the faces around it.
     """
-    f = len(v0)
-    points = np.stack([v0, v1, v2], axis=1).reshape(-1, 3)
-    faces = np.column_stack([np.full(f, 3), np.arange(3 * f).reshape(f, 3)]).ravel()
+    points, faces = surface_polygons(surface, resolution, around)
     return pv.PolyData(points, faces=faces).clean()
 
 
@@ -131,30 +99,27 @@ def box_wireframes(lower, upper, values=None) -> pv.PolyData:
     return mesh
 
 
-def _unbounded_square(shape, extent: Extent, checker_size: float | None) -> pv.PolyData:
-    """An infinite plane, drawn as a square 5 scene radii wide around the scene's centre."""
-    n = _unit(shape.normal)
-    p0 = np.asarray(shape.point, float)
-    c = extent.center - ((extent.center - p0) @ n) * n   # the scene's centre, on the plane
-    side = 5.0 * extent.radius
-    a, b = _tangents(n)
+def _unbounded_square(surface, extent: Extent, checker_size: float | None) -> pv.PolyData:
+    """An unbounded surface (an infinite plane), drawn as a square 5 scene radii wide around the scene's centre.
+
+    Under a checkerboard the square is centred on a corner of the checker's cubes and cut into
+    its cells, so that cell edges fall on cube faces (exact for axis-aligned planes, whose
+    tangents are world axes).
+    """
+    side, res, center = 5.0 * extent.radius, 1, extent.center
     if checker_size:
-        # Snap the square to the checker so that cell edges fall on cube faces.
-        # (Exact for axis-aligned planes, whose tangents are world axes.)
-        c = c - (c @ a % checker_size) * a - (c @ b % checker_size) * b
+        center = center - center % checker_size
         res = 2 * int(min(100, max(1, np.ceil(side / checker_size / 2))))
         side = res * checker_size
-    else:
-        res = 1
-    return _grid(c, a, b, side, side, res, res)
+    return surface_mesh(surface, (res, res), around=(center, side))
 
 
 def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.PolyData:
-    """The surface of one scene object.
+    """The surface of one scene object, from its shape's ``mesh`` (:meth:`rtref.base.shape.Shape.mesh`).
 
-    A triangle mesh is drawn as its triangles; another bounded shape is meshed from its own
-    ``sample`` map (curved shapes finer, and everything finer under a checkerboard); an
-    unbounded one (the plane) is drawn as a square.
+    A bounded shape is meshed at a resolution for its kind (curved shapes finer, and
+    everything finer under a checkerboard; a triangle mesh or a prism draws its own faces);
+    an unbounded one (the plane) is drawn as a square around the scene.
 
     Parameters
     ----------
@@ -169,12 +134,9 @@ def shape_mesh(shape, extent: Extent, checker_size: float | None = None) -> pv.P
     -------
     pyvista.PolyData
     """
-    triangles = shape_triangles(shape)
-    if triangles is not None:
-        return triangle_mesh(*triangles)
     surface = shape_of(shape)
-    if not np.isfinite(surface.area()[0]):
-        return _unbounded_square(shape, extent, checker_size)
+    if shape_bounds(shape) is None:
+        return _unbounded_square(surface, extent, checker_size)
     fine = 96 if checker_size else 48
     return surface_mesh(surface, (fine, fine * 2 // 3) if is_curved(shape) else ((64, 64) if checker_size else (8, 8)))
 

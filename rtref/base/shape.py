@@ -7,6 +7,11 @@ is ``inf``, never NaN. Secondary rays start off their surface, so no ``t > epsil
 
 Moving instances (motion blur): :class:`rtref.shapes.world.Motion` gives each instance the
 ray origins relative to where it is at the rays' times.
+
+The interface is the whole contract: the methods that every shape answers are abstract, and
+each ability that only some shapes have is declared here with a default that says "not
+this one" (a mesh's BVH: :meth:`Shape.boxes` is empty for a sphere). A tool asks; it
+never probes a shape with ``hasattr``.
 """
 
 from __future__ import annotations
@@ -37,14 +42,25 @@ class Shape(ABC):
     """All instances of one kind of surface in a scene.
 
     Class attributes: ``type_name`` (the scene format's ``type``), ``record`` (the scene's
-    dataclass for one instance), ``curved`` (drawn with smooth shading by the viewer).
+    dataclass for one instance), ``curved`` (drawn with smooth shading by the viewer),
+    ``primitives`` (made of parts, see :meth:`nearest`), ``position_key`` (the record's
+    field that places an instance: motion blur moves it by ``velocity * t``).
     Instances are indexed ``0 .. len - 1`` in the order given.
+
+    Every shape answers :meth:`nearest`, :meth:`transmittance`, :meth:`surface`,
+    :meth:`bounds` and :meth:`mesh`. The other methods are abilities that some shapes have,
+    each with a default here: :meth:`prepare` (nothing to build), :meth:`open_surface` (no
+    warning), :meth:`smooth` (``curved``), :meth:`triangles` (None), :meth:`boxes`,
+    :meth:`leaf_triangles` and :meth:`visits` (no acceleration structure),
+    :meth:`bounding_sphere` (the sphere around the box), and for the shapes an area light is
+    made of :meth:`area`, :meth:`sample` and :meth:`projected_area` (NotImplementedError).
     """
 
     type_name: ClassVar[str]
     record: ClassVar[type]
     curved: ClassVar[bool] = False
     primitives: ClassVar[bool] = False
+    position_key: ClassVar[str] = "center"
 
     @abstractmethod
     def __len__(self) -> int:
@@ -79,21 +95,115 @@ class Shape(ABC):
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Axis-aligned boxes ``(lower, upper)``, each (len, 3); ``-inf``/``inf`` where unbounded."""
 
+    def mesh(self, index: int = 0, resolution: tuple[int, int] = (8, 8),
+             around: tuple[np.ndarray, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The surface of instance ``index`` as polygons, for drawing: ``vertices`` (V, 3) float64, ``faces`` (F, k) int.
+
+        ``faces`` index ``vertices``; each row is one triangle (``k = 3``) or quad (``k = 4``),
+        counter-clockwise seen from outside where the shape has an outside.
+
+        Parameters
+        ----------
+        index : int
+        resolution : (int, int)
+            Cells along the surface's two parameters, for shapes that are not made of polygons
+            already (a sphere is finer with more; a mesh and a prism draw their own faces).
+        around : (centre (3,), size), optional
+            The part of an unbounded surface that is drawn: a square ``size`` wide around the
+            point of the surface nearest ``centre`` (bounded shapes ignore it).
+
+        Notes
+        -----
+        The default meshes :meth:`sample`'s map of the unit square: the points ``Q(u)`` on a
+        grid of ``resolution`` cells, joined into quads (:meth:`grid_quads`). A shape without
+        ``sample`` implements ``mesh`` itself.
+        """
+        if type(self).sample is Shape.sample:
+            raise NotImplementedError(f"{type(self).__name__} has no mesh() (nor a sample() map to mesh it from)")
+        n1, n2 = resolution
+        u1, u2 = np.meshgrid(np.linspace(0, 1, n1 + 1), np.linspace(0, 1, n2 + 1), indexing="ij")
+        points, _ = self.sample(np.stack([u1.ravel(), u2.ravel()], axis=-1), index)
+        return np.asarray(points, dtype=np.float64), self.grid_quads(n1, n2)
+
+    @staticmethod
+    def grid_quads(n1: int, n2: int) -> np.ndarray:
+        """The quads (n1 n2, 4) of a grid of ``(n1 + 1) x (n2 + 1)`` points numbered ``i (n2 + 1) + j``.
+
+        Each quad is ``(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)``: counter-clockwise seen
+        from the side that ``d/di x d/dj`` points to.
+
+        Examples
+        --------
+        >>> Shape.grid_quads(1, 2).tolist()
+        [[0, 3, 4, 1], [1, 4, 5, 2]]
+        """
+        i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
+        p0 = (i * (n2 + 1) + j).ravel()
+        return np.column_stack([p0, p0 + n2 + 1, p0 + n2 + 2, p0 + 1])
+
+    # -- abilities of some shapes, each with its default -------------------------------------
+
+    @classmethod
+    def prepare(cls, records: list) -> dict:
+        """Build what the instances ``records`` need before a render (a mesh's BVH), once; its stats.
+
+        The built structures travel with the records to the tiles and the worker processes.
+        The default builds nothing and returns ``{}``.
+        """
+        return {}
+
+    @classmethod
+    def open_surface(cls, record) -> str | None:
+        """Why a transparent material on the instance ``record`` would have no inside (a mesh
+        that is not closed), as the words of a warning; None (the default) where there is no such reason."""
+        return None
+
+    def smooth(self, index: int = 0) -> bool:
+        """Whether instance ``index`` is drawn with interpolated normals (default: ``curved``)."""
+        return self.curved
+
+    def triangles(self, index: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The triangles ``(v0, v1, v2)`` (each (F, 3), scene coordinates) that instance ``index``
+        is made of, where it is made of triangles; None (the default) for an analytic shape."""
+        return None
+
+    def boxes(self, index: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """The boxes ``(lower, upper)`` (K, 3) of instance ``index``'s acceleration structure (a
+        BVH's nodes, scene coordinates); none (K = 0, the default) for a shape without one."""
+        return np.zeros((0, 3)), np.zeros((0, 3))
+
+    def leaf_triangles(self, index: int = 0) -> np.ndarray:
+        """For each box of :meth:`boxes` (K,), the triangles it holds as a leaf (0 for an inner box)."""
+        return np.zeros(len(self.boxes(index)[0]), dtype=np.int64)
+
+    def visits(self, origin, direction, index: int = 0) -> list[np.ndarray]:
+        """The boxes (indices into :meth:`boxes`) that one ray (scene coordinates, each (3,))
+        visits in instance ``index``'s structure, level by level; ``[]`` (the default) without one."""
+        return []
+
+    # -- the abilities of the shapes that area lights are made of ------------------------------
+
     def area(self) -> np.ndarray:
         """Each instance's surface area ``A`` (len,); ``inf`` where unbounded."""
-        raise NotImplementedError(f"{type(self).__name__} cannot emit light: it has no area()")
+        raise NotImplementedError(f"{type(self).__name__} has no area()")
 
     def sample(self, u: np.ndarray, index: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Points ``Q(u)`` (..., 3) uniform in area on instance ``index``, and the unit normals there.
 
         ``u`` (..., 2) in ``[0, 1)^2``; the map has the constant Jacobian ``dA = A du``.
         """
-        raise NotImplementedError(f"{type(self).__name__} cannot emit light: it has no sample()")
+        raise NotImplementedError(f"{type(self).__name__} has no sample() (a map of the unit square onto it)")
 
     def bounding_sphere(self, index: int = 0) -> tuple[np.ndarray, float]:
-        """The centre (3,) and radius of a sphere that holds instance ``index`` (for emitters)."""
-        raise NotImplementedError(f"{type(self).__name__} cannot emit light: it has no bounding_sphere()")
+        """The centre (3,) and radius of a sphere that holds instance ``index``.
+
+        The default is the sphere around its box (:meth:`bounds`): centre ``(lo + hi) / 2``,
+        radius ``|hi - lo| / 2`` (infinite for an unbounded shape); a shape may know a tighter one.
+        """
+        lo, hi = (np.asarray(b[index], dtype=np.float64) for b in self.bounds())
+        with np.errstate(invalid="ignore"):
+            return (lo + hi) / 2, float(np.linalg.norm(hi - lo)) / 2
 
     def projected_area(self, index: int = 0) -> float:
         """The area instance ``index`` shows along its brightest direction (``kappa = A / A_proj``)."""
-        raise NotImplementedError(f"{type(self).__name__} cannot emit light: it has no projected_area()")
+        raise NotImplementedError(f"{type(self).__name__} has no projected_area()")

@@ -193,13 +193,18 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
 
 
 def _warn_open_glass(scene: Scene, origin: str) -> None:
-    """A transparent mesh that is not closed has no inside to refract into: say so (it still renders)."""
+    """A transparent object that has no inside to refract into (a mesh that is not closed,
+    :meth:`rtref.base.shape.Shape.open_surface`): say so (it still renders)."""
+    from rtref.shapes import SHAPES
+
     for i, shape in enumerate(scene.objects):
-        data = getattr(shape, "data", None)
-        if data is not None and not data.closed and scene.materials[shape.material].transmission > 0:
-            warnings.warn(f"{origin}: objects[{i}]: the mesh of {data.origin} is not closed, so the "
-                          f"transparent material {shape.material!r} has no inside (it renders as a "
-                          f"thin sheet)", SceneWarning, stacklevel=3)
+        if scene.materials[shape.material].transmission <= 0:
+            continue
+        reason = SHAPES[shape.type].open_surface(shape)
+        if reason is not None:
+            warnings.warn(f"{origin}: objects[{i}]: {reason}, so the transparent material "
+                          f"{shape.material!r} has no inside (it renders as a thin sheet)",
+                          SceneWarning, stacklevel=3)
 
 
 class SceneWarning(UserWarning):

@@ -103,6 +103,7 @@ class Mesh(Shape):
     record = MeshObject
     curved = True
     primitives = True      # a hit is on one triangle: the world passes its index to surface()
+    position_key = "position"
 
     def __init__(self, objects: list[MeshObject], dtype, kernels=None):
         own = kernels is None or kernels.intersect_triangle is intersect_triangle
@@ -225,8 +226,28 @@ class Mesh(Shape):
         return lo, hi
 
     def area(self):
-        """``inf``: a mesh does not emit light (the interface's answer for a shape that cannot be an area light)."""
-        return np.full(len(self), np.inf)
+        """Each mesh's surface area, ``A = sum over its triangles of |e1 x e2| / 2`` (scaled as placed)."""
+        return np.asarray([0.5 * np.linalg.norm(np.cross(v1 - v0, v2 - v0), axis=1).sum()
+                           for v0, v1, v2 in (self.triangles(i) for i in range(len(self)))])
+
+    def mesh(self, index=0, resolution=(8, 8), around=None):
+        """Its own triangles: the vertices in scene coordinates (shared by the faces) and the faces of its file."""
+        part = self.parts[index]
+        return part.vertices + self.offset[index], np.asarray(part.faces)
+
+    def smooth(self, index=0):
+        """Whether mesh ``index`` shades with interpolated vertex normals (``smooth``, else where its file has them)."""
+        return self.parts[index].normals is not None
+
+    def leaf_triangles(self, index=0):
+        """The triangles of each BVH node of mesh ``index`` that is a leaf, 0 for inner nodes (K,)."""
+        return np.asarray(self.parts[index].bvh.size, dtype=np.int64)
+
+    @classmethod
+    def open_surface(cls, record):
+        """``"the mesh of FILE is not closed"`` for a mesh with an edge not shared by exactly two faces, else None."""
+        data = record.data
+        return None if data is None or data.closed else f"the mesh of {data.origin} is not closed"
 
     @classmethod
     def prepare(cls, objects: list[MeshObject]) -> dict:

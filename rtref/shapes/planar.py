@@ -52,6 +52,7 @@ class Planes(Instances, Shape):
 
     type_name = "plane"
     record = Plane
+    position_key = "point"
 
     def __init__(self, objects: list[Plane], dtype, kernels=None):
         self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
@@ -99,12 +100,33 @@ class Planes(Instances, Shape):
     def area(self):
         return np.full(len(self), np.inf)
 
+    def mesh(self, index=0, resolution=(1, 1), around=None):
+        """The part of the plane that is drawn: a square ``size`` wide, ``around = (centre, size)``.
+
+        The square is centred on the point of the plane nearest ``centre``,
+        ``C' = C - ((C - Q).n) n``, with its edges along the plane's tangents ``(a, b)``
+        (:func:`rtref.util.vecmath.orthonormal_basis`; the world axes for an axis-aligned
+        plane), in ``resolution`` cells.
+        """
+        if around is None:
+            raise ValueError("around: a plane is unbounded; expected the (centre, size) of the square to draw, got None")
+        n, q = self.unit_normal[index].astype(np.float64), self.point[index].astype(np.float64)
+        centre, size = np.asarray(around[0], dtype=np.float64), float(around[1])
+        centre = centre - ((centre - q) @ n) * n
+        a, b = orthonormal_basis(n)
+        n1, n2 = resolution
+        s1, s2 = np.meshgrid(np.linspace(-size / 2, size / 2, n1 + 1), np.linspace(-size / 2, size / 2, n2 + 1),
+                             indexing="ij")
+        points = centre + s1.reshape(-1, 1) * a + s2.reshape(-1, 1) * b
+        return points, self.grid_quads(n1, n2)
+
 
 class Rects(Planes):
     """Rectangles: centre, unit normal, unit ``up`` (height) and ``right`` (width) axes, size ``(w, h)``."""
 
     type_name = "rect"
     record = Rect
+    position_key = "center"
 
     def __init__(self, objects: list[Rect], dtype, kernels=None):
         self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
@@ -139,6 +161,10 @@ class Rects(Planes):
     def bounding_sphere(self, index=0):
         return self.point[index], float(np.hypot(*self.half[index]))
 
+    def mesh(self, index=0, resolution=(8, 8), around=None):
+        """The quads of :meth:`sample`'s map: a grid of ``resolution`` cells across the width and the height."""
+        return Shape.mesh(self, index, resolution)
+
     def projected_area(self, index=0):
         return self.area()[index]
 
@@ -148,6 +174,7 @@ class Disks(Planes):
 
     type_name = "disk"
     record = Disk
+    position_key = "center"
 
     def __init__(self, objects: list[Disk], dtype, kernels=None):
         self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
@@ -179,6 +206,10 @@ class Disks(Planes):
 
     def bounding_sphere(self, index=0):
         return self.point[index], float(self.radius[index])
+
+    def mesh(self, index=0, resolution=(8, 8), around=None):
+        """The quads of :meth:`sample`'s map: the concentric map of a grid of the unit square (rings of squares)."""
+        return Shape.mesh(self, index, resolution)
 
     def projected_area(self, index=0):
         return self.area()[index]

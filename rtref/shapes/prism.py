@@ -77,6 +77,7 @@ class Prisms(Instances, Shape):
 
     type_name = "prism"
     record = Prism
+    position_key = "center"
 
     def __init__(self, objects: list[Prism], dtype, kernels=None):
         planes = [prism_planes(o) for o in objects]
@@ -130,3 +131,18 @@ class Prisms(Instances, Shape):
         ends = np.linalg.norm(np.cross(left - apex, right - apex), axis=-1)          # 2 T
         perimeter = sum(np.linalg.norm(a - b, axis=-1) for a, b in ((apex, left), (left, right), (right, apex)))
         return ends + perimeter * np.linalg.norm(c[:, 1] - c[:, 0], axis=-1)
+
+    def mesh(self, index=0, resolution=(1, 1), around=None):
+        """Its five faces as eight triangles (two ends, and each rectangular side cut in two), facing outwards.
+
+        The vertices are the six corners (:func:`prism_planes`: apex, left and right edge,
+        each at the back and the front end); a triangle whose normal points towards the
+        prism's centroid is turned round.
+        """
+        corners = self.corners[index].astype(np.float64)
+        faces = np.array([[0, 2, 4], [1, 3, 5],                    # the ends
+                          [0, 1, 3], [0, 3, 2], [2, 3, 5], [2, 5, 4], [4, 5, 1], [4, 1, 0]])
+        v0, v1, v2 = (corners[faces[:, k]] for k in range(3))
+        inward = np.einsum("ij,ij->i", np.cross(v1 - v0, v2 - v0), (v0 + v1 + v2) / 3 - corners.mean(axis=0)) < 0
+        faces[inward] = faces[inward][:, ::-1]
+        return corners, faces

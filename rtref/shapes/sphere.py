@@ -97,6 +97,7 @@ class Spheres(Instances, Shape):
     type_name = "sphere"
     record = Sphere
     curved = True
+    position_key = "center"
 
     def __init__(self, objects: list[Sphere], dtype, kernels=None):
         """``kernels``: a :class:`rtref.base.kernels.Kernels` (None: rtref's own ``intersect_sphere``)."""
@@ -144,6 +145,10 @@ class Spheres(Instances, Shape):
 
     def bounding_sphere(self, index=0):
         return self.center[index], float(self.radius[index])
+
+    def mesh(self, index=0, resolution=(48, 32), around=None):
+        """The quads of :meth:`sample`'s map: ``resolution`` cells of longitude ``phi`` and of ``z``."""
+        return Shape.mesh(self, index, resolution)
 
     def projected_area(self, index=0):
         """``pi r^2``: a sphere shows a disk from every direction (``kappa = A / A_proj = 4``)."""

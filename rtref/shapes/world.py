@@ -49,10 +49,11 @@ class Motion:
 
 
 def _moved(shape, t: float):
-    """The object where it is at time ``t``: its position key moved by ``velocity * t``."""
+    """The object where it is at time ``t``: the field that places it (its shape class's
+    ``position_key``) moved by ``velocity * t``."""
     if not t or not any(shape.velocity):
         return shape
-    key = next(k for k in ("point", "center", "position") if hasattr(shape, k))
+    key = SHAPES[shape.type].position_key
     return replace(shape, **{key: tuple(x + v * t for x, v in zip(getattr(shape, key), shape.velocity))})
 
 
