@@ -210,6 +210,8 @@ class Tracer:
             accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * background)
             self.recorder.misses(rays, miss, background)
             idx = np.flatnonzero(hit)                                                 # compact
+            if not len(idx):       # every ray missed (as in a scene without objects): nothing to shade
+                break
             rays = rays.take(idx)
             hits = (self.surface(rays, t[idx], obj[idx]) if primitive is None
                     else self.surface(rays, t[idx], obj[idx], primitive[idx]))

@@ -482,15 +482,16 @@ def as_given(key: str, value: Any, table: Mapping) -> str:
     return show(table[key]) if key in table else f"{show(value)} (the default)"
 
 
-def orthogonal_up(normal, up, path: str, table: Mapping) -> tuple[float, ...]:
+def orthogonal_up(normal, up, path: str, table: Mapping, keys: tuple[str, str] = ("normal", "up")) -> tuple[float, ...]:
     """``up`` made orthogonal to the unit ``normal`` and normalized.
 
+    ``keys``: the names of the two keys in the table (a prism's ``axis`` and ``apex_direction``).
     Gram-Schmidt, done twice: for an ``up`` nearly along ``normal`` one pass leaves
     a residual cosine of about ``eps / sin(angle)``, the second brings it to ``eps``.
     """
     if parallel(up, normal):
-        raise Invalid(join(path, "up"), f"must not be parallel to normal {show(normal)}, "
-                                        f"got {as_given('up', up, table)}")
+        raise Invalid(join(path, keys[1]), f"must not be parallel to {keys[0]} {show(normal)}, "
+                                           f"got {as_given(keys[1], up, table)}")
     for _ in range(2):
         along = dot(up, normal)
         if abs(along) <= _EXACT:

@@ -49,7 +49,8 @@ class Prism(Record):
 
     def checked(self, path: str, table: Mapping) -> "Prism":
         """``apex_direction`` must not be parallel to ``axis``; it is made orthogonal to it."""
-        return replace(self, apex_direction=orthogonal_up(self.axis, self.apex_direction, path, table))
+        return replace(self, apex_direction=orthogonal_up(self.axis, self.apex_direction, path, table,
+                                                           ("axis", "apex_direction")))
 
 
 def prism_planes(p: Prism) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
