@@ -8,8 +8,9 @@ install, where setuptools maps only folders with an ``__init__.py``, or ``PYTHON
 the folder is read where it lies, beside ``rtref/``.
 
 Every command that takes a scene file also takes the name of a bundled scene
-(``whitted`` for ``scenes/whitted.toml``): :func:`resolve_scene_path` is the one function
-that turns the one into the other.
+(``whitted`` for ``scenes/whitted.toml``), and so does :func:`rtref.load_scene` (and with it
+``rtref.render``, ``rtref.trace_pixel`` and ``rtref.view``): :func:`resolve_scene_path` is
+the one function that turns the one into the other.
 """
 
 from __future__ import annotations

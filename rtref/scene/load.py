@@ -19,6 +19,7 @@ import warnings
 from collections.abc import Mapping
 from typing import Any
 
+from rtref.resources import resolve_scene_path, scene_names
 from rtref.scene.errors import SceneError
 from rtref.scene.model import (
     Camera, Material, Record, RenderSettings, Scene, typed_section,
@@ -141,9 +142,10 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     Parameters
     ----------
     path_or_dict : str, os.PathLike or mapping
-        A TOML scene file, or a dict of the same shape (``docs/scene_format.md``).
-        Every table is optional; a key that is not given takes the default of
-        its field in :mod:`rtref.scene.model`.
+        A TOML scene file, the name of a bundled scene (``"whitted"``, from any folder:
+        :func:`rtref.resources.resolve_scene_path`; a file that exists wins), or a dict
+        of the same shape (``docs/scene_format.md``). Every table is optional; a key
+        that is not given takes the default of its field in :mod:`rtref.scene.model`.
     name : str, optional
         The name that messages give the scene (default: the file's path, or
         ``"<scene>"`` for a dict). It is also the scene's ``source``.
@@ -160,7 +162,8 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
         One line, ``FILE: KEY.PATH: what was expected, got what was given``:
         unknown keys (with the nearest valid key), wrong types, values out of
         range, undefined materials, TOML syntax errors (with line and column),
-        a file that cannot be read.
+        a file that cannot be read, a bare name that is neither a file nor a
+        bundled scene (with the bundled names).
 
     Examples
     --------
@@ -169,6 +172,8 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     ...                     "materials": {"m": {"color": [1, 0, 0]}}})
     >>> scene.objects[0].radius, scene.render.width
     (1.0, 320)
+    >>> load_scene("whitted").camera.fov      # a bundled scene, by name
+    40.0
     >>> load_scene({"camera": {"fvo": 30}}, name="x.toml")
     Traceback (most recent call last):
     ...
@@ -177,9 +182,10 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     if isinstance(path_or_dict, Mapping):
         origin, source, data, base = name or "<scene>", name, path_or_dict, None
     elif isinstance(path_or_dict, (str, os.PathLike)):
-        source = os.fspath(path_or_dict)
+        path = scene_file(os.fspath(path_or_dict), name)
+        source = os.fspath(path)
         origin = name or source
-        data = _read_toml(path_or_dict, origin)
+        data = _read_toml(path, origin)
         base = os.path.dirname(os.path.abspath(source))
     else:
         raise SceneError(f"{name or '<scene>'}: expected a TOML file path or a dict, "
@@ -190,6 +196,20 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
         raise error(origin, problem) from None
     _warn_open_glass(scene, origin)
     return scene
+
+
+def scene_file(text: str, name: str | None = None):
+    """The scene file that ``text`` names: a file that exists, else a bundled scene of that name.
+
+    A bare name (no folder) that is neither raises a one-line SceneError that lists the
+    bundled scenes; a path with a folder is returned as given, for :func:`_read_toml` to
+    report as missing.
+    """
+    path = resolve_scene_path(text)
+    if not path.exists() and os.path.dirname(text) == "":
+        raise SceneError(f"{name or text}: no such scene file, nor a bundled scene of that name "
+                         f"(bundled: {', '.join(scene_names())})")
+    return path
 
 
 def _warn_open_glass(scene: Scene, origin: str) -> None:
