@@ -1,9 +1,13 @@
 # The two commands of the README's quick start, and their helpers.
-# Each target creates the virtual environment in .venv and installs rtref into it first.
+# Each target creates the virtual environment in .venv and installs into it first what it uses:
+# `make demo` rtref and its core dependencies only (CORE); every other target also the extras
+# (the viewer, the tests, the plots, Dask, the notebooks) and the browser tests' chromium (STAMP).
 PYTHON ?= python3
 VENV   ?= .venv
 BIN     = $(VENV)/bin
+CORE    = $(VENV)/.core-stamp
 STAMP   = $(VENV)/.installed-stamp
+PIP     = $(BIN)/python -m pip install --quiet --disable-pip-version-check
 
 .PHONY: demo test bench golden notebooks lab clean
 
@@ -11,9 +15,13 @@ NOTEBOOKS ?= notebooks
 LAB_PORT  ?= 8888
 CHROMIUM  ?= /usr/bin/chromium
 
-$(STAMP): pyproject.toml setup.py
+$(CORE): pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[viewer,test,plots,dask,notebook]'
+	$(PIP) -e .
+	touch $(CORE)
+
+$(STAMP): $(CORE)
+	$(PIP) -e '.[viewer,test,plots,dask,notebook]'
 	@$(MAKE) --no-print-directory chromium
 	touch $(STAMP)
 
@@ -28,11 +36,11 @@ chromium:
 	    || echo "could not install chromium: the browser tests will skip (and fail under CI=true)"; \
 	else echo "no $(CHROMIUM) (install Debian's chromium as root): the browser tests will skip"; fi
 
-## demo: set up, then render the default scene (scenes/whitted.toml) to whitted.png
-demo: $(STAMP)
+## demo: set up rtref alone, then render the default scene (scenes/whitted.toml) to whitted.png
+demo: $(CORE)
 	$(BIN)/rtref render scenes/whitted.toml -o whitted.png --stats
 
-## test: set up, then run the whole test suite
+## test: set up everything (the extras and the browser tests' chromium), then run the whole test suite
 test: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider -n auto --dist loadgroup
 
