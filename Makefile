@@ -7,7 +7,8 @@ VENV   ?= .venv
 BIN     = $(VENV)/bin
 CORE    = $(VENV)/.core-stamp
 STAMP   = $(VENV)/.installed-stamp
-PIP     = $(BIN)/python -m pip install --quiet --disable-pip-version-check
+# --no-compile: modules are byte-compiled when first imported, not all at install (half the demo's set-up)
+PIP     = $(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile
 
 .PHONY: demo test bench golden notebooks lab clean
 
