@@ -506,3 +506,54 @@ def test_the_registry_is_complete():
         assert cls.type_name == name
         assert cls.record.__dataclass_fields__["type"].default == name
     assert Spheres in EMITTERS
+
+
+# --------------------------------------------------------------------------- drawing
+
+
+def _area_vectors(vertices, faces):
+    """Each face's area vector ``sum of (v_0 - c) x (v_k - c)/2`` over its fan, and its centroid."""
+    corners = vertices[faces]                                            # (F, k, 3)
+    fan = np.cross(corners[:, 1:-1] - corners[:, :1], corners[:, 2:] - corners[:, :1]) / 2
+    return fan.sum(axis=1), corners.mean(axis=1)
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=IDS)
+@given(data=st.data())
+@PROPERTY
+def test_mesh_draws_the_surface_facing_outwards(cls, data):
+    """mesh(): faces that index its vertices, on the surface, each facing the side of
+    surface()'s geometric normal; of the area of the surface where that is finite."""
+    records = data.draw(instances(cls, max_size=2))
+    shape = cls(records, np.float64)
+    lower, upper = shape.bounds()
+    area = shape.area()
+    for i in range(len(records)):
+        vertices, faces = shape.mesh(i, (48, 32), around=(np.zeros(3), 8.0))
+        assert vertices.dtype == np.float64 and vertices.ndim == 2 and vertices.shape[1] == 3
+        assert faces.ndim == 2 and faces.shape[1] in (3, 4) and (faces >= 0).all() and (faces < len(vertices)).all()
+        slack = tolerance(np.float64, np.abs(vertices).max())
+        assert ((vertices >= lower[i] - slack) & (vertices <= upper[i] + slack)).all()
+        if cls.type_name in IMPLICIT:
+            assert on_surface(shape, cls, vertices, i, np.float64).all()
+        a, centroid = _area_vectors(vertices, faces)
+        size = np.linalg.norm(a, axis=1)
+        real = size > 1e-9 * size.max()                          # not the collapsed quads at a sphere's poles
+        normal = shape.surface(centroid[real], np.full(real.sum(), i)).geometric_normal
+        assert (np.einsum("ij,ij->i", a[real], normal) > 0).all()
+        if np.isfinite(area[i]):
+            np.testing.assert_allclose(size.sum(), area[i], rtol=0.02)
+
+
+def test_the_abilities_a_shape_lacks_have_their_defaults():
+    """A sphere has no triangles, no boxes and nothing to prepare; a prism draws without sample()."""
+    sphere, prism = _example(Spheres), _example(SHAPES["prism"])
+    assert sphere.triangles(0) is None and sphere.visits([0, 0, 5], [0, 0, -1]) == []
+    assert sphere.boxes(0)[0].shape == (0, 3) and len(sphere.leaf_triangles(0)) == 0
+    assert Spheres.prepare([]) == {} and Spheres.open_surface(None) is None
+    assert sphere.smooth(0) and not prism.smooth(0)
+    with pytest.raises(NotImplementedError, match="^Prisms has no sample") as err:
+        prism.sample(np.zeros((1, 2)))
+    assert "light" not in str(err.value)
+    vertices, faces = prism.mesh(0)
+    assert vertices.shape == (6, 3) and faces.shape == (8, 3)

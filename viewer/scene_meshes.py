@@ -108,7 +108,7 @@ def _unbounded_square(surface, extent: Extent, checker_size: float | None) -> pv
     """
     side, res, center = 5.0 * extent.radius, 1, extent.center
     if checker_size:
-        center = center - center % checker_size
+        center = center + (-center) % checker_size       # the cube corner at or above, on each axis
         res = 2 * int(min(100, max(1, np.ceil(side / checker_size / 2))))
         side = res * checker_size
     return surface_mesh(surface, (res, res), around=(center, side))

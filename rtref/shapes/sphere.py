@@ -147,8 +147,13 @@ class Spheres(Instances, Shape):
         return self.center[index], float(self.radius[index])
 
     def mesh(self, index=0, resolution=(48, 32), around=None):
-        """The quads of :meth:`sample`'s map: ``resolution`` cells of longitude ``phi`` and of ``z``."""
-        return Shape.mesh(self, index, resolution)
+        """The quads of :meth:`sample`'s map: ``resolution`` cells of longitude ``phi`` and of ``z``.
+
+        ``u_1`` runs east and ``u_2`` south (``z = 1 - 2 u_2``), so the map's quads wind
+        clockwise seen from outside: they are turned round.
+        """
+        points, quads = Shape.mesh(self, index, resolution)
+        return points, quads[:, ::-1]
 
     def projected_area(self, index=0):
         """``pi r^2``: a sphere shows a disk from every direction (``kappa = A / A_proj = 4``)."""
