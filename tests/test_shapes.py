@@ -557,3 +557,10 @@ def test_the_abilities_a_shape_lacks_have_their_defaults():
     assert "light" not in str(err.value)
     vertices, faces = prism.mesh(0)
     assert vertices.shape == (6, 3) and faces.shape == (8, 3)
+
+
+def test_each_shape_names_the_key_that_places_it():
+    """``position_key`` is a 3-vector key of the record (motion blur moves it by ``velocity * t``)."""
+    for cls in CLASSES:
+        check = key_of(keys_of(cls.record)[cls.position_key]).checker
+        assert isinstance(check, Array) and len(check.names) == 3 and not check.unit, cls.type_name

@@ -164,7 +164,7 @@ def material_style(material) -> dict:
 
 def shape_item(shape, material, extent: Extent) -> tuple[pv.PolyData, dict]:
     """The mesh of a shape with the ``add_mesh`` arguments of its material."""
-    checker = getattr(material, "checker", None) if material is not None else None
+    checker = material.checker if material is not None else None
     mesh = shape_mesh(shape, extent, checker.size if checker else None)
     style = material_style(material)
     if checker:
