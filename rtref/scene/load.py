@@ -26,6 +26,7 @@ from rtref.base.schema import (
 )
 from rtref.camera import Camera
 from rtref.materials.phong import Material
+from rtref.resources import resolve_scene_path, scene_names
 from rtref.scene.errors import SceneError
 from rtref.scene.model import RenderSettings, Scene, typed_section
 from rtref.scene.types import record_types
@@ -142,9 +143,10 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     Parameters
     ----------
     path_or_dict : str, os.PathLike or mapping
-        A TOML scene file, or a dict of the same shape (``docs/scene_format.md``).
-        Every table is optional; a key that is not given takes the default of
-        its field in its record (see :mod:`rtref.scene.model`).
+        A TOML scene file, the name of a bundled scene (``"whitted"``, from any folder:
+        :func:`rtref.resources.resolve_scene_path`; a file that exists wins), or a dict
+        of the same shape (``docs/scene_format.md``). Every table is optional; a key
+        that is not given takes the default of its field in its record.
     name : str, optional
         The name that messages give the scene (default: the file's path, or
         ``"<scene>"`` for a dict). It is also the scene's ``source``.
@@ -161,7 +163,8 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
         One line, ``FILE: KEY.PATH: what was expected, got what was given``:
         unknown keys (with the nearest valid key), wrong types, values out of
         range, undefined materials, TOML syntax errors (with line and column),
-        a file that cannot be read.
+        a file that cannot be read, a bare name that is neither a file nor a
+        bundled scene (with the bundled names).
 
     Examples
     --------
@@ -170,6 +173,8 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     ...                     "materials": {"m": {"color": [1, 0, 0]}}})
     >>> scene.objects[0].radius, scene.render.width
     (1.0, 320)
+    >>> load_scene("whitted").camera.fov      # a bundled scene, by name
+    40.0
     >>> load_scene({"camera": {"fvo": 30}}, name="x.toml")
     Traceback (most recent call last):
     ...
@@ -178,9 +183,10 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     if isinstance(path_or_dict, Mapping):
         origin, source, data, base = name or "<scene>", name, path_or_dict, None
     elif isinstance(path_or_dict, (str, os.PathLike)):
-        source = os.fspath(path_or_dict)
+        path = scene_file(os.fspath(path_or_dict), name)
+        source = os.fspath(path)
         origin = name or source
-        data = _read_toml(path_or_dict, origin)
+        data = _read_toml(path, origin)
         base = os.path.dirname(os.path.abspath(source))
     else:
         raise SceneError(f"{name or '<scene>'}: expected a TOML file path or a dict, "
@@ -193,14 +199,33 @@ def load_scene(path_or_dict: str | os.PathLike | Mapping, *, name: str | None = 
     return scene
 
 
+def scene_file(text: str, name: str | None = None):
+    """The scene file that ``text`` names: a file that exists, else a bundled scene of that name.
+
+    A bare name (no folder) that is neither raises a one-line SceneError that lists the
+    bundled scenes; a path with a folder is returned as given, for :func:`_read_toml` to
+    report as missing.
+    """
+    path = resolve_scene_path(text)
+    if not path.exists() and os.path.dirname(text) == "":
+        raise SceneError(f"{name or text}: no such scene file, nor a bundled scene of that name "
+                         f"(bundled: {', '.join(scene_names())})")
+    return path
+
+
 def _warn_open_glass(scene: Scene, origin: str) -> None:
-    """A transparent mesh that is not closed has no inside to refract into: say so (it still renders)."""
+    """A transparent object that has no inside to refract into (a mesh that is not closed,
+    :meth:`rtref.base.shape.Shape.open_surface`): say so (it still renders)."""
+    from rtref.shapes import SHAPES
+
     for i, shape in enumerate(scene.objects):
-        data = getattr(shape, "data", None)
-        if data is not None and not data.closed and scene.materials[shape.material].transmission > 0:
-            warnings.warn(f"{origin}: objects[{i}]: the mesh of {data.origin} is not closed, so the "
-                          f"transparent material {shape.material!r} has no inside (it renders as a "
-                          f"thin sheet)", SceneWarning, stacklevel=3)
+        if scene.materials[shape.material].transmission <= 0:
+            continue
+        reason = SHAPES[shape.type].open_surface(shape)
+        if reason is not None:
+            warnings.warn(f"{origin}: objects[{i}]: {reason}, so the transparent material "
+                          f"{shape.material!r} has no inside (it renders as a thin sheet)",
+                          SceneWarning, stacklevel=3)
 
 
 class SceneWarning(UserWarning):

@@ -111,6 +111,7 @@ class Spheres(Instances, Shape):
     type_name = "sphere"
     record = Sphere
     curved = True
+    position_key = "center"
 
     def __init__(self, objects: list[Sphere], dtype, kernels=None):
         """``kernels``: a :class:`rtref.base.kernels.Kernels` (None: rtref's own ``intersect_sphere``)."""
@@ -158,6 +159,15 @@ class Spheres(Instances, Shape):
 
     def bounding_sphere(self, index=0):
         return self.center[index], float(self.radius[index])
+
+    def mesh(self, index=0, resolution=(48, 32), around=None):
+        """The quads of :meth:`sample`'s map: ``resolution`` cells of longitude ``phi`` and of ``z``.
+
+        ``u_1`` runs east and ``u_2`` south (``z = 1 - 2 u_2``), so the map's quads wind
+        clockwise seen from outside: they are turned round.
+        """
+        points, quads = Shape.mesh(self, index, resolution)
+        return points, quads[:, ::-1]
 
     def projected_area(self, index=0):
         """``pi r^2``: a sphere shows a disk from every direction (``kappa = A / A_proj = 4``)."""
