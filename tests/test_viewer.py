@@ -344,6 +344,35 @@ def test_the_state_steps_and_selects_without_pyvista():
         state.set_mode("depth")
 
 
+def test_a_step_selects_its_ray_that_brings_the_most_light_not_the_last_added():
+    import rtref
+    from rtref.viewer.panel_html import node_rows
+    from rtref.viewer.ray_layers import is_shadow_kind
+    from rtref.viewer.state import ViewerState
+
+    tree = rtref.trace_pixel(WHITTED, 80, 60, width=160, height=120)   # through the glass sphere
+    nodes = tree.nodes
+
+    def brought(i):     # a shadow ray its light; another ray its contribution and its subtree's
+        if is_shadow_kind(nodes[i].kind):
+            return float(np.sum(nodes[i].light))
+        return float(np.sum(nodes[i].contribution)) + sum(
+            brought(c) for c in nodes[i].children if not is_shadow_kind(nodes[c].kind))
+
+    assert brought(0) == pytest.approx(float(np.sum(tree.color)))    # the eye ray brings the pixel
+    state = ViewerState()
+    state.set_tree(tree, step=0)
+    assert state.current == 0
+    state.set_step(1)
+    at = state.plan.nodes_at(1).tolist()
+    assert nodes[at[0]].kind == "shadow" and nodes[at[-1]].kind != "transmission"   # neither end
+    assert state.current == max(at, key=brought) and nodes[state.current].kind == "transmission"
+    rows = dict(node_rows(tree, state.current))
+    assert rows["with the rays it spawns"] == panel.fmt_vec(panel.carried_light(tree)[state.current])
+    shadow = next(i for i in at if nodes[i].kind == "shadow")
+    assert dict(node_rows(tree, shadow))["contribution"].endswith("its light is in ray 0's")
+
+
 def test_the_state_module_and_the_pure_modules_need_no_pyvista():
     import subprocess
     import sys
@@ -354,22 +383,64 @@ def test_the_state_module_and_the_pure_modules_need_no_pyvista():
     assert r.returncode == 0, r.stderr
 
 
-def test_the_first_hit_is_framed_in_its_plane_of_incidence(glass_tree, scene):
-    from rtref.viewer.geometry import image_plane
-    from rtref.viewer.views import first_hit_frame, sphere_view
+def _in_view(points, position, focal, up, view_angle, aspect) -> np.ndarray:
+    """Where each point lands in a perspective view, in units of the half height and half width:
+    shape (M, 2), inside the view where both are within [-1, 1]; and the depth in front."""
+    forward = np.subtract(focal, position) / np.linalg.norm(np.subtract(focal, position))
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(right, forward)
+    q = np.asarray(points) - position
+    depth = q @ forward
+    assert (depth > 0).all(), "a point behind the camera"
+    tan_y = math.tan(math.radians(view_angle) / 2)
+    return np.column_stack([q @ right / (depth * tan_y * aspect), q @ true_up / (depth * tan_y)])
 
-    class Extent:
-        radius = 10.0
+
+def test_the_rays_view_looks_across_the_plane_of_incidence_of_a_curved_hit(glass_tree, scene):
+    from rtref.viewer.views import tree_direction
 
     ip = image_plane(scene.camera, 8, 6)
-    center, radius, direction, up = first_hit_frame(glass_tree, scene, Extent, ip)
+    direction, up = tree_direction(glass_tree, scene, ip)
     eye = glass_tree.nodes[0]
-    # looking along the normal of the plane that holds the eye ray and the normal at its hit
+    assert scene.objects[eye.object_index].type == "sphere"
+    # along the normal of the plane that holds the eye ray and the normal at its hit
     assert abs(direction @ eye.direction) < 1e-9 and abs(direction @ eye.normal) < 1e-9
     assert abs(np.linalg.norm(direction) - 1) < 1e-12 and abs(up @ direction) < 1e-9
-    position, focal, _ = sphere_view(ip, center, radius, 30.0, direction, up)
-    distance = np.linalg.norm(np.subtract(position, focal))
-    assert distance * np.sin(np.radians(15.0)) == pytest.approx(1.1 * radius)
+
+
+def test_the_rays_view_of_a_floor_pixel_looks_down_on_the_floor_not_along_it(scene):
+    from rtref.viewer.views import LIFT, tree_direction
+
+    tree = trace_by_hand(scene, 16, 22)                     # a pixel low in the image: the floor
+    eye = tree.nodes[0]
+    assert scene.objects[eye.object_index].type == "plane"
+    direction, _ = tree_direction(tree, scene, image_plane(scene.camera, 32, 24))
+    # the old view lay in the plane of incidence's normal, which is in the floor: edge-on
+    assert direction @ eye.normal == pytest.approx(math.sin(math.radians(LIFT)))
+    side = np.cross(eye.direction, eye.normal)
+    assert abs(direction @ side) / np.linalg.norm(side) == pytest.approx(math.cos(math.radians(LIFT)))
+
+
+def test_the_rays_view_frames_every_segment_and_the_objects_hit(glass_tree, scene):
+    from rtref.viewer.ray_layers import Lengths, segment_end
+    from rtref.viewer.scene_kinds import shape_bounds
+    from rtref.viewer.scene_meshes import scene_extent
+    from rtref.viewer.views import fit_view, tree_direction, tree_points
+
+    extent = scene_extent(scene)
+    lengths = Lengths.for_scale(extent.radius)
+    points = tree_points(glass_tree, scene, lengths, extent)
+    ends = [segment_end(n, lengths) for n in glass_tree.nodes]
+    near = [p for p in ends if np.linalg.norm(p - extent.center) <= extent.radius]
+    assert all(np.isclose(points, p).all(axis=1).any() for p in near)     # every segment's end
+    lo, hi = shape_bounds(scene.objects[glass_tree.nodes[0].object_index])
+    assert np.isclose(points, lo).all(axis=1).any() and np.isclose(points, hi).all(axis=1).any()
+    assert (np.linalg.norm(points - extent.center, axis=1) <= extent.radius + 1e-9).all()
+    direction, up = tree_direction(glass_tree, scene, image_plane(scene.camera, 32, 24))
+    position, focal, up = fit_view(points, direction, up, 30.0, 4 / 3)
+    where = _in_view(points, position, focal, up, 30.0, 4 / 3)
+    assert np.abs(where).max() <= 1.0 and np.abs(where).max() > 0.8      # all in, and tight
 
 
 def test_the_command_line_knows_the_viewers_modes_and_views():

@@ -30,7 +30,7 @@ from rtref.viewer.geometry import image_plane
 from rtref.viewer.panel import HELP
 from rtref.viewer.state import ViewerState
 from rtref.viewer.steps import MODES, Stepping
-from rtref.viewer.views import first_hit_frame, sphere_view
+from rtref.viewer.views import fit_view, sphere_view, tree_direction, tree_points
 
 __all__ = ["RayTreeViewer", "open_view", "import_pyvista", "INSTALL_HINT", "VIEWS"]
 
@@ -259,16 +259,19 @@ class RayTreeViewer(Stepping):
         self._look_at_sphere(self.extent.center, self.extent.radius)
 
     def view_rays(self) -> None:
-        """Zoom to the eye ray's first hit, looking at its plane of incidence
-        (:func:`rtref.viewer.views.first_hit_frame`)."""
+        """Frame the whole ray tree and the objects its rays hit, seen across the eye ray's
+        plane of incidence (:func:`rtref.viewer.views.tree_direction`, :func:`~rtref.viewer.views.fit_view`)."""
         if self.tree is None:
             return self.overview()
         self._show_camera_marks(True)
-        self.plotter.camera.disable_parallel_projection()
-        frame = first_hit_frame(self.tree, self.scene, self.extent, self.image_plane)
-        if frame is None:
-            return self.overview()
-        self._look_at_sphere(*frame)
+        cam = self.plotter.camera
+        cam.disable_parallel_projection()
+        direction, up = tree_direction(self.tree, self.scene, self.image_plane)
+        width, height = self.plotter.window_size
+        cam.position, cam.focal_point, cam.up = fit_view(
+            tree_points(self.tree, self.scene, self.lengths, self.extent), direction, up, cam.view_angle,
+            width / height)
+        self.plotter.reset_camera_clipping_range()
         self.render()
 
     def _show_camera_marks(self, visible: bool) -> None:

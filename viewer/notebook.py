@@ -159,7 +159,7 @@ class NotebookViewer(Stepping):
         return tree
 
     def look(self, where: str) -> None:
-        """Look from ``"rays"`` (close to the eye ray's first hit), ``"overview"`` or ``"camera"``."""
+        """Look at ``"rays"`` (the whole tree and the objects it hits), ``"overview"`` or ``"camera"``."""
         if where not in LOOKS:
             raise ValueError(f"view: expected one of {tuple(LOOKS)}, got {where!r}")
         getattr(self.viewer, LOOKS[where])()

@@ -19,8 +19,9 @@ import math
 import numpy as np
 
 from rtref.viewer.ray_layers import is_shadow_kind, shadow_state
+from rtref.viewer.steps import generations
 
-__all__ = ["fmt_vec", "incidence_angles", "node_text", "summary_text", "HELP"]
+__all__ = ["fmt_vec", "incidence_angles", "carried_light", "node_text", "summary_text", "HELP"]
 
 HELP = ("n / Right: next step\np / Left: previous step\nHome / End: first / last step\n"
         "m: level / node mode\n] / [: next / previous ray of the step\n"
@@ -68,6 +69,31 @@ def incidence_angles(direction, normal, n1: float, n2: float) -> tuple[float, fl
     if sin_t > 1.0:
         return theta_i, None
     return theta_i, math.degrees(math.asin(sin_t))
+
+
+def carried_light(tree) -> np.ndarray:
+    """The light each ray of ``tree`` brings to the pixel.
+
+    A ray that hits or misses brings its own ``contribution`` and those of all the rays it
+    spawns, down the tree (the sum over its subtree; the eye rays' sum is the pixel's value).
+    A shadow ray brings its ``light``, the share of its parent's contribution that passed
+    through it.
+
+    Returns
+    -------
+    ndarray, shape (N, C)
+        One row per node, the channels of ``contribution``.
+    """
+    nodes = tree.nodes
+    carried = np.array([np.asarray(n.contribution, dtype=np.float64) for n in nodes]).reshape(len(nodes), -1)
+    for i in np.argsort(-generations(tree), kind="stable"):     # the leaves first, up to the eye rays
+        parent = nodes[i].parent
+        if parent >= 0 and not is_shadow_kind(nodes[i].kind):
+            carried[parent] += carried[i]
+    for i, node in enumerate(nodes):
+        if is_shadow_kind(node.kind) and node.light is not None:
+            carried[i] = np.asarray(node.light, dtype=np.float64)
+    return carried
 
 
 def _rgb(v) -> str:
@@ -129,7 +155,11 @@ def node_text(tree, index: int, scene=None) -> str:
             a = math.degrees(math.acos(min(abs(float(np.dot(node.direction, parent.normal))), 1.0)))
             lines.append(f"leaves its parent's hit at {a:.4f} deg from the normal")
     lines.append(f"factor {node.factor:.6g} (kr, kt or Fresnel)   weight {_rgb(node.weight)}")
-    lines.append(f"contribution {_rgb(node.contribution)}")
+    if shadow:
+        lines.append(f"contribution {_rgb(node.contribution)} (its light is in ray {node.parent}'s)")
+    else:
+        lines.append(f"contribution {_rgb(node.contribution)}")
+        lines.append(f"with the rays it spawns {_rgb(carried_light(tree)[index])}")
     return "\n".join(lines)
 
 

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from rtref.viewer.panel import fmt_vec, incidence_angles
+from rtref.viewer.panel import carried_light, fmt_vec, incidence_angles
 from rtref.viewer.ray_layers import is_shadow_kind, ray_layer_name, shadow_state, style_of
 
 __all__ = ["node_rows", "panel_html"]
@@ -67,8 +67,12 @@ def node_rows(tree, index: int, scene=None) -> list[tuple[str, str]]:
             a = math.degrees(math.acos(min(abs(float(np.dot(node.direction, parent.normal))), 1.0)))
             rows.append(("leaves its parent's hit at", f"{a:.4f} deg from N"))
     rows += [("factor (kr, kt or Fresnel)", f"{node.factor:.6g}"),
-             ("weight", fmt_vec(node.weight)),
-             ("contribution", fmt_vec(node.contribution))]
+             ("weight", fmt_vec(node.weight))]
+    if shadow:
+        rows.append(("contribution", f"{fmt_vec(node.contribution)}: its light is in ray {node.parent}'s"))
+    else:
+        rows += [("contribution", fmt_vec(node.contribution)),
+                 ("with the rays it spawns", fmt_vec(carried_light(tree)[index]))]
     return rows
 
 

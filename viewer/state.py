@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.viewer.panel import bvh_text, node_text, summary_text
+from rtref.viewer.panel import bvh_text, carried_light, node_text, summary_text
 from rtref.viewer.steps import MODES, Stepping, step_plan
 
 __all__ = ["ViewerState"]
@@ -41,7 +41,11 @@ class ViewerState(Stepping):
     step : int
         The current step, ``0 .. n_steps - 1``.
     current : int or None
-        The node whose numbers the panel shows.
+        The node whose numbers the panel shows. A step selects its ray that brings the most
+        light to the pixel (:func:`rtref.viewer.panel.carried_light`): at step 0 the eye ray,
+        later the reflection or refraction that matters most, not a shadow ray whose light
+        is already counted in its parent's contribution. :meth:`select_node` (a click on a
+        ray) chooses another.
 
     Examples
     --------
@@ -62,6 +66,7 @@ class ViewerState(Stepping):
         self.mode = mode
         self.tree = None
         self.plan = None
+        self.carried = None      # the light each node brings to the pixel, summed over its channels
         self.step = 0
         self.current: int | None = None
         self.bvh = None          # the BoxLevels of one ray, while its traversal is stepped through
@@ -82,6 +87,7 @@ class ViewerState(Stepping):
         self.bvh, self.bvh_node = None, None
         self.tree = tree
         self.plan = step_plan(tree, self.mode)
+        self.carried = carried_light(tree).sum(axis=1) if len(tree.nodes) else np.zeros(0)
         return self.set_step(self.n_steps - 1 if step is None else step)
 
     def set_mode(self, mode: str) -> int:
@@ -102,7 +108,8 @@ class ViewerState(Stepping):
     # -- stepping ----------------------------------------------------------------
 
     def set_step(self, k: int) -> int:
-        """Go to step ``k`` (clamped); the panel's ray becomes the step's first. Returns the step.
+        """Go to step ``k`` (clamped); the panel's ray becomes the step's ray that brings the most
+        light (the first of equals). Returns the step.
 
         While a BVH is shown, step ``k`` is its depth level ``k`` and the panel keeps its ray.
         """
@@ -113,7 +120,7 @@ class ViewerState(Stepping):
             return 0
         self.step = self.plan.clamp(k)
         at = self.plan.nodes_at(self.step)
-        self.current = int(at[0]) if len(at) else None
+        self.current = int(at[np.argmax(self.carried[at])]) if len(at) else None
         return self.step
 
     # -- one ray's BVH traversal ----------------------------------------------------

@@ -1,54 +1,150 @@
-"""Where the viewer's 3D camera goes: the framing of a ray tree, as plain numbers (no pyvista)."""
+"""Where the viewer's 3D camera goes: the framing of a ray tree, as plain numbers (no pyvista).
+
+The "rays" view frames the whole tree and the objects its rays meet: every segment (from
+the eye to the last bounce, the shadow rays up to their lights), and the bounding box of
+each bounded object a ray hits, as far as :data:`REACH` times the scene's radius. It looks along the normal of the eye ray's plane of
+incidence, the plane of the lecture's reflection and refraction drawings; where the first
+hit is on a flat surface, that direction lies in the surface (the floor would be seen
+edge-on), so the view is lifted above the surface by :data:`LIFT` degrees.
+:func:`fit_view` then places the camera just far enough back that every point of the frame
+is inside the view.
+"""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from rtref.viewer.ray_layers import is_shadow_kind
-from rtref.viewer.scene_kinds import shape_frame
+from rtref.viewer.ray_layers import is_shadow_kind, segment_end
+from rtref.viewer.scene_kinds import is_curved, shape_bounds
 
-__all__ = ["first_hit_frame", "sphere_view"]
+__all__ = ["LIFT", "REACH", "tree_points", "tree_direction", "fit_view", "sphere_view"]
+
+LIFT = 40.0      # degrees above a flat surface at the first hit that the "rays" view looks from
+REACH = 1.0      # how far the frame reaches, in radii of the scene's extent
 
 
-def first_hit_frame(tree, scene, extent, image_plane):
-    """The sphere to frame and the direction to look from, for the eye ray's first hit.
+def _finite(v) -> bool:
+    return v is not None and bool(np.all(np.isfinite(v)))
 
-    The view frames the surface the eye ray hits (a curved shape whole, other shapes
-    around the rays' hits on them) and looks along the normal of the plane that holds the
-    eye ray and the surface normal at its hit: the plane of the lecture's reflection and
-    refraction drawings (through a sphere, the refracted path stays in it).
+
+def _box_corners(lo, hi) -> np.ndarray:
+    """The 8 corners of the box ``[lo, hi]``, shape (8, 3)."""
+    return np.array([[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]]
+                     for i in (0, 1) for j in (0, 1) for k in (0, 1)], dtype=np.float64)
+
+
+def tree_points(tree, scene, lengths, extent, reach: float = REACH) -> np.ndarray:
+    """The points the "rays" view must show: the tree's segments and the boxes of the objects hit.
+
+    Parameters
+    ----------
+    tree : rtref.integrator.raytree.RayTree
+    scene : rtref.scene.Scene
+    lengths : rtref.viewer.ray_layers.Lengths
+        How long misses and rays towards directional lights are drawn.
+    extent : rtref.viewer.scene_meshes.Extent
+        The sphere around the bounded part of the scene.
+    reach : float
+        Points farther than ``reach`` extent radii from its centre are pulled back onto that
+        sphere: a ray that grazes an infinite floor hits it far away, and would shrink the
+        rest of the tree to a dot.
 
     Returns
     -------
-    (center, radius, direction, up) or None
-        None when the eye ray hits nothing; ``direction`` and ``up`` are None where the
-        plane of incidence is not defined (the ray along the normal).
+    ndarray, shape (M, 3)
+        Both ends of every segment drawn, and the 8 corners of the bounding box of each
+        bounded object that a (non-shadow) ray hits. An unbounded plane adds only its hits.
     """
-    eye_ray = tree.nodes[0]
-    if not eye_ray.hit or eye_ray.object_index < 0:
-        return None
-    frame = shape_frame(scene.objects[eye_ray.object_index])
-    if frame is not None:
-        center, radius = frame
-    else:
-        pts = np.array([n.point for n in tree.nodes
-                        if n.object_index == eye_ray.object_index and n.point is not None
-                        and not is_shadow_kind(n.kind)])
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        center = 0.5 * (lo + hi)
-        radius = max(0.8 * float(np.linalg.norm(hi - lo)), 0.15 * extent.radius)
+    points, hit = [], set()
+    for node in tree.nodes:
+        if not (_finite(node.origin) and _finite(node.direction)):
+            continue
+        points += [np.asarray(node.origin, np.float64), segment_end(node, lengths)]
+        if node.hit and not is_shadow_kind(node.kind) and node.object_index >= 0:
+            hit.add(int(node.object_index))
+    for index in sorted(hit):
+        bounds = shape_bounds(scene.objects[index])
+        if bounds is not None:
+            points += list(_box_corners(*bounds))
+    offsets = np.array(points, dtype=np.float64).reshape(-1, 3) - extent.center
+    far = np.linalg.norm(offsets, axis=1) / (reach * extent.radius)
+    return extent.center + offsets / np.maximum(far, 1.0)[:, None]
+
+
+def tree_direction(tree, scene, image_plane):
+    """The direction ``(direction, up)`` to look at a tree from (towards the viewer, unit vectors).
+
+    Along the normal of the plane that holds the eye ray and the normal at its first hit, on
+    the side of the scene camera's up; lifted :data:`LIFT` degrees towards the surface normal
+    (on the camera's side) when the surface hit is flat. Up is the camera's up, or looking
+    down on the scene, the camera's forward. Where that plane is not defined (a
+    miss, or the eye ray along the normal), from behind, right of and above the scene camera.
+    """
     ip = image_plane
-    direction = up = None
-    if eye_ray.normal is not None:
-        side = np.cross(eye_ray.direction, eye_ray.normal)
+    default = ip.w + 0.9 * ip.u + 0.6 * ip.v
+    direction = default / np.linalg.norm(default)
+    eye_ray = tree.nodes[0]
+    if eye_ray.hit and _finite(eye_ray.normal) and eye_ray.object_index >= 0:
+        d, n = np.asarray(eye_ray.direction, float), np.asarray(eye_ray.normal, float)
+        side = np.cross(d, n)
         if np.linalg.norm(side) > 1e-3:
-            side = side / np.linalg.norm(side)
+            side /= np.linalg.norm(side)
             # Of the two sides, the one nearer the camera's up (and its back).
             direction = side if side @ (ip.v + 0.3 * ip.w) >= 0 else -side
-            up = ip.v - (ip.v @ direction) * direction
-            if np.linalg.norm(up) < 1e-3:
-                up = np.asarray(eye_ray.normal, float)
-    return center, radius, direction, up
+            if not is_curved(scene.objects[eye_ray.object_index]):
+                n = n if n @ d < 0 else -n          # the normal on the side the eye ray came from
+                lift = math.radians(LIFT)
+                direction = math.cos(lift) * direction + math.sin(lift) * n
+    # Up: the camera's up, or where the view looks down on the scene, the camera's forward
+    # (the camera at the bottom of the view, the scene above it, as on a map).
+    up = ip.v - (ip.v @ direction) * direction
+    if np.linalg.norm(up) < 0.5:
+        up = -ip.w - (-ip.w @ direction) * direction
+    return direction, up / np.linalg.norm(up)
+
+
+def fit_view(points, direction, up, view_angle: float, aspect: float, margin: float = 1.1):
+    """The camera ``(position, focal_point, up)`` that looks along ``-direction`` at all of ``points``.
+
+    The focal point is the centre of the points' extent across the view; the camera stands
+    back along ``direction`` just far enough that every point is inside the view angle
+    (``view_angle`` degrees, vertical) and the aspect ratio (width / height), with
+    ``margin`` to spare.
+
+    Parameters
+    ----------
+    points : array_like, shape (M, 3)
+    direction, up : array_like, shape (3,)
+        Unit vectors, ``up`` orthogonal to ``direction``.
+    view_angle : float
+    aspect : float
+    margin : float
+
+    Returns
+    -------
+    position, focal_point, up : tuple of float
+
+    Examples
+    --------
+    >>> pos, focal, _ = fit_view([[-1, 0, 0], [1, 0, 0]], [0, 0, 1], [0, 1, 0], 90.0, 1.0, 1.0)
+    >>> [round(c, 9) for c in pos], focal
+    ([0.0, 0.0, 1.0], (0.0, 0.0, 0.0))
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    d, u = np.asarray(direction, float), np.asarray(up, float)
+    right = np.cross(-d, u)
+    x, y, z = p @ right, p @ u, p @ d
+    cx, cy = (x.min() + x.max()) / 2, (y.min() + y.max()) / 2
+    focal = cx * right + cy * u + (z.min() + z.max()) / 2 * d
+    z = z - (z.min() + z.max()) / 2
+    tan_y = math.tan(math.radians(view_angle) / 2)
+    tan_x = tan_y * aspect
+    need = z + np.maximum(np.abs(x - cx) / tan_x, np.abs(y - cy) / tan_y) * margin
+    size = max(float(np.ptp(x)), float(np.ptp(y)), float(np.ptp(z)), 1e-6)
+    distance = max(float(need.max()), float(z.max()) + 0.05 * size)
+    return tuple(focal + distance * d), tuple(focal), tuple(u)
 
 
 def sphere_view(image_plane, center, radius, view_angle, direction=None, up=None):
