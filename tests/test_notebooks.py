@@ -146,6 +146,22 @@ def test_the_numbers_panel_shows_the_selected_ray(viewer):
     viewer.set_mode("level")
 
 
+def test_the_table_shows_the_step_s_ray_that_brings_the_most_light_and_the_menu_picks_another(viewer):
+    viewer.set_mode("level")
+    viewer.set_step(0)
+    assert "<code>0: eye</code>" in viewer._panel.value
+    viewer.set_step(1)
+    at = viewer.state.plan.nodes_at(1).tolist()
+    shadow = next(i for i in at if viewer.tree.nodes[i].kind == "shadow")
+    into_glass = next(i for i in at if viewer.tree.nodes[i].kind == "transmission")
+    assert f"<code>{into_glass}: transmission</code>" in viewer._panel.value   # not the shadow ray
+    assert viewer._ray.value == into_glass
+    assert [i for _, i in viewer._ray.options] == np.flatnonzero(viewer.state.visible()).tolist()
+    viewer._ray.value = shadow                          # the menu, as a click on the ray would
+    assert viewer.state.current == shadow and f"<code>{shadow}: shadow (lit)</code>" in viewer._panel.value
+    assert "its light is in ray 0&#x27;s" in viewer._panel.value
+
+
 def test_pick_pixel_traces_another_pixel_and_the_boxes_follow(viewer):
     tree = viewer.pick_pixel(10, 100)
     assert (tree.x, tree.y) == (10, 100) and (viewer._x.value, viewer._y.value) == (10, 100)
@@ -157,17 +173,28 @@ def test_pick_pixel_traces_another_pixel_and_the_boxes_follow(viewer):
         viewer.pick_pixel(160, 0)
 
 
-def test_the_view_control_moves_the_camera(viewer):
-    from rtref.viewer.views import first_hit_frame
+def test_the_view_control_moves_the_camera_and_rays_frames_the_tree(viewer):
+    from rtref.viewer.picking import project
+    from rtref.viewer.views import tree_points
 
     v = viewer.viewer
     viewer._look.value = "camera"
     np.testing.assert_allclose(viewer.plotter.camera.position, v.image_plane.eye)
-    viewer.look("rays")
-    assert viewer._look.value == "rays"
-    center = first_hit_frame(v.tree, v.scene, v.extent, v.image_plane)[0]
-    np.testing.assert_allclose(viewer.plotter.camera.focal_point, center)
+    for pixel in (GLASS_PIXEL, (80, 110)):           # the glass sphere; the floor
+        viewer.pick_pixel(*pixel)
+        viewer.look("rays")
+        assert viewer._look.value == "rays"
+        renderer = viewer.plotter.renderer
+        width, height = renderer.GetSize()
+        m = renderer.GetActiveCamera().GetCompositeProjectionTransformMatrix(width / height, -1, 1)
+        world_to_clip = np.array([[m.GetElement(i, j) for j in range(4)] for i in range(4)])
+        points = tree_points(v.tree, v.scene, v.lengths, v.extent)
+        xy, in_front = project(points, world_to_clip, (width, height))
+        assert in_front.all() and (xy >= 0).all() and (xy <= (width, height)).all(), pixel
+        spread = np.ptp(xy, axis=0) / (width, height)
+        assert spread.max() > 0.75, pixel                   # framed close, not a dot in the middle
     assert np.linalg.norm(np.subtract(viewer.plotter.camera.position, v.image_plane.eye)) > 0.5
+    viewer.pick_pixel(*GLASS_PIXEL)
     with pytest.raises(ValueError, match=r"view: expected one of \('rays', 'overview', 'camera'\), got 'top'"):
         viewer.look("top")
 
@@ -183,12 +210,43 @@ def test_screenshot_writes_the_view_with_the_ray_colours(viewer, tmp_path):
 
 
 def test_the_output_carries_a_png_for_front_ends_without_widgets(viewer):
-    fresh = type(viewer).__new__(type(viewer))
-    fresh.__dict__.update(viewer.__dict__, _shown=False, _showing=False)
-    bundle = fresh._repr_mimebundle_()
+    bundle = viewer._repr_mimebundle_()
     assert {"application/vnd.jupyter.widget-view+json", "image/png"} <= set(bundle)
     assert _png(bundle["image/png"]).shape[:2] == (240, 320)
-    assert set(fresh._repr_mimebundle_()) == {"text/plain"}      # shown once
+    assert "rtref viewer" not in bundle.get("text/plain", "")
+
+
+def test_a_cell_ending_in_the_viewer_shows_it_once_and_no_text_beside_it(tmp_path):
+    """In a real IPython shell: ``rtref.view(...)`` as a cell's last line displays the viewer
+    (``view`` shows it) and adds no ``<rtref viewer: ...>`` text; ``v`` in a later cell shows it again."""
+    pytest.importorskip("pyvista")
+    pytest.importorskip("ipywidgets")
+    from IPython.core.interactiveshell import InteractiveShell
+
+    shell = InteractiveShell.instance()
+    shown = []
+    publisher = shell.display_pub
+    publish = publisher.publish
+    publisher.publish = lambda data, *a, **k: shown.append(("display", data))
+    hook = shell.displayhook
+    write = hook.write_format_data
+    hook.write_format_data = lambda data, *a, **k: shown.append(("result", data))
+    from unittest import mock
+    try:
+        with mock.patch("rtref.display.in_notebook", return_value=True):
+            shell.run_cell(f"import rtref\nrtref.view({str(SCENE)!r}, pixel=(3, 2), size=(8, 6), "
+                           f"backend='static', window=(64, 48))", store_history=True)
+            first = list(shown)
+            shown.clear()
+            shell.run_cell("v = _\nv", store_history=True)
+    finally:
+        publisher.publish, hook.write_format_data = publish, write
+        shell.run_cell("_.close()")
+        InteractiveShell.clear_instance()
+    assert [kind for kind, _ in first] == ["display"]
+    assert "application/vnd.jupyter.widget-view+json" in first[0][1]
+    assert not any("rtref viewer" in str(data.get("text/plain", "")) for _, data in first)
+    assert [kind for kind, _ in shown] == ["display"]          # a later cell shows it again
 
 
 def test_bad_backend_and_size_are_one_line_errors():

@@ -595,6 +595,43 @@ def test_a_real_key_press_advances_the_step(viewer):
 
 
 @offscreen
+def test_a_click_on_a_ray_selects_it_and_a_drag_does_not(viewer, glass_tree):
+    from rtref.viewer.picking import project
+
+    viewer.set_step(viewer.n_steps - 1)
+    viewer.view_rays()
+    viewer.plotter.screenshot(None, return_img=True)   # the window is drawn before the mouse arrives
+    renderer = viewer.plotter.renderer
+    width, height = renderer.GetSize()
+    m = renderer.GetActiveCamera().GetCompositeProjectionTransformMatrix(width / height, -1, 1)
+    world_to_clip = np.array([[m.GetElement(i, j) for j in range(4)] for i in range(4)])
+    starts, ends, nodes = viewer.rays.rays_shown()
+    assert sorted(nodes.tolist()) == list(range(len(glass_tree.nodes)))    # every ray drawn
+    reflection = next(n.index for n in glass_tree.nodes if n.kind == "reflection")
+    k = nodes.tolist().index(reflection)
+    xy, _ = project([(starts[k] + ends[k]) / 2], world_to_clip, (width, height))
+    x, y = xy[0]
+    assert viewer.ray_at(x, y) == reflection
+    picked = []
+    viewer.on_select = picked.append
+    iren = viewer.plotter.iren.interactor
+    viewer.select_node(0)
+    iren.SetEventPosition(int(round(x)), int(round(y)))
+    iren.InvokeEvent("LeftButtonPressEvent")           # as trame and the window do
+    iren.SetEventPosition(int(round(x)) + 40, int(round(y)))       # a drag: it rotates the view
+    iren.InvokeEvent("LeftButtonReleaseEvent")
+    assert viewer.current == 0 and picked == []
+    viewer.view_rays()
+    viewer.plotter.screenshot(None, return_img=True)
+    iren.SetEventPosition(int(round(x)), int(round(y)))
+    iren.InvokeEvent("LeftButtonPressEvent")           # as trame and the window do
+    iren.InvokeEvent("LeftButtonReleaseEvent")
+    assert viewer.current == reflection and picked == [reflection]
+    assert f"ray {reflection}: reflection" in viewer.panel_text
+    viewer.on_select = None
+
+
+@offscreen
 def test_the_slider_calls_set_step(viewer):
     viewer._on_slider(1.4)
     assert viewer.step == 1

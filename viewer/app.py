@@ -112,10 +112,10 @@ class RayTreeViewer(Stepping):
     -----
     Keys: ``n`` / ``Right`` next step, ``p`` / ``Left`` previous, ``Home`` / ``End``
     first / last, ``m`` switch level / node mode, ``]`` / ``[`` next / previous ray of
-    the current step (for the panel); ``o`` the overview, ``z`` zoom to the rays, ``i``
+    the current step (for the panel); ``o`` the overview, ``z`` frame the rays, ``i``
     look through the camera's pinhole at the image, ``b`` step through the BVH boxes
     that a ray of the tree visited (:meth:`show_bvh`) and back. Right-click on the image
-    plane traces that pixel.
+    plane traces that pixel; a left click on a ray shows its numbers (:meth:`select_ray_at`).
     """
 
     def __init__(self, scene, image=None, pixel=None, plotter=None, off_screen=False, *,
@@ -166,6 +166,9 @@ class RayTreeViewer(Stepping):
         text_prop.SetBackgroundOpacity(0.7)
         self._legend = self._add_legend()
         self._slider = None
+        self._click_tag = None
+        self.on_select = None                     # called with the node a click selects
+        self.redraw = None                        # called instead of plotter.render() (see render)
         if interactive:
             self._add_interaction()
             self._panel.SetText(3, HELP)          # 3: the upper right corner
@@ -247,6 +250,33 @@ class RayTreeViewer(Stepping):
         pl.enable_surface_point_picking(callback=self._on_pick, show_message=False,
                                         show_point=False, picker="cell")
         pl.pickable_actors = [self.scene_actors["image"]]
+        self.enable_ray_picking()
+
+    def enable_ray_picking(self) -> None:
+        """Let a left click on a drawn ray select it (a click: the button let go where it went
+        down; a drag rotates the view). Works wherever the interactor gets the mouse: the
+        window, and the notebook's server view."""
+        iren = self.plotter.render_window.GetInteractor()
+        if iren is None or self._click_tag is not None:
+            return
+
+        def on_press(obj, _event):
+            # From the press on, the interactor style has the mouse to itself (it grabs the
+            # focus): the release is seen as the end of its interaction.
+            style, at = obj.GetInteractorStyle(), obj.GetEventPosition()
+            if style is None:
+                return
+
+            def on_end(_style, _event):
+                style.RemoveObserver(tag)
+                x, y = obj.GetEventPosition()
+                if abs(x - at[0]) + abs(y - at[1]) <= 2:
+                    self.select_ray_at(x, y)
+
+            tag = style.AddObserver("EndInteractionEvent", on_end)
+
+        # Ahead of the interactor style, which takes the button.
+        self._click_tag = iren.AddObserver("LeftButtonPressEvent", on_press, 10.0)
 
     def _look_at_sphere(self, center, radius, direction=None, up=None) -> None:
         """Frame a sphere (:func:`rtref.viewer.views.sphere_view`)."""
@@ -393,6 +423,27 @@ class RayTreeViewer(Stepping):
         self._update_panel()
         self.render()
 
+    def ray_at(self, x: float, y: float, tolerance: float = 6.0) -> int | None:
+        """The ray drawn nearest to display point ``(x, y)`` (pixels, origin at the lower left),
+        within ``tolerance`` pixels, or None (:func:`rtref.viewer.picking.nearest_segment`)."""
+        from rtref.viewer.picking import nearest_segment
+        starts, ends, nodes = self.rays.rays_shown()
+        renderer = self.plotter.renderer
+        width, height = renderer.GetSize()
+        matrix = renderer.GetActiveCamera().GetCompositeProjectionTransformMatrix(width / height, -1, 1)
+        world_to_clip = np.array([[matrix.GetElement(i, j) for j in range(4)] for i in range(4)])
+        best = nearest_segment(starts, ends, (x, y), world_to_clip, (width, height), tolerance)
+        return None if best is None else int(nodes[best])
+
+    def select_ray_at(self, x: float, y: float) -> int | None:
+        """Select the ray drawn at display point ``(x, y)`` (what a click does); returns it, or None."""
+        node = self.ray_at(x, y)
+        if node is not None:
+            self.select_node(node)
+            if self.on_select is not None:
+                self.on_select(node)
+        return node
+
     def next_node(self) -> None:
         """The panel shows the next ray of the current step."""
         if self.state.cycle_node(+1):
@@ -501,8 +552,15 @@ class RayTreeViewer(Stepping):
     # -- output ---------------------------------------------------------------
 
     def render(self) -> None:
-        """Redraw (a no-op before the window is shown, when pyvista defers it)."""
-        self.plotter.render()
+        """Redraw (a no-op before the window is shown, when pyvista defers it).
+
+        With ``redraw`` set, call it instead: a view that renders the window itself when it
+        sends a frame (the notebook's server view) would otherwise render each change twice.
+        """
+        if self.redraw is not None:
+            self.redraw()
+        else:
+            self.plotter.render()
 
     def show(self, **kwargs):
         """Open the window (or the notebook view) and hand it to the user."""

@@ -37,6 +37,8 @@ import os
 import tempfile
 import warnings
 
+import numpy as np
+
 from rtref.viewer.panel_html import panel_html
 from rtref.viewer.steps import MODES, Stepping
 
@@ -45,6 +47,7 @@ __all__ = ["BACKENDS", "NotebookViewer", "choose_backend", "view"]
 BACKENDS = ("server", "static")
 LOOKS = {"rays": "view_rays", "overview": "overview", "camera": "look_through_camera"}
 VIEW_SIZE = (640, 480)
+FRAME_RETRY = 0.02      # seconds: how soon the server view looks again for a frame being encoded
 
 
 def choose_backend(backend: str | None = None) -> str:
@@ -109,11 +112,14 @@ class NotebookViewer(Stepping):
         self.viewer = RayTreeViewer(scene, image=image, plotter=plotter, mode=mode,
                                     interactive=False)
         self.viewer.show_panel(False)            # the numbers are in the HTML table instead
+        self.viewer.on_select = lambda _node: self._refresh()
         self._syncing = False
-        self._shown = False
-        self._showing = False
+        self._shown_in = None                    # the cell that showed the viewer (see show)
         self._view = None
         self.widget = self._build_widget()
+        if self.backend == "server":
+            self.viewer.enable_ray_picking()     # a click on a ray in the view selects it
+            self.viewer.redraw = self._push_frame
         if pixel is not None:
             self.pick_pixel(*pixel)
         if step is not None:
@@ -158,6 +164,11 @@ class NotebookViewer(Stepping):
         self.look(self._look.value)
         return tree
 
+    def select_node(self, index: int) -> None:
+        """Show ray ``index``'s numbers in the table (what a click on it, or the *ray* menu, does)."""
+        self.viewer.select_node(index)
+        self._refresh()
+
     def look(self, where: str) -> None:
         """Look at ``"rays"`` (the whole tree and the objects it hits), ``"overview"`` or ``"camera"``."""
         if where not in LOOKS:
@@ -184,6 +195,11 @@ class NotebookViewer(Stepping):
                            extension=".png")
 
     def close(self) -> None:
+        """Close the view: no frame is pushed any more, the browser's view is let go, then the plotter."""
+        self.viewer.redraw = lambda: None
+        if self.backend == "server":
+            self.plotter.clear_on_render_callbacks()     # trame's frame pushes
+            self._view.value = ""                        # the iframe goes, and its websocket closes
         self.widget.close()
         self.viewer.close()
 
@@ -205,6 +221,8 @@ class NotebookViewer(Stepping):
         self._look = w.Dropdown(options=list(LOOKS), value="rays", description="view",
                                 layout=w.Layout(width="16em"))
         self._trace = w.Button(description="trace pixel", tooltip="pick_pixel(x, y)", **button)
+        self._ray = w.Dropdown(description="ray", options=[], layout=w.Layout(width="22em"),
+                               tooltip="select_node(i); or click a ray in the view")
         self._panel = w.HTML()
         self._prev.on_click(lambda _: self.prev_step())
         self._next.on_click(lambda _: self.next_step())
@@ -212,12 +230,14 @@ class NotebookViewer(Stepping):
         self._slider.observe(self._on_slider, names="value")
         self._modes.observe(self._on_mode, names="value")
         self._look.observe(self._on_look, names="value")
+        self._ray.observe(self._on_ray, names="value")
         for widget, name in ((self._prev, "prev"), (self._next, "next"), (self._slider, "slider"),
-                             (self._trace, "trace"), (self._panel, "panel")):
+                             (self._trace, "trace"), (self._ray, "ray"), (self._panel, "panel")):
             widget.add_class(f"rtref-{name}")
         self._view = self._view_widget(w)
         controls = w.VBox([w.HBox([self._prev, self._next]), self._slider, self._modes,
-                           w.HBox([self._x, self._y, self._trace]), self._look, self._panel],
+                           w.HBox([self._x, self._y, self._trace]), self._look, self._ray,
+                           self._panel],
                           layout=w.Layout(width="30em", flex="0 0 auto"))
         viewer = w.HBox([self._view, controls],
                         layout=w.Layout(flex_flow="row wrap", align_items="flex-start"))
@@ -233,7 +253,9 @@ class NotebookViewer(Stepping):
         if "VTK_WASM_DIR_OVERRIDE" not in os.environ:
             os.environ["VTK_WASM_DIR_OVERRIDE"] = tempfile.mkdtemp(prefix="rtref-no-vtk-wasm-")
         with contextlib.redirect_stdout(io.StringIO()):      # its "Using wasm_dir" line
-            view = self.plotter.show(jupyter_backend="server", return_viewer=True)
+            # No trame menu: it would cover the top of the view; the controls are beside it.
+            view = self.plotter.show(jupyter_backend="server", return_viewer=True,
+                                     jupyter_kwargs={"add_menu": False})
         view.layout = w.Layout(width=f"{width + 4}px", height=f"{height + 4}px")
         return view
 
@@ -244,6 +266,10 @@ class NotebookViewer(Stepping):
     def _on_look(self, change) -> None:
         if not self._syncing:
             self.look(change["new"])
+
+    def _on_ray(self, change) -> None:
+        if not self._syncing and change["new"] is not None:
+            self.select_node(change["new"])
 
     def _on_mode(self, change) -> None:
         if not self._syncing:
@@ -262,11 +288,26 @@ class NotebookViewer(Stepping):
                 self._x.value, self._y.value = self.tree.x, self.tree.y
             self._prev.disabled = self.step <= 0
             self._next.disabled = self.step >= self.n_steps - 1
+            self._ray.options = options = self._ray_options()
+            self._ray.value = self.state.current if self.state.current in dict(options).values() else None
             self._panel.value = self.panel_html
         finally:
             self._syncing = False
         if self.backend == "static":        # the server view got the frame from render()
             self._view.value = self.frame_png()
+
+    def _ray_options(self) -> list[tuple[str, int]]:
+        """The *ray* menu: the rays shown, the current step's marked with a dot."""
+        if self.tree is None:
+            return []
+        new = set(self.state.highlighted().tolist())
+        return [(f"{'• ' if i in new else ''}{i}: {self.tree.nodes[i].kind}", int(i))
+                for i in np.flatnonzero(self.state.visible())]
+
+    def _push_frame(self) -> None:
+        """Send the server view a new frame (trame renders the window for it: one render a change)."""
+        _frames_without_delay(self._view.viewer.server)
+        self._view.viewer.update()
 
     # -- display ------------------------------------------------------------------
 
@@ -274,30 +315,51 @@ class NotebookViewer(Stepping):
         """Display the view and its controls in the cell's output."""
         from IPython.display import display
 
-        self._showing = True
-        try:
-            display(self)
-        finally:
-            self._showing = False
+        self._shown_in = _cell_number()
+        display(self._repr_mimebundle_(), raw=True)
+
+    def _ipython_display_(self) -> None:
+        """What a cell ending in the viewer shows: the viewer, unless this cell showed it already.
+
+        :func:`view` shows the viewer it returns, so that ``v = rtref.view(...)`` shows it;
+        a cell that ends in ``rtref.view(...)`` then shows it once, with no text beside it,
+        and a later cell ending in ``v`` shows it again.
+        """
+        if self._shown_in is None or self._shown_in != _cell_number():
+            self.show()
 
     def _repr_mimebundle_(self, include=None, exclude=None):
-        """The widget, and the frame as PNG for front ends that cannot show widgets.
-
-        Shown once: :func:`view` displays the viewer it returns, so a cell ending in
-        ``rtref.view(...)`` shows it once, not twice (:meth:`show` shows it again).
-        """
-        if self._shown and not self._showing:
-            return {"text/plain": repr(self)}
-        self._shown = True
-        bundle = self.widget._repr_mimebundle_(include=include, exclude=exclude) or {}
+        """The widget, and the frame as PNG for front ends that cannot show widgets."""
+        bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
         bundle["image/png"] = self.frame_png()
-        bundle["text/plain"] = repr(self)
         return bundle
 
     def __repr__(self) -> str:
         where = f"pixel ({self.tree.x}, {self.tree.y})" if self.tree is not None else "no pixel"
         return (f"<rtref viewer: {where}, step {self.step} of {max(self.n_steps - 1, 0)}, "
                 f"mode {self.mode}, backend {self.backend}>")
+
+
+def _cell_number():
+    """The number of the notebook cell running now (None outside IPython)."""
+    from IPython import get_ipython
+
+    shell = get_ipython()
+    return None if shell is None else shell.execution_count
+
+
+def _frames_without_delay(server) -> None:
+    """Let trame's image delivery send a frame as soon as it is encoded.
+
+    It encodes frames on other threads; a frame not ready when asked for is looked for
+    again after ``delta_stale_time_before_render``, 0.5 s, which made each step of the
+    server view wait half a second. :data:`FRAME_RETRY` instead. (The image delivery
+    exists once the browser has connected.)
+    """
+    protocol = getattr(server, "protocol", None)
+    for link in protocol.getLinkProtocols() if protocol is not None else ():
+        if getattr(link, "delta_stale_time_before_render", None) not in (None, FRAME_RETRY):
+            link.delta_stale_time_before_render = FRAME_RETRY
 
 
 # -- one call ------------------------------------------------------------------

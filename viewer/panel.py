@@ -25,8 +25,9 @@ __all__ = ["fmt_vec", "incidence_angles", "carried_light", "node_text", "summary
 
 HELP = ("n / Right: next step\np / Left: previous step\nHome / End: first / last step\n"
         "m: level / node mode\n] / [: next / previous ray of the step\n"
-        "o: overview   z: zoom to the rays\ni: through the pinhole\n"
+        "o: overview   z: frame the rays\ni: through the pinhole\n"
         "b: a mesh's BVH boxes, by level\n"
+        "click a ray: its numbers\n"
         "right-click the image plane:\ntrace that pixel")
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from rtref.viewer.ray_layers import HIGHLIGHT, POINT_LAYERS, Layer, style_of
+from rtref.viewer.ray_layers import HIGHLIGHT, NORMALS, POINT_LAYERS, Layer, style_of
 
 __all__ = ["RayMeshes"]
 
@@ -119,3 +119,14 @@ class RayMeshes:
         """Items shown per layer (segments or markers), only layers showing some."""
         return {name: n for name, n in self._shown.items() if n > 0}
 
+    def rays_shown(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The ray segments drawn now: their starts and ends, shape (M, 3), and their nodes (M,)."""
+        starts, ends, nodes = [np.zeros((0, 3))], [np.zeros((0, 3))], [np.zeros(0, dtype=np.int64)]
+        for name, layer in self.layers.items():
+            if layer.primitive != "lines" or name in (HIGHLIGHT, NORMALS):
+                continue
+            n = self._shown.get(name, 0)
+            starts.append(layer.points[0:2 * n:2])
+            ends.append(layer.points[1:2 * n:2])
+            nodes.append(layer.nodes[:n])
+        return np.concatenate(starts), np.concatenate(ends), np.concatenate(nodes)
