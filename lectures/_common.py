@@ -80,10 +80,11 @@ class Lecture:
         """``quick`` in quick mode, else ``full``."""
         return quick if self.quick else full
 
-    def save(self, fig, name: str, dpi: int = 100) -> Path:
+    def save(self, fig, name: str, dpi: int = 100) -> None:
         """Write ``fig`` as ``name`` (one of the promised figures) into the output folder.
 
-        Quick mode writes at most 60 dots per inch: smaller files, the same content.
+        Quick mode writes at most 60 dots per inch: smaller files, the same content. It
+        returns nothing, so that a notebook cell ending in it shows no ``PosixPath(...)``.
         """
         if name not in self.figures:
             raise ValueError(f"figure {name!r} is not in this lecture's FIGURES {self.figures}")
@@ -95,9 +96,8 @@ class Lecture:
             import matplotlib.pyplot as plt
 
             plt.close(fig)
-        return path
 
-    def save_with(self, name: str, write) -> Path:
+    def save_with(self, name: str, write) -> None:
         """Let ``write(path)`` write the promised figure ``name``, for functions that save their own figures.
 
         (Such as :func:`rtref.study.plot_error_vs_time`, which writes at its own resolution.)
@@ -115,7 +115,6 @@ class Lecture:
             from IPython.display import Image, display
 
             display(Image(filename=str(path)))
-        return path
 
     def finish(self) -> None:
         """Check that every promised figure was written, and print the run time."""

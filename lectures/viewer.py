@@ -17,12 +17,14 @@
 # - *x*, *y* and *trace pixel* trace another pixel of the 160 x 120 render;
 # - *view* looks from close to the rays (the plane of incidence of the eye ray's hit), from
 #   afar (the whole scene, the camera and the image plane), or through the camera's pinhole;
-# - the table gives the numbers of the ray that appeared last: origin, direction, distance,
-#   hit point, normal, the refractive indices on both sides, the angles of incidence and
-#   refraction, its weight and its contribution to the pixel.
+# - the table gives the numbers of the selected ray: origin, direction, distance, hit point,
+#   normal, the refractive indices on both sides, the angles of incidence and refraction, its
+#   weight, its contribution to the pixel and the light it brings with the rays it spawns.
+#   Each step selects its ray that brings the most light (at step 0 the eye ray); click a ray
+#   in the view, or choose it in the *ray* menu, to see another.
 #
 # The same methods drive it from code: `v.set_step(k)`, `v.next_step()`, `v.prev_step()`,
-# `v.set_mode("node")`, `v.pick_pixel(x, y)`, `v.screenshot(path)`.
+# `v.set_mode("node")`, `v.pick_pixel(x, y)`, `v.select_node(i)`, `v.screenshot(path)`.
 #
 # **The 3D view.** pyvista's trame back end in *server* mode: VTK draws the scene in the
 # kernel, and the browser shows its frames and sends back the mouse. Without trame, or with
@@ -116,3 +118,4 @@ lec.finish()
 
 # %%
 v.set_step(0)
+print(v)

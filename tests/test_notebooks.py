@@ -334,6 +334,9 @@ def test_the_notebook_runs_in_a_kernel_and_shows_its_figures(source, executed):
     figures = common.declared(source, "FIGURES")
     assert set(figures) <= {p.name for p in out.iterdir()}
     assert len(images) >= len(figures), f"{len(images)} inline images for {len(figures)} figures"
+    results = [o.data.get("text/plain", "") for o in outputs if o.output_type == "execute_result"]
+    stray = [r for r in results if r.startswith(("PosixPath(", "WindowsPath(", "<rtref viewer"))]
+    assert not stray, f"cells that show a value nobody asked for: {stray}"
     text = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
     assert "[quick mode" in text and f"[{len(figures)} figures in" in text
     views = [o for o in outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]

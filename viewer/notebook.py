@@ -35,6 +35,7 @@ import importlib.util
 import io
 import os
 import tempfile
+import time
 import warnings
 
 import numpy as np
@@ -47,7 +48,7 @@ __all__ = ["BACKENDS", "NotebookViewer", "choose_backend", "view"]
 BACKENDS = ("server", "static")
 LOOKS = {"rays": "view_rays", "overview": "overview", "camera": "look_through_camera"}
 VIEW_SIZE = (640, 480)
-FRAME_RETRY = 0.02      # seconds: how soon the server view looks again for a frame being encoded
+FRAME_WAIT = 0.5        # seconds a step waits at most for the server view's frame to be encoded
 
 
 def choose_backend(backend: str | None = None) -> str:
@@ -306,8 +307,7 @@ class NotebookViewer(Stepping):
 
     def _push_frame(self) -> None:
         """Send the server view a new frame (trame renders the window for it: one render a change)."""
-        _frames_without_delay(self._view.viewer.server)
-        self._view.viewer.update()
+        _send_frame(self._view.viewer)
 
     # -- display ------------------------------------------------------------------
 
@@ -348,18 +348,28 @@ def _cell_number():
     return None if shell is None else shell.execution_count
 
 
-def _frames_without_delay(server) -> None:
-    """Let trame's image delivery send a frame as soon as it is encoded.
+def _send_frame(trame_viewer) -> None:
+    """Render the server view's frame and send it as soon as it is encoded.
 
-    It encodes frames on other threads; a frame not ready when asked for is looked for
-    again after ``delta_stale_time_before_render``, 0.5 s, which made each step of the
-    server view wait half a second. :data:`FRAME_RETRY` instead. (The image delivery
-    exists once the browser has connected.)
+    trame's image delivery encodes a frame on other threads; a frame not ready when first
+    asked for is looked for again only after ``delta_stale_time_before_render``, 0.5 s (and
+    dropped if it is still not ready then), which made each step wait half a second or
+    more. Here it is asked for again every few milliseconds, for up to :data:`FRAME_WAIT`.
+    (The image delivery exists once the browser has connected.)
     """
-    protocol = getattr(server, "protocol", None)
-    for link in protocol.getLinkProtocols() if protocol is not None else ():
-        if getattr(link, "delta_stale_time_before_render", None) not in (None, FRAME_RETRY):
-            link.delta_stale_time_before_render = FRAME_RETRY
+    trame_viewer.update()           # renders the window and starts encoding its frame
+    protocol = getattr(trame_viewer.server, "protocol", None)
+    links = protocol.getLinkProtocols() if protocol is not None else ()
+    delivery = next((link for link in links if hasattr(link, "last_stale_time")), None)
+    if delivery is None:
+        return
+    end = time.monotonic() + FRAME_WAIT
+    waiting = [v for v in delivery.tracking_views if delivery.last_stale_time.get(v)]
+    while waiting and time.monotonic() < end:
+        time.sleep(0.005)
+        for v in waiting:
+            delivery.push_render(v)          # publishes the frame once it is encoded
+        waiting = [v for v in waiting if delivery.last_stale_time.get(v)]
 
 
 # -- one call ------------------------------------------------------------------
