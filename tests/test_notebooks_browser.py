@@ -184,6 +184,37 @@ def _poll(shoot, ok, timeout: float, what: str):
         time.sleep(0.5)
 
 
+def _a_point_on_ray(kind: str, step: int) -> tuple[float, float]:
+    """Where the viewer notebook's 640 x 480 view draws the first ray of ``kind`` at ``step``:
+    the point of it farthest from every other ray drawn (display pixels, origin lower left)."""
+    import rtref
+    from rtref.viewer.picking import project
+
+    v = rtref.view(ROOT / "scenes" / "whitted.toml", pixel=(80, 60), step=step, size=(160, 120),
+                   backend="static")
+    try:
+        renderer = v.plotter.renderer
+        width, height = renderer.GetSize()
+        m = renderer.GetActiveCamera().GetCompositeProjectionTransformMatrix(width / height, -1, 1)
+        world_to_clip = np.array([[m.GetElement(i, j) for j in range(4)] for i in range(4)])
+        starts, ends, nodes = v.viewer.rays.rays_shown()
+        k = next(i for i, n in enumerate(nodes) if v.tree.nodes[n].kind == kind)
+        t = np.linspace(0.05, 0.95, 50)[:, None]
+        xy, _ = project(starts[k] + t * (ends[k] - starts[k]), world_to_clip, (width, height))
+        inside = (xy > 20).all(axis=1) & (xy < (width - 20, height - 20)).all(axis=1)
+        others = [i for i in range(len(nodes)) if i != k]
+        a, _ = project(starts[others], world_to_clip, (width, height))
+        b, _ = project(ends[others], world_to_clip, (width, height))
+        def clearance(q):
+            ab = b - a
+            u = np.clip(((q - a) * ab).sum(1) / np.maximum((ab * ab).sum(1), 1e-12), 0, 1)
+            return np.linalg.norm(a + u[:, None] * ab - q, axis=1).min()
+        best = max(np.flatnonzero(inside), key=lambda i: clearance(xy[i]))
+        return tuple(xy[best])
+    finally:
+        v.close()
+
+
 def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab, pytestconfig):
     from rtref.viewer.ray_layers import STYLES
 
@@ -201,6 +232,9 @@ def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab, p
         view.wait_for(timeout=60_000)
         assert "/proxy/" in (view.get_attribute("src") or ""), "the view should come through the server proxy"
         view.scroll_into_view_if_needed()
+        inside = view.content_frame
+        inside.locator("canvas, img").first.wait_for(timeout=60_000)
+        assert inside.locator(".v-card").count() == 0, "trame's menu covers the top of the view"
         before = _poll(view.screenshot, lambda img: _ray_pixels(img, eye) > 30, 90,
                        "the 3D view does not show the cyan eye ray")
         (ARTEFACTS / "viewer_step0.png").write_bytes(view.screenshot())
@@ -224,6 +258,16 @@ def test_the_viewer_notebook_steps_through_the_glass_pixel_in_the_browser(lab, p
         text = panel.inner_text()
         assert "pixel (80, 60)" in text and "direction D" in text and "contribution" in text
         assert "origin O" in text and "distance t" in text
+        # step 1 selects the ray that brings the most light: the refraction into the glass,
+        # not the shadow ray whose light is counted in the eye ray's contribution
+        assert "2: transmission" in text and "shadow" not in text.split("parent")[0]
+        assert "<rtref viewer" not in page.locator(".jp-OutputArea").first.inner_text()
+        # a click on the reflected ray in the 3D view selects it
+        x, y = _a_point_on_ray("reflection", step=1)
+        box = inside.locator("canvas, img").first.bounding_box()
+        page.mouse.click(box["x"] + x * box["width"] / 640, box["y"] + (480 - y) * box["height"] / 480)
+        page.wait_for_function("() => [...document.querySelectorAll('.rtref-panel')]"
+                               ".some(p => p.textContent.includes(': reflection'))", timeout=30_000)
         page.screenshot(path=str(ARTEFACTS / "viewer_page.png"), full_page=False)
         widget = page.locator(".rtref-viewer").first
         widget.scroll_into_view_if_needed()
