@@ -107,6 +107,10 @@ class RayTreeViewer(Stepping):
     state : rtref.viewer.state.ViewerState
         What is shown; ``tree``, ``plan``, ``step``, ``mode``, ``current`` and
         ``n_steps`` read it.
+    on_select : callable or None
+        Called with the node that a click on a ray selects (the notebook updates its table).
+    redraw : callable or None
+        Called instead of ``plotter.render()`` to show a change (see :meth:`render`).
 
     Notes
     -----

@@ -2,10 +2,13 @@
 
 :class:`NotebookViewer` wraps a :class:`~rtref.viewer.app.RayTreeViewer` drawn off screen
 and lays out, with ipywidgets, the 3D view beside its controls: previous / next step, a
-step slider, the level or node mode, the pixel (two number boxes and a "trace" button)
-and the numbers panel of the selected ray as an HTML table (:mod:`rtref.viewer.panel_html`).
-Every control calls the same methods a lecture cell calls (:meth:`~NotebookViewer.set_step`,
-:meth:`~NotebookViewer.next_step`, :meth:`~NotebookViewer.pick_pixel`, ...).
+step slider, the level or node mode, the pixel (two number boxes and a "trace" button),
+where to look from, a menu of the rays shown, and the numbers panel of the selected ray as
+an HTML table (:mod:`rtref.viewer.panel_html`). Each step selects its ray that brings the
+most light to the pixel; a click on a ray in the 3D view (server back end) or the ray menu
+selects another. Every control calls the same methods a lecture cell calls
+(:meth:`~NotebookViewer.set_step`, :meth:`~NotebookViewer.next_step`,
+:meth:`~NotebookViewer.pick_pixel`, :meth:`~NotebookViewer.select_node`, ...).
 
 The 3D view has two back ends:
 
@@ -14,9 +17,11 @@ The 3D view has two back ends:
     shows its frames in an iframe and sends back the mouse (rotate, zoom, pan). What the
     browser shows is exactly what :meth:`~NotebookViewer.screenshot` writes and what the
     desktop window shows (the unlit ray colours, the legend, the textured image plane),
-    it needs no WebGL in the browser, and a step only changes actors in the kernel: one
-    ``render()`` pushes the new frame. With a remote browser the iframe must come through
-    jupyter-server-proxy: ``make lab`` sets ``PYVISTA_TRAME_SERVER_PROXY_PREFIX=/proxy/``.
+    it needs no WebGL in the browser, and a step only changes actors in the kernel: trame
+    renders the window once and sends the frame as soon as it is encoded (:func:`_send_frame`).
+    The trame menu is left out: it would cover the top of the view. With a remote browser
+    the iframe must come through jupyter-server-proxy: ``make lab`` sets
+    ``PYVISTA_TRAME_SERVER_PROXY_PREFIX=/proxy/``.
 ``"static"`` (the fallback)
     The frame as a PNG in an ``ipywidgets.Image``, redrawn at every change: works in every
     front end that shows widgets (VS Code, Colab), with no server and no port, but cannot

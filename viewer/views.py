@@ -129,7 +129,7 @@ def fit_view(points, direction, up, view_angle: float, aspect: float, margin: fl
     Examples
     --------
     >>> pos, focal, _ = fit_view([[-1, 0, 0], [1, 0, 0]], [0, 0, 1], [0, 1, 0], 90.0, 1.0, 1.0)
-    >>> [round(c, 9) for c in pos], focal
+    >>> [round(c, 12) for c in pos], focal      # at 90 degrees, 1 back sees 1 to each side
     ([0.0, 0.0, 1.0], (0.0, 0.0, 0.0))
     """
     p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
@@ -144,7 +144,8 @@ def fit_view(points, direction, up, view_angle: float, aspect: float, margin: fl
     need = z + np.maximum(np.abs(x - cx) / tan_x, np.abs(y - cy) / tan_y) * margin
     size = max(float(np.ptp(x)), float(np.ptp(y)), float(np.ptp(z)), 1e-6)
     distance = max(float(need.max()), float(z.max()) + 0.05 * size)
-    return tuple(focal + distance * d), tuple(focal), tuple(u)
+    position = focal + distance * d
+    return tuple(map(float, position)), tuple(map(float, focal)), tuple(map(float, u))
 
 
 def sphere_view(image_plane, center, radius, view_angle, direction=None, up=None):
