@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from rtref.viewer.ray_layers import is_shadow_kind, segment_end
+from rtref.viewer.ray_layers import is_shadow_kind, segment_end, shadow_state
 from rtref.viewer.scene_kinds import is_curved, shape_bounds
 
 __all__ = ["LIFT", "REACH", "tree_points", "tree_direction", "fit_view", "sphere_view"]
@@ -48,8 +48,9 @@ def tree_points(tree, scene, lengths, extent, reach: float = REACH) -> np.ndarra
         The sphere around the bounded part of the scene.
     reach : float
         Points farther than ``reach`` extent radii from its centre are pulled back onto that
-        sphere: a ray that grazes an infinite floor hits it far away, and would shrink the
-        rest of the tree to a dot.
+        sphere (a ray that grazes an infinite floor hits it far away, and would shrink the
+        rest of the tree to a dot), except where a shadow ray reaches its light: the
+        lights stay in the frame.
 
     Returns
     -------
@@ -57,19 +58,23 @@ def tree_points(tree, scene, lengths, extent, reach: float = REACH) -> np.ndarra
         Both ends of every segment drawn, and the 8 corners of the bounding box of each
         bounded object that a (non-shadow) ray hits. An unbounded plane adds only its hits.
     """
-    points, hit = [], set()
+    points, at_light, hit = [], [], set()
     for node in tree.nodes:
         if not (_finite(node.origin) and _finite(node.direction)):
             continue
         points += [np.asarray(node.origin, np.float64), segment_end(node, lengths)]
-        if node.hit and not is_shadow_kind(node.kind) and node.object_index >= 0:
+        shadow = is_shadow_kind(node.kind)
+        at_light += [False, shadow and shadow_state(node) != "blocked" and np.isfinite(node.t)]
+        if node.hit and not shadow and node.object_index >= 0:
             hit.add(int(node.object_index))
     for index in sorted(hit):
         bounds = shape_bounds(scene.objects[index])
         if bounds is not None:
             points += list(_box_corners(*bounds))
+            at_light += [False] * 8
     offsets = np.array(points, dtype=np.float64).reshape(-1, 3) - extent.center
     far = np.linalg.norm(offsets, axis=1) / (reach * extent.radius)
+    far[np.array(at_light, dtype=bool)] = 1.0
     return extent.center + offsets / np.maximum(far, 1.0)[:, None]
 
 
