@@ -249,6 +249,67 @@ def test_a_cell_ending_in_the_viewer_shows_it_once_and_no_text_beside_it(tmp_pat
     assert [kind for kind, _ in shown] == ["display"]          # a later cell shows it again
 
 
+def test_the_server_view_has_no_menu_and_a_step_renders_once_and_sends_its_frame_when_encoded(monkeypatch):
+    """The trame view, faked at its edges: ``Plotter.show`` returns a widget whose viewer counts
+    the frames asked for, and an image delivery whose frame is ready at the third look."""
+    import time
+    from types import SimpleNamespace
+
+    pv = pytest.importorskip("pyvista")
+    w = pytest.importorskip("ipywidgets")
+    from rtref.viewer import notebook
+
+    class Delivery:            # trame's image delivery: a frame is being encoded until the 3rd look
+        tracking_views = {"1": {}}
+        last_stale_time = {"1": 0}
+        looks = 0
+
+        def push_render(self, view_id):
+            self.looks += 1
+            if self.looks >= 3:
+                self.last_stale_time[view_id] = 0          # encoded and sent
+
+    delivery, shown = Delivery(), {}
+
+    class TrameViewer:
+        server = SimpleNamespace(protocol=SimpleNamespace(getLinkProtocols=lambda: [delivery]))
+        frames = 0
+
+        def update(self):      # trame renders the window and starts encoding
+            self.frames += 1
+            delivery.last_stale_time["1"] = time.time()
+            delivery.looks = 0
+
+    def show(plotter, **kwargs):
+        shown.update(kwargs)
+        view = w.HTML()
+        view.viewer = TrameViewer()
+        return view
+
+    monkeypatch.setattr(pv.Plotter, "show", show)
+    monkeypatch.setattr(notebook, "_has_trame", lambda: True)
+    scene = rtref.load_scene(SCENE)
+    from dataclasses import replace
+    scene = replace(scene, render=replace(scene.render, width=16, height=12))
+    nv = notebook.NotebookViewer(scene, pixel=(8, 6), step=0, backend="server", window=(64, 48))
+    try:
+        assert shown["jupyter_backend"] == "server" and shown["jupyter_kwargs"] == {"add_menu": False}
+        renders = []
+        monkeypatch.setattr(nv.plotter, "render", lambda: renders.append(1))
+        trame = nv._view.viewer
+        frames, t0 = trame.frames, time.perf_counter()
+        nv.next_step()
+        elapsed = time.perf_counter() - t0
+        assert trame.frames == frames + 1 and renders == []         # one render, trame's own
+        assert delivery.looks == 3 and delivery.last_stale_time["1"] == 0
+        assert elapsed < notebook.FRAME_WAIT                        # not trame's half-second wait
+    finally:
+        nv.close()
+    frames = trame.frames
+    nv.viewer.render()                                              # nothing is sent after close
+    assert trame.frames == frames and nv._view.value == ""
+
+
 def test_bad_backend_and_size_are_one_line_errors():
     from rtref.viewer.notebook import choose_backend
 
