@@ -26,7 +26,7 @@ _LAZY = {
     "render": "rtref.renderer",
     "RenderResult": "rtref.renderer",
     "plan_effects": "rtref.plan",
-    "trace_pixel": "rtref.integrator.raytree",
+    "trace_pixel": "rtref.renderer",
     "SceneError": "rtref.scene",
     "view": "rtref.viewer.notebook",
 }

@@ -18,19 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from rtref.base.kernels import Kernels
-from rtref.camera import eye_rays
+from rtref.context import CHUNK_SAMPLES, RenderContext, render_context
 from rtref.film import save_image
-from rtref.integrator.whitted import Tally, Tracer
+from rtref.integrator.recorder import RayTree, TreeLog
+from rtref.integrator.whitted import Tally
 from rtref.parallel import guided_bands, run_tiles, tile_bands
-from rtref.plan import plan_effects
-from rtref.samplers import SAMPLERS
-from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
 from rtref.scene import Scene, check_film_memory
 
-__all__ = ["render", "RenderResult", "resolve_settings", "trace_positions", "CHUNK_SAMPLES"]
-
-CHUNK_SAMPLES = 1 << 16   # of 2^13 to 2^17 the fastest on scenes/bench_spheres.toml (float32 and float64)
+__all__ = ["render", "trace_pixel", "RenderResult", "resolve_settings", "CHUNK_SAMPLES"]
 
 
 @dataclass
@@ -88,7 +83,7 @@ def resolve_settings(scene: Scene, **overrides):
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,
            dtype=None, weight_cutoff=None, importance=None, progress=False, workers=1,
-           tile_rows=None, scheduler=None, kernels=None, spectral=None) -> RenderResult:
+           tile_rows=None, scheduler=None, kernels=None, spectral=None, chunk_samples=None) -> RenderResult:
     """Render ``scene`` to a linear image.
 
     Parameters
@@ -103,8 +98,8 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         Processes rendering tiles in parallel (1: this process alone). The processes are
         kept for the next render; :func:`rtref.parallel.workers.shutdown_pool` stops them.
     tile_rows : int, optional
-        Rows per tile; default: one chunk of about ``CHUNK_SAMPLES`` samples (with
-        ``workers`` > 1, smaller tiles at the end: :func:`rtref.parallel.guided_bands`).
+        Rows per tile; default: one chunk (with ``workers`` > 1, smaller tiles at the end:
+        :func:`rtref.parallel.guided_bands`).
     scheduler : str, optional
         Address of a Dask distributed scheduler to send the tiles to.
     kernels : rtref.base.kernels.Kernels, optional
@@ -115,43 +110,37 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         None: render spectrally exactly when some material disperses (the plan's
         ``dispersion``); True: spectrally in any case; False: in RGB, a dispersive material
         then refracting with its index at the helium d line (587.56 nm). See :mod:`rtref.spectral`.
+    chunk_samples : int, optional
+        About how many pixel samples are traced at once (default ``CHUNK_SAMPLES``): the
+        memory a render needs, whatever its size; the image does not depend on it.
 
     Returns
     -------
     RenderResult
-        The image is the same, bit for bit, for any ``workers``, ``tile_rows`` or ``scheduler``.
+        The image is the same, bit for bit, for any ``workers``, ``tile_rows``, ``chunk_samples``
+        or ``scheduler``.
     """
-    if not isinstance(scene, Scene):
-        from rtref.scene import load_scene
-
-        scene = load_scene(scene)
-    settings = resolve_settings(scene, width=width, height=height, spp=spp, sampler=sampler,
-                                max_depth=max_depth, seed=seed, dtype=dtype,
-                                weight_cutoff=weight_cutoff, importance=importance)
+    context = render_context(scene, kernels, spectral, chunk_samples, width=width, height=height, spp=spp,
+                             sampler=sampler, max_depth=max_depth, seed=seed, dtype=dtype,
+                             weight_cutoff=weight_cutoff, importance=importance)
     if not isinstance(workers, (int, np.integer)) or workers < 1:
         raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
-    kernels = Kernels() if kernels is None else kernels
-    if not isinstance(kernels, Kernels):
-        raise ValueError(f"kernels: expected an rtref.base.kernels.Kernels, got {type(kernels).__name__}")
+    settings, kernels = context.settings, context.kernels
     if kernels.replaced():
         workers, scheduler = 1, None
     check_film_memory(settings, workers)
-    effects = plan_effects(scene, max_depth=settings.max_depth, spp=settings.spp,
-                           sampler=settings.sampler)
-    spectral = spectral_render(effects, spectral)
-    bands = _tiles(settings, tile_rows, workers, scheduler)
-    accelerators = prepare_shapes(scene)
+    bands = _tiles(context, tile_rows, workers, scheduler)
+    accelerators = prepare_shapes(context.scene)
     start = time.perf_counter()
-    image, spp_image, totals = _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler,
-                                             progress, spectral)
+    image, spp_image, totals = _render_tiles(context, bands, workers, scheduler, progress)
     seconds = time.perf_counter() - start
     stats = {
         "rays": dict(totals.rays),
         "rays_total": int(sum(totals.rays.values())),
         "seconds": seconds,
-        "effects": sorted(effects | totals.events),
+        "effects": sorted(context.effects | totals.events),
         "lens_samples": totals.drawn["lens"], "time_samples": totals.drawn["time"],
-        "spectral": spectral, "wavelength_samples": totals.drawn["wavelength"],
+        "spectral": context.spectral, "wavelength_samples": totals.drawn["wavelength"],
         "width": settings.width, "height": settings.height, "spp": settings.spp,
         "mean_spp": float(spp_image.mean()),
         "sampler": settings.sampler, "max_depth": settings.max_depth, "dtype": settings.dtype,
@@ -162,6 +151,42 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
     if accelerators:
         stats["meshes"] = accelerators
     return RenderResult(image, stats, spp_image)
+
+
+def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
+    """The ray tree of pixel column ``x``, row ``y`` (row 0 at the top).
+
+    It traces the same samples as :func:`render` with the same settings draws for that
+    pixel, with the same lens, time, light and lobe samples, through the same render context,
+    so ``tree.color`` equals the rendered pixel (for the adaptive sampler the tree holds the
+    centre sample only).
+
+    Parameters
+    ----------
+    scene : Scene, str, Path or dict
+    x, y : int
+    **settings
+        The overrides :func:`render` takes (``spp``, ``max_depth``, ..., ``kernels``,
+        ``spectral``). In a spectral tree the nodes' ``weight`` and ``contribution`` hold the
+        radiance at the sample's wavelengths, a dispersed ray's ``wavelength`` the one it
+        carries, and ``tree.color`` the pixel's linear sRGB.
+
+    Returns
+    -------
+    rtref.integrator.raytree.RayTree
+    """
+    context = render_context(scene, settings.pop("kernels", None), settings.pop("spectral", None), **settings)
+    s = context.settings
+    for name, value, limit in (("x", x, s.width), ("y", y, s.height)):
+        if not isinstance(value, (int, np.integer)) or not 0 <= value < limit:
+            raise ValueError(f"{name}: expected an integer pixel index in [0, {limit}), got {value!r}")
+    xy, select, rows = context.sampler().pixel_positions(x, y)
+    log = TreeLog(scale=1.0 / len(xy))
+    radiance = context.trace(context.tracer(log), xy, rows=rows, select=select)
+    for node in log.nodes:
+        if node.object_index >= 0:
+            node.material = context.scene.objects[node.object_index].material
+    return RayTree(x, y, log.nodes, radiance.mean(axis=0))
 
 
 def prepare_shapes(scene) -> dict:
@@ -181,50 +206,30 @@ def prepare_shapes(scene) -> dict:
     return stats
 
 
-def spectral_render(effects: set, spectral) -> bool:
-    """Whether to render spectrally (``spectral`` None: where the plan has ``dispersion``).
-
-    Without it, ``dispersion`` leaves the plan: nothing disperses in an RGB render.
-    """
-    if spectral is not None and not isinstance(spectral, (bool, np.bool_)):
-        raise ValueError(f"spectral: expected None, True or False, got {spectral!r}")
-    spectral = "dispersion" in effects if spectral is None else bool(spectral)
-    if not spectral:
-        effects.discard("dispersion")
-    return spectral
-
-
-def render_band(scene, settings, effects, kernels, band, spectral=False):
+def render_band(context: RenderContext, band):
     """Render the rows ``band = (r0, r1)``: ``((image (r1-r0, W, 3), samples per pixel), Tally)``.
 
     A module-level function of picklable arguments, so that a process pool or a Dask worker
     can run it. The band is rendered chunk by chunk, by the scene's sampler.
     """
-    tracer = Tracer(scene, effects, settings.max_depth, settings.weight_cutoff, settings.dtype,
-                    settings.importance, kernels, spectral=spectral)
-    sampler = SAMPLERS[settings.sampler](settings, kernels)
-    trace_samples = trace_positions
-    if spectral:
-        from rtref.spectral.transport import trace_spectral as trace_samples
+    tracer, sampler, settings = context.tracer(), context.sampler(), context.settings
 
     def trace(xy, rows):
-        return trace_samples(scene, settings, tracer, xy, rows=rows)
+        return context.trace(tracer, xy, rows=rows)
 
     b0, b1 = band
     image, spp_image = np.zeros((b1 - b0, settings.width, 3)), np.zeros((b1 - b0, settings.width))
-    for r0, r1 in tile_bands(b1 - b0, chunk_rows(settings)):
+    for r0, r1 in tile_bands(b1 - b0, context.chunk_rows()):
         image[r0:r1], spp_image[r0:r1] = sampler.render_rows(trace, (r0 + b0, r1 + b0))
     return (image, spp_image), tracer.tally
 
 
-def _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler, progress, spectral=False):
-    w, h = settings.width, settings.height
+def _render_tiles(context, bands, workers, scheduler, progress):
+    w, h = context.settings.width, context.settings.height
     # the film is in the render's dtype: a tile's pixels, box-filtered in float64, are rounded
     # to it once, as they arrive
-    image, spp_image, totals = np.zeros((h, w, 3), settings.dtype), np.zeros((h, w)), Tally()
-    task = partial(render_band, scene, settings, effects, kernels)
-    if spectral:
-        task = partial(task, spectral=True)
+    image, spp_image, totals = np.zeros((h, w, 3), context.settings.dtype), np.zeros((h, w)), Tally()
+    task = partial(render_band, context)
     bar = _progress_bar(len(bands), progress)
     try:
         for _, tally in run_tiles(task, bands, (image, spp_image), workers, scheduler,
@@ -236,19 +241,14 @@ def _render_tiles(scene, settings, effects, kernels, bands, workers, scheduler, 
     return image, spp_image, totals
 
 
-def _tiles(settings, tile_rows, workers, scheduler):
+def _tiles(context, tile_rows, workers, scheduler):
     """Bands of ``tile_rows``; by default chunks, smaller at the end for a pool (guided)."""
+    height = context.settings.height
     if tile_rows:
-        return tile_bands(settings.height, tile_rows)
+        return tile_bands(height, tile_rows)
     if workers > 1 and not scheduler:
-        return guided_bands(settings.height, chunk_rows(settings), workers)
-    return tile_bands(settings.height, chunk_rows(settings))
-
-
-def chunk_rows(settings) -> int:
-    """Rows per chunk: about ``CHUNK_SAMPLES`` eye samples (the sampler says how many a pixel costs)."""
-    spp = SAMPLERS[settings.sampler].eye_rays_per_pixel(settings.spp)
-    return max(1, CHUNK_SAMPLES // max(1, settings.width * spp))
+        return guided_bands(height, context.chunk_rows(), workers)
+    return tile_bands(height, context.chunk_rows())
 
 
 def _progress_bar(tiles: int, enabled: bool):
@@ -256,29 +256,3 @@ def _progress_bar(tiles: int, enabled: bool):
     from rtref.display import progress_bar
 
     return progress_bar(tiles, "render", "tile", enabled, delay=1.0, leave=False)
-
-
-def trace_positions(scene, settings, tracer, xy, rows=None, select=None):
-    """Radiance (N, 3) of eye rays through the pixel-unit positions ``xy`` (N, 2).
-
-    Parameters
-    ----------
-    rows : (int, int), optional
-        The band of rows whose pixel samples ``xy`` are (in the order of
-        :func:`rtref.samplers.pixel_samples`): their distributed dimensions are stratified per
-        pixel. None: positions chosen by the adaptive sampler, whose dimensions are hashed
-        from the positions.
-    select : ndarray of int, optional
-        ``xy`` are only these samples of the band (one pixel's, for a ray tree).
-    """
-    dims = None
-    if tracer.distributed:
-        disk_map = tracer.kernels.concentric_disk
-        if rows is None:
-            dims = HashedDimensions(settings.seed, xy, xy.dtype, disk_map)
-        else:
-            dims = PixelDimensions(settings.seed, settings.width, settings.spp, rows, xy.dtype, select, disk_map)
-    origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height,
-                                 tracer.lens_samples(dims))
-    # the eye batch is not bound to a name here: the tracer frees it after its first compaction
-    return tracer.trace(tracer.start(origin, direction, tracer.time_samples(dims), dims), len(xy))

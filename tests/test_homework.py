@@ -249,7 +249,7 @@ def test_rtrefs_own_functions_as_kernels_render_the_same_image(tmp_path, name, s
 
 
 def test_the_assignment_table_names_the_kernels_each_function_fills():
-    from rtref.base.kernels import KERNEL_NAMES, Kernels
+    from rtref.integrator.kernels import KERNEL_NAMES, Kernels
 
     filled = [f.stands_for for a in assignments.ASSIGNMENTS.values() for f in a.functions if f.stands_for]
     assert sorted(filled) == sorted(KERNEL_NAMES)  # every kernel is some assignment's, once
@@ -277,7 +277,7 @@ def test_unimplemented_functions_fall_back_to_rtrefs_with_a_notice(tmp_path):
 def _rtref_objects() -> dict:
     """Every attribute of rtref's modules and of the classes they define, the entries of its
     registries and the defaults of ``Kernels()``: what a student's render must leave as it is."""
-    from rtref.base.kernels import KERNEL_NAMES, Kernels
+    from rtref.integrator.kernels import KERNEL_NAMES, Kernels
     from rtref.lights import LIGHTS
     from rtref.samplers import SAMPLERS
     from rtref.shapes import SHAPES
@@ -432,7 +432,7 @@ def test_a_correct_student_implementation_passes_every_check(tmp_path, name, sou
 
 THROUGH_THE_PACKAGE = """
 import importlib
-from rtref.base.kernels import Kernels
+from rtref.integrator.kernels import Kernels
 from optics_helpers import *  # noqa: F401,F403
 
 

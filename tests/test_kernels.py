@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import rtref
-from rtref.base.kernels import KERNEL_NAMES, Kernels
+from rtref.integrator.kernels import KERNEL_NAMES, Kernels
 from rtref.util.optics import reflect
 from scenes import plane, point_light, scene_dict, sphere
 

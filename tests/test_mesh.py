@@ -10,7 +10,7 @@ import trimesh
 from hypothesis import given, settings, strategies as st
 
 import rtref
-from rtref.base.kernels import Kernels
+from rtref.integrator.kernels import Kernels
 from rtref.scene.load import SceneWarning
 from rtref.shapes.bvh import BVH
 from rtref.shapes.triangle import Shear, intersect_triangle, intersect_watertight, watertight_pairs

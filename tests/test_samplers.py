@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given, reject, settings, strategies as st
 
-from rtref.base.kernels import Kernels
+from rtref.integrator.kernels import Kernels
 from rtref.samplers import SAMPLERS, FixedSampler
 from rtref.scene.model import RenderSettings
 from rtref.scene.schema import Invalid

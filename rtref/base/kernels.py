@@ -1,10 +1,16 @@
 """The kernels: the formulas of the lecture that a student may replace, as one object.
 
 The renderer receives a :class:`Kernels` (``rtref.render(scene, kernels=...)``) and calls
-these functions, and only these, where the lecture's formulas are used; rtref's own are the
-defaults. Nothing in rtref is replaced at run time: a student's functions reach the tracer
-only as the fields of a ``Kernels`` (``rtref.homework.kernels`` builds one from a student
-folder, checking each function's results as it goes).
+these functions, and only these, where the lecture's formulas are used. A field left out is
+rtref's own formula: ``Kernels()`` is rtref's own, ``Kernels(reflect=mine)`` rtref's own but
+for ``reflect``. Nothing in rtref is replaced at run time: a student's functions reach the
+tracer only as the fields of a ``Kernels`` (``rtref.homework.kernels`` builds one from a
+student folder, checking each function's results as it goes).
+
+This module is the interface only: rtref's own formulas live with the shapes, the materials,
+the samplers and the tracer, above it, and :mod:`rtref.integrator.kernels` hands them to
+:func:`provide_own` (the tracer imports it, so any render has them; import ``Kernels`` from
+there to be sure of it).
 
 =====================  ==================================================================
 field                  signature (arrays over a batch of ``N`` rays)
@@ -34,38 +40,60 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, fields
 
-from rtref.integrator.rays import shadow_origin
-from rtref.materials.phong import phong
-from rtref.samplers import adaptive_sample, concentric_disk, jittered
-from rtref.shapes.planar import intersect_plane
-from rtref.shapes.sphere import intersect_sphere
-from rtref.shapes.triangle import intersect_triangle
-from rtref.util.fresnel import fresnel_dielectric
-from rtref.util.optics import reflect, refract
+__all__ = ["Kernels", "KERNEL_NAMES", "provide_own", "own_kernel"]
 
-__all__ = ["Kernels", "KERNEL_NAMES"]
+_OWN: dict[str, Callable] = {}
 
 
 @dataclass(frozen=True)
 class Kernels:
-    """The replaceable formulas; every field defaults to rtref's own (see the module notes)."""
+    """The replaceable formulas; a field not given (None) is rtref's own (see the module notes)."""
 
-    reflect: Callable = reflect
-    refract: Callable = refract
-    fresnel_dielectric: Callable = fresnel_dielectric
-    intersect_sphere: Callable = intersect_sphere
-    intersect_plane: Callable = intersect_plane
-    intersect_triangle: Callable = intersect_triangle
-    phong: Callable = phong
-    shadow_origin: Callable = shadow_origin
-    jittered: Callable = jittered
-    adaptive_sample: Callable = adaptive_sample
-    concentric_disk: Callable = concentric_disk
+    reflect: Callable = None
+    refract: Callable = None
+    fresnel_dielectric: Callable = None
+    intersect_sphere: Callable = None
+    intersect_plane: Callable = None
+    intersect_triangle: Callable = None
+    phong: Callable = None
+    shadow_origin: Callable = None
+    jittered: Callable = None
+    adaptive_sample: Callable = None
+    concentric_disk: Callable = None
+
+    def __post_init__(self):
+        for name in KERNEL_NAMES:
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, own_kernel(name))
+
+    def own(self, *names: str) -> bool:
+        """Whether the fields ``names`` are all rtref's own formulas.
+
+        The tracer asks it where rtref's own formulas of several fields share work (the
+        mirror directions of the Phong highlight, the watertight triangle test of a mesh).
+        """
+        return all(getattr(self, name) is own_kernel(name) for name in names)
 
     def replaced(self) -> list[str]:
         """The names of the fields that are not rtref's own."""
-        own = Kernels()
-        return [f.name for f in fields(self) if getattr(self, f.name) is not getattr(own, f.name)]
+        return [name for name in KERNEL_NAMES if getattr(self, name) is not own_kernel(name)]
 
 
 KERNEL_NAMES = tuple(f.name for f in fields(Kernels))
+
+
+def provide_own(**functions: Callable) -> None:
+    """Make ``functions`` (field name -> function) rtref's own kernels: the defaults of every :class:`Kernels`."""
+    unknown = sorted(set(functions) - set(KERNEL_NAMES))
+    if unknown:
+        raise ValueError(f"kernels: expected fields among {', '.join(KERNEL_NAMES)}, got {', '.join(unknown)}")
+    _OWN.update(functions)
+
+
+def own_kernel(name: str) -> Callable:
+    """rtref's own formula of the field ``name``."""
+    try:
+        return _OWN[name]
+    except KeyError:
+        raise LookupError(f"kernels: rtref's own {name} is not provided yet; import Kernels from "
+                          f"rtref.integrator.kernels, which provides them") from None

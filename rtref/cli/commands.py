@@ -70,7 +70,7 @@ def add_bench_parser(sub) -> None:
 
 def cmd_render(args) -> int:
     import rtref
-    from rtref.base.kernels import Kernels
+    from rtref.integrator.kernels import Kernels
     from rtref.film import check_image_path
 
     path = resolve_scene_path(args.scene)

@@ -38,7 +38,7 @@ import sys
 from pathlib import Path
 from typing import Callable
 
-from rtref.base.kernels import KERNEL_NAMES, Kernels
+from rtref.integrator.kernels import KERNEL_NAMES, Kernels
 from rtref.homework.plugin import OUTPUT_CHECKS, HomeworkError, Student, StudentFunction, load_student
 
 __all__ = ["student_kernels", "kernels_of", "student_functions", "TRACER_CALLS"]

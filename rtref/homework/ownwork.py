@@ -46,7 +46,7 @@ def own_code(assignment) -> dict[str, dict]:
     dict
         ``{function name: {code object: "module.qualname"}}``.
     """
-    from rtref.base.kernels import Kernels
+    from rtref.integrator.kernels import Kernels
     from rtref.homework.plugin import reference_functions
 
     references, defaults = reference_functions(), Kernels()

@@ -1,70 +1,116 @@
 """The ray tree of one pixel: every ray the tracer spawns for it, with its numbers.
 
-:func:`trace_pixel` runs the same wavefront code as :func:`rtref.render`, on the
-pixel's samples alone, with the tree log switched on; the sum of the nodes'
-``contribution`` equals that pixel of the render.
+:func:`rtref.trace_pixel` (:mod:`rtref.renderer`) runs the same wavefront code as
+:func:`rtref.render`, on the pixel's samples alone, with a :class:`rtref.integrator.recorder.TreeLog`
+in place of the render's do-nothing recorder; the sum of the nodes' ``contribution`` equals
+that pixel of the render.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
-from rtref.base.kernels import Kernels
-from rtref.integrator.recorder import RayNode, RayTree, TreeLog
-from rtref.integrator.whitted import Tracer
-
-__all__ = ["RayNode", "RayTree", "trace_pixel"]
+__all__ = ["RayNode", "RayTree"]
 
 
-def trace_pixel(scene, x: int, y: int, **settings) -> RayTree:
-    """The ray tree of pixel column ``x``, row ``y`` (row 0 at the top).
+@dataclass
+class RayNode:
+    """One ray of a pixel's tree.
 
-    It traces the same samples as :func:`rtref.render` with the same settings draws for that
-    pixel, with the same lens, time, light and lobe samples, through the same tracer, so
-    ``tree.color`` equals the rendered pixel (for the adaptive sampler the tree holds the
-    centre sample only).
-
-    Parameters
+    Attributes
     ----------
-    scene : Scene, str, Path or dict
-    x, y : int
-    **settings
-        The overrides :func:`rtref.render` takes (``spp``, ``max_depth``, ..., ``kernels``,
-        ``spectral``). In a spectral tree the nodes' ``weight`` and ``contribution`` hold the
-        radiance at the sample's wavelengths, a dispersed ray's ``wavelength`` the one it
-        carries, and ``tree.color`` the pixel's linear sRGB.
-
-    Returns
-    -------
-    RayTree
+    index : int
+        Position in ``RayTree.nodes``.
+    parent : int
+        Index of the ray that spawned it, -1 for an eye ray.
+    kind : str
+        ``eye``, ``shadow``, ``reflection``, ``transmission``, and the distributed kinds
+        ``area_shadow`` (to a sampled point of an area light), ``glossy_reflection`` and
+        ``glossy_transmission`` (fuzzy rays, drawn in a lobe around the ideal ray).
+    depth : int
+        Recursion level: 0 for eye rays; a shadow ray has its parent's depth.
+    sample : int
+        Which of the pixel's samples it belongs to.
+    origin, direction : ndarray, shape (3,)
+        The ray ``P(t) = origin + t direction``, ``direction`` of unit length.
+    t : float
+        Distance to the hit; ``inf`` for a miss. Shadow rays: the distance to the light
+        (``inf`` for a directional light).
+    hit : bool
+        Whether it hit a surface (shadow rays: whether something blocks or attenuates it).
+    point, normal : ndarray, shape (3,), or None
+        Hit point and unit shading normal (turned towards the incoming ray); None on a miss.
+    object_index : int
+        Index into ``scene.objects`` of the surface hit, -1 for none.
+    material : str or None
+    n1, n2 : float
+        Refractive indices on the incoming side and on the far side of the surface hit.
+    inside : bool
+        True when the ray travels inside a dielectric (it hit the surface from the back).
+    tir : bool
+        True when the transmission attempt at this ray's hit was totally internally
+        reflected: no transmission child exists, and the reflection child carries the
+        transmitted weight too.
+    light_index : int
+        Shadow rays: index into ``scene.lights``; -1 otherwise.
+    transmittance : ndarray, shape (3,), or None
+        Shadow rays: the product of the occluders' transmission coefficients (1: unblocked, 0: blocked).
+    weight : ndarray, shape (3,)
+        The weight the ray carries to the pixel: the product of the kr/kt (or Fresnel) factors
+        along its path, divided by the pixel's sample count.
+    factor : float
+        The factor applied at its spawning hit (kr, kt or the Fresnel weight); 1 for eye rays.
+    contribution : ndarray, shape (3,)
+        What this ray adds to the pixel: ``weight`` times the local shading at its hit
+        (or the background on a miss). Shadow rays: the light they bring, already inside
+        their parent's contribution, so they are 0 here and ``light`` holds the amount.
+    light : ndarray, shape (3,), or None
+        Shadow rays: the pixel-weighted light this ray lets through (diffuse plus specular).
+    wavelength : float
+        Spectral renders: the one wavelength (nm) a ray carries after a dispersive surface
+        split its sample's wavelengths; NaN for a ray that carries all of them (and in RGB).
     """
-    from rtref.plan import plan_effects
-    from rtref.renderer import resolve_settings, spectral_render, trace_positions
-    from rtref.samplers import SAMPLERS
-    from rtref.scene import Scene
 
-    kernels = settings.pop("kernels", None)
-    spectral = settings.pop("spectral", None)
-    if not isinstance(scene, Scene):
-        from rtref.scene import load_scene
+    index: int
+    parent: int
+    kind: str
+    depth: int
+    sample: int
+    origin: np.ndarray
+    direction: np.ndarray
+    t: float
+    hit: bool
+    point: np.ndarray | None = None
+    normal: np.ndarray | None = None
+    object_index: int = -1
+    material: str | None = None
+    n1: float = 1.0
+    n2: float = 1.0
+    inside: bool = False
+    tir: bool = False
+    light_index: int = -1
+    transmittance: np.ndarray | None = None
+    weight: np.ndarray = field(default_factory=lambda: np.ones(3))
+    factor: float = 1.0
+    contribution: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    light: np.ndarray | None = None
+    wavelength: float = float("nan")
+    children: list[int] = field(default_factory=list)
 
-        scene = load_scene(scene)
-    s = resolve_settings(scene, **settings)
-    for name, value, limit in (("x", x, s.width), ("y", y, s.height)):
-        if not isinstance(value, (int, np.integer)) or not 0 <= value < limit:
-            raise ValueError(f"{name}: expected an integer pixel index in [0, {limit}), got {value!r}")
-    tracer_kernels = kernels or Kernels()
-    xy, select, rows = SAMPLERS[s.sampler](s, tracer_kernels).pixel_positions(x, y)
-    effects = plan_effects(scene, max_depth=s.max_depth, spp=s.spp, sampler=s.sampler)
-    spectral = spectral_render(effects, spectral)
-    log = TreeLog(scale=1.0 / len(xy))
-    tracer = Tracer(scene, effects, s.max_depth, s.weight_cutoff, np.dtype(s.dtype), s.importance,
-                    tracer_kernels, log, spectral=spectral)
-    trace_samples = trace_positions
-    if spectral:
-        from rtref.spectral.transport import trace_spectral as trace_samples
-    radiance = trace_samples(scene, s, tracer, xy, rows=rows, select=select)
-    for node in log.nodes:
-        if node.object_index >= 0:
-            node.material = scene.objects[node.object_index].material
-    return RayTree(x, y, log.nodes, radiance.mean(axis=0))
+
+@dataclass
+class RayTree:
+    """All rays of one pixel. ``color`` is the sum of the contributions, the pixel's value."""
+
+    x: int
+    y: int
+    nodes: list[RayNode]
+    color: np.ndarray
+
+    def max_depth(self) -> int:
+        return max((n.depth for n in self.nodes), default=0)
+
+    def by_kind(self, kind: str) -> list[RayNode]:
+        return [n for n in self.nodes if n.kind == kind]

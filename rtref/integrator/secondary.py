@@ -40,19 +40,15 @@ class SecondaryRays:
         ``refract`` and ``fresnel_dielectric`` come from it.
     tally, recorder
         Count the rays and the events; record the ray tree.
-
-    Attributes
-    ----------
-    spectra : rtref.spectral.transport.SpectralTransport or None
+    spectra : rtref.spectral.transport.SpectralTransport, optional
         Spectral renders: splits the rays at dispersive surfaces by wavelength and gives each
         its own index. None: RGB.
     """
 
-    spectra = None
-
-    def __init__(self, materials, effects, weight_cutoff, importance, kernels, tally, recorder):
+    def __init__(self, materials, effects, weight_cutoff, importance, kernels, tally, recorder, spectra=None):
         self.materials, self.effects, self.weight_cutoff = materials, effects, weight_cutoff
         self.importance, self.kernels, self.tally, self.recorder = importance, kernels, tally, recorder
+        self.spectra = spectra
 
     def spawn(self, rays: RayBatch, hits, depth: int) -> RayBatch:
         """The reflection and transmission rays of level ``depth``, weighted, cut off and compacted."""

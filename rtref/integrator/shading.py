@@ -15,9 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rtref.integrator.rays import shadow_origin, take_rows
-from rtref.materials.phong import phong, phong_terms
-from rtref.util.optics import reflect
+from rtref.integrator.rays import take_rows
+from rtref.materials.phong import phong_terms
 from rtref.util.vecmath import dot
 
 __all__ = ["Shading"]
@@ -42,28 +41,23 @@ class Shading:
     tally : rtref.integrator.whitted.Tally
         Counts the shadow rays.
     recorder : rtref.integrator.recorder.Recorder
-
-    Attributes
-    ----------
-    spectra : rtref.spectral.transport.SpectralTransport or None
+    spectra : rtref.spectral.transport.SpectralTransport, optional
         Spectral renders: gives the colours at each ray's wavelengths. None: RGB.
     """
 
-    spectra = None
-
-    def __init__(self, world, materials, lights, ambient, kernels, shadows, importance, tally, recorder):
+    def __init__(self, world, materials, lights, ambient, kernels, shadows, importance, tally, recorder,
+                 spectra=None):
         self.world, self.materials, self.lights, self.ambient = world, materials, lights, ambient
         self.kernels, self.shadows, self.importance = kernels, shadows, importance
-        self.tally, self.recorder = tally, recorder
+        self.tally, self.recorder, self.spectra = tally, recorder, spectra
 
     def shade(self, rays, hits) -> np.ndarray:
         """``I_local`` (N, 3) at every hit of ``rays``."""
         m, obj = self.materials, hits.obj
         color = m.surface_color(self.world.at_rest(hits.point, obj, rays.time), obj, hits.geometric_normal)
-        ambient, light_colors = self.ambient, None
+        ambient, light_colors = self.ambient, [light.color for light in self.lights]
         if self.spectra is not None:                # the spectra at each ray's wavelengths
-            color, ambient, light_colors = self.spectra.colors(rays, color, ambient,
-                                                               [light.color for light in self.lights])
+            color, ambient, light_colors = self.spectra.colors(rays, color, ambient, light_colors)
         local = m.ka[obj, None] * ambient * color
         receives = (m.kd[obj] > 0) | (m.ks[obj] > 0)
         diffuse_color = m.kd[obj, None] * color
@@ -74,21 +68,19 @@ class Shading:
             u = None if light.delta else np.take(rays.dims.light(j, light.samples), rays.sample, axis=0)
             for k in range(light.samples):                # a loop over light samples, not rays
                 sample = seen.sample(None if u is None else u[:, k])
-                if light_colors is None:
-                    local += self.light_term(rays, hits, origin, receives, terms, j, light, sample)
-                else:
-                    local += self.light_term(rays, hits, origin, receives, terms, j, light, sample, light_colors[j])
+                local += self.light_term(rays, hits, origin, receives, terms, j, light, sample, light_colors[j])
         return local
 
     def phong_of(self, hits, diffuse_color, ks, shininess):
         """The Phong terms of the hits for one light: ``(N.L, L, S f) -> S f (kd C N.L + ks (R.V)^n)``, (N, 3).
 
-        The ``phong`` kernel, scaled by the light that reaches each hit. With rtref's own kernel
-        (and its own ``reflect``), the mirror directions of the hits, which do not depend on the
-        light, are taken once for all lights, and the scale is applied inside
-        (:func:`rtref.materials.phong.phong_terms`): the same numbers, fewer passes.
+        The ``phong`` kernel, scaled by the light that reaches each hit. Where the kernels say
+        that ``phong`` and ``reflect`` are rtref's own (:meth:`rtref.base.kernels.Kernels.own`),
+        the mirror directions of the hits, which do not depend on the light, are taken once for
+        all lights, and the scale is applied inside (:func:`rtref.materials.phong.phong_terms`):
+        the same formula, fewer passes.
         """
-        if self.kernels.phong is phong and self.kernels.reflect is reflect:
+        if self.kernels.own("phong", "reflect"):
             glossy = np.flatnonzero(ks > 0)
             mirror, ks, shininess = take_rows(hits.mirror, glossy), ks[glossy], shininess[glossy]
             return lambda n_dot_l, L, scale: phong_terms(n_dot_l, L, diffuse_color, glossy, mirror, ks,
@@ -98,21 +90,14 @@ class Shading:
                                           * scale[:, None])
 
     def shadow_origins(self, hits) -> np.ndarray:
-        """Where the shadow rays of the hits start (the ``shadow_origin`` kernel).
-
-        rtref's own kernel is the formula of ``hits.above`` (the origins of the reflection
-        rays, :meth:`rtref.integrator.whitted.Tracer.surface`), so those are used as they are
-        rather than computed twice; any other kernel is called.
-        """
-        if self.kernels.shadow_origin is shadow_origin:
-            return hits.above
+        """Where the shadow rays of the hits start: the ``shadow_origin`` kernel."""
         return self.kernels.shadow_origin(hits.point, hits.normal)
 
-    def light_term(self, rays, hits, origin, receives, terms, j, light, sample, color=None) -> np.ndarray:
+    def light_term(self, rays, hits, origin, receives, terms, j, light, sample, color) -> np.ndarray:
         """``S I f phong`` of one light sample at every hit, (N, 3), with its shadow rays.
 
-        ``color`` is ``I``: ``light.color`` (None), or in a spectral render the light's
-        spectrum at each ray's wavelengths (N, m).
+        ``color`` is ``I``: ``light.color``, or in a spectral render the light's spectrum at
+        each ray's wavelengths (N, m).
 
         ``terms(N.L, L, S f)``: the Phong terms times the light received (:meth:`phong_of`).
         Area-light samples cast no shadow ray where ``f = 0`` (the sampled point faces away).
@@ -128,7 +113,7 @@ class Shading:
                                     None if rays.time is None else rays.time[lit], light.kind)
         received = S if f is None else S * f              # S_j f_j
         term = terms(n_dot_l, L, received)
-        term *= light.color if color is None else color
+        term *= color
         self.recorder.shadows(rays, lit, j, take_rows(origin, lit), L, r, S[lit], term, light.kind)
         return term
 

@@ -37,9 +37,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rtref.base.kernels import Kernels
 from rtref.camera import shutter_times
 from rtref.film import pixel_sums
+from rtref.integrator.kernels import Kernels
 from rtref.integrator.rays import RayBatch, offset_scale
 from rtref.integrator.recorder import Recorder
 from rtref.integrator.secondary import SecondaryRays
@@ -50,13 +50,13 @@ from rtref.scene.model import Scene
 from rtref.shapes.world import World
 from rtref.util.vecmath import dot
 
-__all__ = ["Tracer", "Hits", "Tally", "accumulate", "DISTRIBUTED_EFFECTS"]
+__all__ = ["Tracer", "Hits", "Tally", "add_to_samples", "DISTRIBUTED_EFFECTS"]
 
 DISTRIBUTED_EFFECTS = frozenset({"glossy_reflection", "glossy_transmission", "soft_shadows",
                                  "depth_of_field", "motion_blur"})
 
 
-def accumulate(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
+def add_to_samples(radiance: np.ndarray, sample: np.ndarray, values: np.ndarray) -> None:
     """``radiance[sample[i]] += values[i]`` for every ``i``, repeated samples summed (:func:`rtref.film.pixel_sums`)."""
     pixel_sums(sample, values, len(radiance), out=radiance)
 
@@ -145,17 +145,17 @@ class Tracer:
         self.background = np.asarray(scene.render.background, dtype=self.dtype)
         self.media_depth = max_depth + 2
         self.distributed = bool(self.effects & DISTRIBUTED_EFFECTS)
-        lights = [LIGHTS[light.type](light, self.dtype, self.kernels) for light in scene.lights]
-        self.shading = Shading(self.world, self.materials, lights, np.asarray(scene.render.ambient, dtype=self.dtype),
-                               self.kernels, "shadows" in self.effects, importance, self.tally, self.recorder)
-        self.secondary = SecondaryRays(self.materials, self.effects, weight_cutoff, importance, self.kernels,
-                                       self.tally, self.recorder)
         self.spectra = None
         if spectral:           # the spectral hooks of shading and spawning, and of the background
             from rtref.spectral.transport import SpectralTransport
 
-            self.spectra = self.shading.spectra = self.secondary.spectra = SpectralTransport(
-                scene, self.materials, self.dtype)
+            self.spectra = SpectralTransport(scene, self.materials, self.dtype)
+        lights = [LIGHTS[light.type](light, self.dtype, self.kernels) for light in scene.lights]
+        self.shading = Shading(self.world, self.materials, lights, np.asarray(scene.render.ambient, dtype=self.dtype),
+                               self.kernels, "shadows" in self.effects, importance, self.tally, self.recorder,
+                               self.spectra)
+        self.secondary = SecondaryRays(self.materials, self.effects, weight_cutoff, importance, self.kernels,
+                                       self.tally, self.recorder, self.spectra)
 
     # -- eye rays -----------------------------------------------------------------------
 
@@ -207,7 +207,7 @@ class Tracer:
             hit = np.isfinite(t)
             miss = np.flatnonzero(~hit)
             background = self.background if self.spectra is None else self.spectra.background(rays, miss)
-            accumulate(radiance, rays.sample[miss], rays.weight[miss, None] * background)
+            add_to_samples(radiance, rays.sample[miss], rays.weight[miss, None] * background)
             self.recorder.misses(rays, miss, background)
             idx = np.flatnonzero(hit)                                                 # compact
             rays = rays.take(idx)
@@ -215,7 +215,7 @@ class Tracer:
                     else self.surface(rays, t[idx], obj[idx], primitive[idx]))
             self.recorder.hits(rays, hits)
             contribution = rays.weight[:, None] * self.shading.shade(rays, hits)     # shade
-            accumulate(radiance, rays.sample, contribution)
+            add_to_samples(radiance, rays.sample, contribution)
             self.recorder.contributions(rays, contribution)
             if depth == self.max_depth:
                 break

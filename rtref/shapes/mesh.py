@@ -23,7 +23,6 @@ import numpy as np
 from rtref.base.shape import Shape, Surface
 from rtref.scene.model import MeshObject
 from rtref.shapes.bvh import BVH
-from rtref.shapes.triangle import intersect_triangle
 from rtref.util.vecmath import cross, dot, normalize
 
 __all__ = ["Mesh", "Placed", "rotation", "placed"]
@@ -105,7 +104,8 @@ class Mesh(Shape):
     primitives = True      # a hit is on one triangle: the world passes its index to surface()
 
     def __init__(self, objects: list[MeshObject], dtype, kernels=None):
-        own = kernels is None or kernels.intersect_triangle is intersect_triangle
+        # rtref's own triangle test, in a mesh, is the watertight one of the BVH (intersect=None)
+        own = kernels is None or kernels.own("intersect_triangle")
         self.intersect = None if own else kernels.intersect_triangle
         self.dtype = np.dtype(dtype)
         self.parts = [placed(o) for o in objects]

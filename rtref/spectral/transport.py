@@ -19,7 +19,7 @@ at those wavelengths instead of red, green and blue (``m`` channels instead of 3
 Until a ray meets a dispersive surface it carries all its sample's wavelengths along one path (that
 is the point of hero sampling), and so does everything it spawns at non-dispersive surfaces.
 At the end, each pixel sample's ``m`` values become CIE XYZ and linear sRGB
-(:func:`trace_spectral`).
+(:func:`trace_linear_srgb`, called by :meth:`rtref.context.RenderContext.trace`).
 """
 
 from __future__ import annotations
@@ -28,13 +28,12 @@ import dataclasses
 
 import numpy as np
 
-from rtref.camera import eye_rays
-from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
 from rtref.spectral.colorimetry import spectral_to_linear_srgb, tables
 from rtref.spectral.media import formula_of
 from rtref.spectral.wavelengths import HEROES, hero_wavelengths
 
-__all__ = ["SpectralTransport", "trace_spectral", "trace_wavelengths", "dispersed_wavelength"]
+__all__ = ["SpectralTransport", "sample_wavelengths", "trace_wavelengths", "trace_linear_srgb",
+           "dispersed_wavelength"]
 
 
 def dispersed_wavelength(wavelength: np.ndarray) -> np.ndarray:
@@ -137,8 +136,8 @@ def _take_hits(hits, idx):
                                         for f in dataclasses.fields(hits)})
 
 
-def sample_wavelengths(settings, tracer, dims) -> np.ndarray:
-    """Each pixel sample's hero wavelengths (N, 3) nm, from its stratified primary number; counted in the tally."""
+def sample_wavelengths(tracer, dims) -> np.ndarray:
+    """Each pixel sample's hero wavelengths (N, m) nm, from its stratified primary number; counted in the tally."""
     lam = hero_wavelengths(dims.wavelength(HEROES))
     tracer.tally.drawn["wavelength"] += lam.size
     return lam
@@ -157,19 +156,10 @@ def trace_wavelengths(tracer, origin, direction, wavelength, time=None, dims=Non
     return tracer.trace(batch, len(origin))
 
 
-def trace_spectral(scene, settings, tracer, xy, rows=None, select=None):
-    """Linear sRGB (N, 3) of the pixel samples at ``xy``, traced spectrally.
+def trace_linear_srgb(tracer, origin, direction, wavelength, time=None, dims=None) -> np.ndarray:
+    """Linear sRGB (N, 3) of the eye rays of :func:`trace_wavelengths`: their radiance at the wavelengths as CIE XYZ, then sRGB.
 
-    The spectral counterpart of :func:`rtref.renderer.trace_positions` (same arguments): each
-    sample draws its wavelengths, its eye ray carries them, and the radiance at them becomes
-    CIE XYZ and then linear sRGB (:func:`rtref.spectral.colorimetry.spectral_to_linear_srgb`).
+    The spectral step of :meth:`rtref.context.RenderContext.trace`
+    (:func:`rtref.spectral.colorimetry.spectral_to_linear_srgb`).
     """
-    disk_map = tracer.kernels.concentric_disk
-    if rows is None:
-        dims = HashedDimensions(settings.seed, xy, xy.dtype, disk_map)
-    else:
-        dims = PixelDimensions(settings.seed, settings.width, settings.spp, rows, xy.dtype, select, disk_map)
-    lam = sample_wavelengths(settings, tracer, dims)
-    origin, direction = eye_rays(scene.camera, xy, settings.width, settings.height, tracer.lens_samples(dims))
-    radiance = trace_wavelengths(tracer, origin, direction, lam, tracer.time_samples(dims), dims)
-    return spectral_to_linear_srgb(radiance, lam)
+    return spectral_to_linear_srgb(trace_wavelengths(tracer, origin, direction, wavelength, time, dims), wavelength)
