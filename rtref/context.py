@@ -17,6 +17,7 @@ import numpy as np
 from rtref.camera import eye_rays
 from rtref.integrator.kernels import Kernels
 from rtref.integrator.whitted import Tracer
+from rtref.parallel import tile_bands
 from rtref.plan import plan_effects
 from rtref.samplers import SAMPLERS
 from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
@@ -67,6 +68,23 @@ class RenderContext:
         s = self.settings
         spp = SAMPLERS[s.sampler].eye_rays_per_pixel(s.spp)
         return max(1, self.chunk_samples // max(1, s.width * spp))
+
+    def render_rows(self, tracer: Tracer, band) -> tuple[np.ndarray, np.ndarray]:
+        """The rows ``band = (r0, r1)`` traced by ``tracer``, chunk by chunk, by the scene's sampler.
+
+        Returns the band's linear image (r1-r0, W, 3) float64 and the samples spent on each
+        pixel (r1-r0, W).
+        """
+        sampler, width = self.sampler(), self.settings.width
+
+        def trace(xy, rows):
+            return self.trace(tracer, xy, rows=rows)
+
+        b0, b1 = band
+        image, spp_image = np.zeros((b1 - b0, width, 3)), np.zeros((b1 - b0, width))
+        for r0, r1 in tile_bands(b1 - b0, self.chunk_rows()):
+            image[r0:r1], spp_image[r0:r1] = sampler.render_rows(trace, (r0 + b0, r1 + b0))
+        return image, spp_image
 
     def trace(self, tracer: Tracer, xy: np.ndarray, rows=None, select=None) -> np.ndarray:
         """Linear RGB (N, 3) of eye rays through the pixel-unit positions ``xy`` (N, 2).

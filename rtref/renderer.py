@@ -210,18 +210,10 @@ def render_band(context: RenderContext, band):
     """Render the rows ``band = (r0, r1)``: ``((image (r1-r0, W, 3), samples per pixel), Tally)``.
 
     A module-level function of picklable arguments, so that a process pool or a Dask worker
-    can run it. The band is rendered chunk by chunk, by the scene's sampler.
+    can run it (:meth:`rtref.context.RenderContext.render_rows`, with a tracer of its own).
     """
-    tracer, sampler, settings = context.tracer(), context.sampler(), context.settings
-
-    def trace(xy, rows):
-        return context.trace(tracer, xy, rows=rows)
-
-    b0, b1 = band
-    image, spp_image = np.zeros((b1 - b0, settings.width, 3)), np.zeros((b1 - b0, settings.width))
-    for r0, r1 in tile_bands(b1 - b0, context.chunk_rows()):
-        image[r0:r1], spp_image[r0:r1] = sampler.render_rows(trace, (r0 + b0, r1 + b0))
-    return (image, spp_image), tracer.tally
+    tracer = context.tracer()
+    return context.render_rows(tracer, band), tracer.tally
 
 
 def _render_tiles(context, bands, workers, scheduler, progress):

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import rtref
-from rtref import renderer
+from rtref.context import render_context
+from rtref.integrator.recorder import Recorder
 from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
 from rtref.materials.glossy import glossy_directions, lobe_density, lobe_exponent, sample_lobe
 from rtref.lights.importance import BlockTable
@@ -179,23 +180,35 @@ def test_shadow_rays_see_the_moving_object_at_their_own_time():
     assert "motion_blur" in result.stats["effects"]
 
 
-def test_every_ray_of_a_sample_carries_the_eye_rays_time(monkeypatch):
-    from rtref.integrator import whitted as tracer
+class SeenRecorder(Recorder):
+    """Calls ``see(rays, hits)`` at every batch of hits, ``see_shadows(rays, lit, origin, L, r, S, term)`` at every light sample."""
 
+    def __init__(self, see=None, see_shadows=None):
+        self.see, self.see_shadows = see, see_shadows
+
+    def hits(self, rays, hits):
+        if self.see:
+            self.see(rays, hits)
+
+    def shadows(self, rays, lit, light_index, origin, L, r, S, term, kind="shadow"):
+        if self.see_shadows:
+            self.see_shadows(rays, lit, origin, L, r, S, term)
+
+
+def traced(scene, recorder, **settings):
+    """Render the whole of ``scene`` through its render context, telling ``recorder`` of every ray."""
+    context = render_context(scene, **settings)
+    return context.render_rows(context.tracer(recorder), (0, context.settings.height))[0]
+
+
+def test_every_ray_of_a_sample_carries_the_eye_rays_time():
     seen = []
-    original = tracer.Tracer.surface
-
-    def spy(self, rays, t, obj):
-        seen.append((rays.sample.copy(), rays.time.copy()))
-        return original(self, rays, t, obj)
-
-    monkeypatch.setattr(tracer.Tracer, "surface", spy)
     mats = {"mirror": {"color": [0.2, 0.2, 0.2], "reflection": 0.8}, "white": WHITE}
     d = scene_dict([sphere([0, 0, 0], 0.5, "mirror", velocity=[1, 0, 0]), plane([0, -0.5, 0], material="mirror")],
                    [point_light([0, 3, 3])], mats, {"position": [0, 0.5, 4], "look_at": [0, 0, 0],
                                                      "shutter": [0.0, 0.5]},
                    width=16, height=12, spp=4, sampler="jittered")
-    rtref.render(rtref.load_scene(d))
+    traced(rtref.load_scene(d), SeenRecorder(lambda rays, hits: seen.append((rays.sample.copy(), rays.time.copy()))))
     eye_sample, eye_time = seen[0]
     time_of = np.full(16 * 12 * 4, np.nan)
     time_of[eye_sample] = eye_time
@@ -381,11 +394,10 @@ def test_all_effects_run_and_are_reported():
 
 
 @pytest.mark.parametrize("sampler, spp", [("jittered", 4), ("random", 3), ("adaptive", 1)])
-def test_chunking_does_not_change_a_distributed_render(monkeypatch, sampler, spp):
+def test_chunking_does_not_change_a_distributed_render(sampler, spp):
     scene = all_effects_scene(sampler=sampler, spp=spp)
     a = rtref.render(scene, seed=5).image
-    monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 64)
-    np.testing.assert_array_equal(rtref.render(scene, seed=5).image, a)
+    np.testing.assert_array_equal(rtref.render(scene, seed=5, chunk_samples=64).image, a)
 
 
 @pytest.mark.parametrize("x, y", [(6, 9), (16, 9), (12, 16), (0, 0)])
@@ -404,37 +416,29 @@ def test_trace_pixel_with_the_adaptive_sampler_traces_the_centre_sample():
     assert len(tree.by_kind("eye")) == 1 and tree.by_kind("area_shadow")
 
 
-def test_float32_stays_float32_with_every_effect(monkeypatch):
-    from rtref.integrator.shading import Shading
-
+def test_float32_stays_float32_with_every_effect():
     seen = []
-    original = Shading.light_term
 
-    def spy(self, rays, hits, origin, receives, terms, j, light, sample):
-        term = original(self, rays, hits, origin, receives, terms, j, light, sample)
-        L, r, falloff = sample
-        seen.append((rays.origin.dtype, rays.direction.dtype, rays.time.dtype, L.dtype, r.dtype, term.dtype,
-                     origin.dtype) + ((falloff.dtype,) if falloff is not None else ()))
-        return term
+    def see_shadows(rays, lit, origin, L, r, S, term):
+        seen.append((rays.origin.dtype, rays.direction.dtype, rays.time.dtype, L.dtype, r.dtype, S.dtype,
+                     term.dtype, origin.dtype))
 
-    monkeypatch.setattr(Shading, "light_term", spy)
+    traced(all_effects_scene(), SeenRecorder(see_shadows=see_shadows), dtype="float32")
+    assert seen and all(dt == np.float32 for row in seen for dt in row)
     r32 = rtref.render(all_effects_scene(), dtype="float32")
     r64 = rtref.render(all_effects_scene(), dtype="float64")
     assert r32.image.dtype == np.float32
-    assert seen and all(dt == np.float32 for row in seen[: len(seen) // 2] for dt in row)
     # float32 draws other random numbers than float64: the two agree up to the noise
     assert abs(r32.image.mean() - r64.image.mean()) < 0.01
     assert np.abs(r32.image - r64.image).mean() < 0.05
 
 
-def test_effects_that_are_not_called_for_cost_nothing(monkeypatch):
-    def forbidden(*args, **kwargs):
-        raise AssertionError("distributed samples drawn for a scene without distributed effects")
-
-    monkeypatch.setattr(renderer, "PixelDimensions", forbidden)
-    monkeypatch.setattr(renderer, "HashedDimensions", forbidden)
+def test_effects_that_are_not_called_for_cost_nothing():
     d = scene_dict([sphere([0, 0, 0], 1.0, "white"), plane([0, -1, 0])], [point_light([2, 4, 4])],
                    {"white": {**WHITE, "reflection": 0.3}}, width=20, height=16, sampler="jittered", spp=4)
+    dims = []
+    traced(rtref.load_scene(d), SeenRecorder(lambda rays, hits: dims.append(rays.dims)))
+    assert dims and all(x is None for x in dims), "distributed samples drawn for a scene without distributed effects"
     result = rtref.render(rtref.load_scene(d))
     assert set(result.stats["rays"]) == {"eye", "shadow", "reflection"}
     assert result.stats["lens_samples"] == 0 and result.stats["time_samples"] == 0

@@ -43,12 +43,10 @@ def test_guided_bands_cover_the_image_and_shrink_at_the_end():
 
 
 @pytest.mark.parametrize("workers, tile_rows", [(1, 7), (2, 7), (2, 16), (2, None)])
-def test_same_image_for_any_workers_and_tiles(workers, tile_rows, monkeypatch):
-    from rtref import renderer
-
+def test_same_image_for_any_workers_and_tiles(workers, tile_rows):
     reference = rtref.render(scene(), workers=1, tile_rows=30).image
-    monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 4 * 40 * 4)  # chunks of 4 rows: guided tiles 4, 3, 2, 1
-    image = rtref.render(scene(), workers=workers, tile_rows=tile_rows).image
+    # chunks of 4 rows: guided tiles 4, 3, 2, 1
+    image = rtref.render(scene(), workers=workers, tile_rows=tile_rows, chunk_samples=4 * 40 * 4).image
     np.testing.assert_array_equal(image, reference)
 
 
@@ -236,10 +234,10 @@ def _children(pid: int) -> list:
     return path.read_text().split() if path.exists() else []
 
 
-def _broken_band(scene, settings, effects, kernels, band):
+def _broken_band(context, band):
     if band[0] >= 6:
         raise ZeroDivisionError("boom")
-    return _real_render_band(scene, settings, effects, kernels, band)
+    return _real_render_band(context, band)
 
 
 _real_render_band = render_band

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import sys
+from collections import Counter
+
 import numpy as np
 import pytest
 
 import rtref
-import rtref.integrator.recorder as recorder
-from rtref.integrator.recorder import Recorder, TreeLog
+from rtref.integrator.recorder import RayNode, Recorder, TreeLog
 from rtref.resources import bundled_scene
 
 SMALL = {"width": 32, "height": 24}
@@ -62,26 +64,29 @@ def test_the_default_recorder_keeps_nothing():
     assert vars(r) == {}
 
 
-def test_a_render_creates_no_nodes(monkeypatch):
+def calls_during(functions, run) -> Counter:
+    """How many times each of ``functions`` is entered while ``run()`` runs (seen by the profiler hook)."""
+    names = {f.__code__: f.__qualname__ for f in functions}
+    calls = Counter()
+
+    def profile(frame, event, arg):
+        if event == "call" and frame.f_code in names:
+            calls[names[frame.f_code]] += 1
+
+    sys.setprofile(profile)
+    try:
+        run()
+    finally:
+        sys.setprofile(None)
+    return calls
+
+
+def test_a_render_creates_no_nodes():
     """A render uses the Recorder that does nothing: no TreeLog, no RayNode (trace_pixel does make them)."""
-    made = {"nodes": 0, "logs": 0}
-
-    class CountedNode(recorder.RayNode):
-        def __init__(self, *args, **kwargs):
-            made["nodes"] += 1
-            super().__init__(*args, **kwargs)
-
-    log_init = TreeLog.__init__
-
-    def counted_log(self, *args, **kwargs):
-        made["logs"] += 1
-        log_init(self, *args, **kwargs)
-
-    monkeypatch.setattr(recorder, "RayNode", CountedNode)
-    monkeypatch.setattr(TreeLog, "__init__", counted_log)
     scene = rtref.load_scene(bundled_scene("whitted"))
-    result = rtref.render(scene, **SMALL)
-    assert sum(result.stats["rays"].values()) > 0
-    assert made == {"nodes": 0, "logs": 0}
-    rtref.trace_pixel(scene, 16, 12, **SMALL)          # the counters do count
-    assert made["logs"] == 1 and made["nodes"] > 0
+    made = (RayNode.__init__, TreeLog.__init__)
+    result = {}
+    assert calls_during(made, lambda: result.update(stats=rtref.render(scene, **SMALL).stats)) == {}
+    assert sum(result["stats"]["rays"].values()) > 0
+    calls = calls_during(made, lambda: rtref.trace_pixel(scene, 16, 12, **SMALL))   # the counters do count
+    assert calls["TreeLog.__init__"] == 1 and calls["RayNode.__init__"] > 0

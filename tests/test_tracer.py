@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import rtref
-from rtref import renderer
+from rtref.context import render_context
+from rtref.integrator.recorder import Recorder
 from tests.scenes import plane, point_light, scene_dict, sphere
 
 MATS = {"glass": {"color": [1, 1, 1], "diffuse": 0.0, "specular": 0.5, "shininess": 80.0,
@@ -79,30 +80,34 @@ def test_float32_stays_float32_and_agrees_with_float64():
     assert close.mean() > 0.97
 
 
-def test_float32_tracer_arrays_stay_float32(monkeypatch):
-    from rtref.integrator.shading import Shading
+class DtypeRecorder(Recorder):
+    """Keeps the dtypes of the rays, the hits and the contributions the tracer tells it of."""
 
-    seen = []
-    original = Shading.shade
+    def __init__(self):
+        self.seen = []
 
-    def spy(self, rays, hits):
-        local = original(self, rays, hits)
-        seen.append((rays.origin.dtype, rays.direction.dtype, hits.point.dtype, local.dtype))
-        return local
+    def hits(self, rays, hits):
+        self.seen.append((rays.origin.dtype, rays.direction.dtype, rays.weight.dtype, hits.point.dtype,
+                          hits.normal.dtype))
 
-    monkeypatch.setattr(Shading, "shade", spy)
-    rtref.render(demo_scene(), dtype="float32")
-    assert seen and all(dt == np.float32 for row in seen for dt in row)
+    def contributions(self, rays, contribution):
+        self.seen.append((contribution.dtype,))
 
 
-def test_same_seed_same_image_and_chunking_does_not_matter(monkeypatch):
+def test_float32_tracer_arrays_stay_float32():
+    context = render_context(demo_scene(), dtype="float32")
+    log = DtypeRecorder()
+    context.render_rows(context.tracer(log), (0, context.settings.height))
+    assert log.seen and all(dt == np.float32 for row in log.seen for dt in row)
+
+
+def test_same_seed_same_image_and_chunking_does_not_matter():
     scene = demo_scene(sampler="jittered", spp=4)
     a = rtref.render(scene, seed=3).image
     b = rtref.render(scene, seed=3).image
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, rtref.render(scene, seed=4).image)
-    monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 64)   # many small chunks
-    c = rtref.render(rtref.load_scene(rtref.scene.scene_to_dict(scene)), seed=3).image
+    c = rtref.render(rtref.load_scene(rtref.scene.scene_to_dict(scene)), seed=3, chunk_samples=64).image
     np.testing.assert_allclose(c, a, rtol=1e-12)
 
 
@@ -115,13 +120,12 @@ def test_weight_cutoff_trades_rays_for_accuracy():
     assert 0 < error < 0.05 * 1.5
 
 
-def test_memory_stays_bounded_by_chunking(monkeypatch):
-    monkeypatch.setattr(renderer, "CHUNK_SAMPLES", 1 << 14)   # both sizes several chunks
+def test_memory_stays_bounded_by_chunking():
     scene = demo_scene()
     peaks = []
     for size in (192, 384):
         tracemalloc.start()
-        rtref.render(scene, width=size, height=size)
+        rtref.render(scene, width=size, height=size, chunk_samples=1 << 14)   # both sizes several chunks
         peaks.append(tracemalloc.get_traced_memory()[1])
         tracemalloc.stop()
     # 4 times the pixels, both above one chunk: only the image-sized arrays grow, so the
