@@ -21,7 +21,7 @@ from rtref.parallel import tile_bands
 from rtref.plan import plan_effects
 from rtref.samplers import SAMPLERS
 from rtref.samplers.dimensions import HashedDimensions, PixelDimensions
-from rtref.scene import Scene
+from rtref.scene import RenderSettings, Scene, load_scene, with_overrides
 
 __all__ = ["RenderContext", "render_context", "CHUNK_SAMPLES"]
 
@@ -35,7 +35,7 @@ class RenderContext:
     Attributes
     ----------
     scene : Scene
-    settings : rtref.scene.RenderSettings
+    settings : RenderSettings
         The scene's ``[render]`` settings with the render's overrides, checked.
     effects : frozenset of str
         What :func:`rtref.plan.plan_effects` decided (without ``dispersion`` in an RGB render).
@@ -47,7 +47,7 @@ class RenderContext:
     """
 
     scene: Scene
-    settings: object
+    settings: RenderSettings
     effects: frozenset
     kernels: Kernels
     spectral: bool = False
@@ -112,13 +112,11 @@ class RenderContext:
                 dims = HashedDimensions(s.seed, xy, xy.dtype, disk_map)
             else:
                 dims = PixelDimensions(s.seed, s.width, s.spp, rows, xy.dtype, select, disk_map)
-        wavelength = None
+        origin, direction = eye_rays(self.scene.camera, xy, s.width, s.height, tracer.lens_samples(dims))
         if self.spectral:
             from rtref.spectral.transport import sample_wavelengths, trace_linear_srgb
 
             wavelength = sample_wavelengths(tracer, dims)
-        origin, direction = eye_rays(self.scene.camera, xy, s.width, s.height, tracer.lens_samples(dims))
-        if self.spectral:
             return trace_linear_srgb(tracer, origin, direction, wavelength, tracer.time_samples(dims), dims)
         # the eye batch is not bound to a name here: the tracer frees it after its first compaction
         return tracer.trace(tracer.start(origin, direction, tracer.time_samples(dims), dims), len(xy))
@@ -136,11 +134,7 @@ def render_context(scene, kernels=None, spectral=None, chunk_samples=None, **ove
     ValueError
         (:class:`rtref.SceneError` for a setting) naming the argument, what was expected and what was given.
     """
-    from rtref.scene import with_overrides
-
     if not isinstance(scene, Scene):
-        from rtref.scene import load_scene
-
         scene = load_scene(scene)
     settings = with_overrides(scene, **overrides).render
     kernels = Kernels() if kernels is None else kernels

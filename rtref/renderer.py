@@ -23,9 +23,9 @@ from rtref.film import save_image
 from rtref.integrator.recorder import RayTree, TreeLog
 from rtref.integrator.whitted import Tally
 from rtref.parallel import guided_bands, run_tiles, tile_bands
-from rtref.scene import Scene, check_film_memory
+from rtref.scene import check_film_memory
 
-__all__ = ["render", "trace_pixel", "RenderResult", "resolve_settings", "CHUNK_SAMPLES"]
+__all__ = ["render", "trace_pixel", "RenderResult", "CHUNK_SAMPLES"]
 
 
 @dataclass
@@ -64,21 +64,6 @@ class RenderResult:
         from rtref.display import render_html
 
         return render_html(self.image, self.stats)
-
-
-def resolve_settings(scene: Scene, **overrides):
-    """The scene's ``[render]`` settings with the non-None ``overrides`` applied.
-
-    They are checked exactly like the ``[render]`` table of a scene file.
-
-    Raises
-    ------
-    rtref.SceneError
-        (a ``ValueError``) naming the setting, what was expected and what was given.
-    """
-    from rtref.scene import with_overrides
-
-    return with_overrides(scene, **overrides).render
 
 
 def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=None, seed=None,

@@ -181,7 +181,8 @@ def test_shadow_rays_see_the_moving_object_at_their_own_time():
 
 
 class SeenRecorder(Recorder):
-    """Calls ``see(rays, hits)`` at every batch of hits, ``see_shadows(rays, lit, origin, L, r, S, term)`` at every light sample."""
+    """Calls ``see(rays, hits)`` at every batch of hits, ``see_shadows(rays, lit, origin, L, r, S, term)``
+    at every light sample."""
 
     def __init__(self, see=None, see_shadows=None):
         self.see, self.see_shadows = see, see_shadows

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -59,6 +61,16 @@ def counting(f):
 def test_the_defaults_are_rtrefs_own():
     assert Kernels().replaced() == []
     assert KERNEL_NAMES == tuple(f.name for f in dataclasses.fields(Kernels))
+
+
+def test_the_interface_leaves_rtrefs_own_to_the_layer_above():
+    """``rtref.base.kernels`` imports none of the formulas; ``rtref.integrator.kernels`` provides them."""
+    code = ("from rtref.base.kernels import Kernels\n"
+            "try:\n    Kernels()\nexcept LookupError as error:\n    print(error)\n"
+            "import rtref.integrator.kernels\nprint(Kernels().replaced(), Kernels(reflect=print).replaced())")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines()
+    assert out[0].startswith("kernels: rtref's own reflect is not provided yet") and "rtref.integrator.kernels" in out[0]
+    assert out[1:] == ["[] ['reflect']"]
 
 
 @pytest.mark.parametrize("name", KERNEL_NAMES)
