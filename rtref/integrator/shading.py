@@ -50,6 +50,8 @@ class Shading:
         self.world, self.materials, self.lights, self.ambient = world, materials, lights, ambient
         self.kernels, self.shadows, self.importance = kernels, shadows, importance
         self.tally, self.recorder, self.spectra = tally, recorder, spectra
+        # rtref's own Phong and reflect share the hits' mirror directions over the lights (phong_of)
+        self.shared_mirror = kernels.own("phong", "reflect")
 
     def shade(self, rays, hits) -> np.ndarray:
         """``I_local`` (N, 3) at every hit of ``rays``."""
@@ -76,11 +78,12 @@ class Shading:
 
         The ``phong`` kernel, scaled by the light that reaches each hit. Where the kernels say
         that ``phong`` and ``reflect`` are rtref's own (:meth:`rtref.base.kernels.Kernels.own`),
-        the mirror directions of the hits, which do not depend on the light, are taken once for
-        all lights, and the scale is applied inside (:func:`rtref.materials.phong.phong_terms`):
-        the same formula, fewer passes.
+        the mirror directions of the hits (``reflect``'s, which do not depend on the light) are
+        taken once for all lights, and the scale is applied inside
+        (:func:`rtref.materials.phong.phong_terms`, which rtref's ``phong`` calls too): the same
+        formula, fewer passes, and numbers that differ from ``phong(...) * scale`` by an ulp.
         """
-        if self.kernels.own("phong", "reflect"):
+        if self.shared_mirror:
             glossy = np.flatnonzero(ks > 0)
             mirror, ks, shininess = take_rows(hits.mirror, glossy), ks[glossy], shininess[glossy]
             return lambda n_dot_l, L, scale: phong_terms(n_dot_l, L, diffuse_color, glossy, mirror, ks,
