@@ -7,15 +7,20 @@ hits that lie on them (:meth:`Planes.inside`).
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field, replace
+from typing import Mapping
+
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import DIRECTION, SIZE, VECTOR, orthogonal_up
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import Disk, Plane, Rect
 from rtref.shapes.instances import Instances, rows
 from rtref.util.vecmath import cross, dot, normalize, orthonormal_basis
 from rtref.util.warps import concentric_disk
 
-__all__ = ["Planes", "Rects", "Disks", "intersect_plane"]
+__all__ = ["Plane", "Rect", "Disk", "Planes", "Rects", "Disks", "intersect_plane"]
 
 
 def intersect_plane(origin: np.ndarray, direction: np.ndarray, point, normal) -> np.ndarray:
@@ -47,11 +52,23 @@ def _across(n: np.ndarray) -> np.ndarray:
     return np.stack([np.hypot(y, z), np.hypot(x, z), np.hypot(x, y)], axis=-1)
 
 
+@dataclass(frozen=True)
+class Plane(Record):
+    """The record of a ``type = "plane"`` object: the infinite plane through ``point`` with normal ``normal``."""
+
+    point: Vec3 = key(check=VECTOR, unit=WORLD, doc="a point on the plane")
+    normal: Vec3 = keys.normal()
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="plane", init=False)
+
+
 class Planes(Instances, Shape):
     """All infinite planes: a point ``Q`` and a unit normal ``n`` each."""
 
     type_name = "plane"
     record = Plane
+    position_key = "point"
 
     def __init__(self, objects: list[Plane], dtype, kernels=None):
         self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
@@ -99,12 +116,51 @@ class Planes(Instances, Shape):
     def area(self):
         return np.full(len(self), np.inf)
 
+    def mesh(self, index=0, resolution=(1, 1), around=None):
+        """The part of the plane that is drawn: a square ``size`` wide, ``around = (centre, size)``.
+
+        The square is centred on the point of the plane nearest ``centre``,
+        ``C' = C - ((C - Q).n) n``, with its edges along the plane's tangents ``(a, b)``
+        (:func:`rtref.util.vecmath.orthonormal_basis`; the world axes for an axis-aligned
+        plane), in ``resolution`` cells.
+        """
+        if around is None:
+            raise ValueError("around: a plane is unbounded; expected the (centre, size) of the square to draw, got None")
+        n, q = self.unit_normal[index].astype(np.float64), self.point[index].astype(np.float64)
+        centre, size = np.asarray(around[0], dtype=np.float64), float(around[1])
+        centre = centre - ((centre - q) @ n) * n
+        a, b = orthonormal_basis(n)
+        n1, n2 = resolution
+        s1, s2 = np.meshgrid(np.linspace(-size / 2, size / 2, n1 + 1), np.linspace(-size / 2, size / 2, n2 + 1),
+                             indexing="ij")
+        points = centre + s1.reshape(-1, 1) * a + s2.reshape(-1, 1) * b
+        return points, self.grid_quads(n1, n2)
+
+
+@dataclass(frozen=True)
+class Rect(Record):
+    """The record of a ``type = "rect"`` object: centred at ``center``, facing ``normal``, ``size[1]`` tall along ``up``."""
+
+    center: Vec3 = keys.center()
+    normal: Vec3 = keys.normal()
+    up: Vec3 = key(check=DIRECTION, doc="the direction of the height; made orthogonal to `normal`")
+    size: tuple[float, float] = key(check=SIZE, unit=WORLD,
+                                    doc="width and height; the height runs along `up`")
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="rect", init=False)
+
+    def checked(self, path: str, table: Mapping) -> Rect:
+        """``up`` must not be parallel to ``normal``; it is made orthogonal to it."""
+        return replace(self, up=orthogonal_up(self.normal, self.up, path, table))
+
 
 class Rects(Planes):
     """Rectangles: centre, unit normal, unit ``up`` (height) and ``right`` (width) axes, size ``(w, h)``."""
 
     type_name = "rect"
     record = Rect
+    position_key = "center"
 
     def __init__(self, objects: list[Rect], dtype, kernels=None):
         self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
@@ -139,8 +195,24 @@ class Rects(Planes):
     def bounding_sphere(self, index=0):
         return self.point[index], float(np.hypot(*self.half[index]))
 
+    def mesh(self, index=0, resolution=(8, 8), around=None):
+        """The quads of :meth:`sample`'s map: a grid of ``resolution`` cells across the width and the height."""
+        return Shape.mesh(self, index, resolution)
+
     def projected_area(self, index=0):
         return self.area()[index]
+
+
+@dataclass(frozen=True)
+class Disk(Record):
+    """The record of a ``type = "disk"`` object: centred at ``center``, facing ``normal``, of radius ``radius``."""
+
+    center: Vec3 = keys.center()
+    normal: Vec3 = keys.normal()
+    radius: float = keys.radius()
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="disk", init=False)
 
 
 class Disks(Planes):
@@ -148,6 +220,7 @@ class Disks(Planes):
 
     type_name = "disk"
     record = Disk
+    position_key = "center"
 
     def __init__(self, objects: list[Disk], dtype, kernels=None):
         self.intersect = intersect_plane if kernels is None else kernels.intersect_plane
@@ -179,6 +252,10 @@ class Disks(Planes):
 
     def bounding_sphere(self, index=0):
         return self.point[index], float(self.radius[index])
+
+    def mesh(self, index=0, resolution=(8, 8), around=None):
+        """The quads of :meth:`sample`'s map: the concentric map of a grid of the unit square (rings of squares)."""
+        return Shape.mesh(self, index, resolution)
 
     def projected_area(self, index=0):
         return self.area()[index]

@@ -21,35 +21,35 @@ from typing import Mapping
 
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import WORLD, Record, Vec3, key
+from rtref.base.schema import DIRECTION, LENGTH, Number, orthogonal_up
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import WORLD, Record, _center, _material, _velocity, key
-from rtref.scene.schema import DIRECTION, LENGTH, Number, orthogonal_up
 from rtref.shapes.instances import Instances
 
 __all__ = ["Prism", "Prisms", "prism_planes"]
 
-Vec3 = tuple[float, float, float]
-
 
 @dataclass(frozen=True)
 class Prism(Record):
-    """A triangular prism: an isosceles triangle of apex angle ``apex_angle`` extruded along ``axis``."""
+    """The record of a ``type = "prism"`` object: an isosceles triangle of apex angle ``apex_angle`` extruded along ``axis``."""
 
-    center: Vec3 = _center()                 # the centroid of the cross-section, half-way along the axis
+    center: Vec3 = keys.center()                 # the centroid of the cross-section, half-way along the axis
     height: float = key(check=LENGTH, unit=WORLD, doc="from the base face to the apex edge")
     length: float = key(check=LENGTH, unit=WORLD, doc="the extent along `axis` (the length of the edges)")
-    material: str = _material()
+    material: str = keys.material()
     apex_angle: float = key(60.0, check=Number(lo=0, hi=180, lo_open=True, hi_open=True, finite=(1e-3, 179.999)),
                             unit="degrees", doc="the angle between the two refracting faces")
     axis: Vec3 = key((0.0, 0.0, 1.0), check=DIRECTION, doc="the direction of the prism's edges")
     apex_direction: Vec3 = key((0.0, 1.0, 0.0), check=DIRECTION, doc=(
         "from the base towards the apex edge; made orthogonal to `axis`"))
-    velocity: Vec3 = _velocity()
+    velocity: Vec3 = keys.velocity()
     type: str = field(default="prism", init=False)
 
     def checked(self, path: str, table: Mapping) -> "Prism":
         """``apex_direction`` must not be parallel to ``axis``; it is made orthogonal to it."""
-        return replace(self, apex_direction=orthogonal_up(self.axis, self.apex_direction, path, table))
+        return replace(self, apex_direction=orthogonal_up(self.axis, self.apex_direction, path, table,
+                                                           ("axis", "apex_direction")))
 
 
 def prism_planes(p: Prism) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -77,6 +77,7 @@ class Prisms(Instances, Shape):
 
     type_name = "prism"
     record = Prism
+    position_key = "center"
 
     def __init__(self, objects: list[Prism], dtype, kernels=None):
         planes = [prism_planes(o) for o in objects]
@@ -130,3 +131,18 @@ class Prisms(Instances, Shape):
         ends = np.linalg.norm(np.cross(left - apex, right - apex), axis=-1)          # 2 T
         perimeter = sum(np.linalg.norm(a - b, axis=-1) for a, b in ((apex, left), (left, right), (right, apex)))
         return ends + perimeter * np.linalg.norm(c[:, 1] - c[:, 0], axis=-1)
+
+    def mesh(self, index=0, resolution=(1, 1), around=None):
+        """Its five faces as eight triangles (two ends, and each rectangular side cut in two), facing outwards.
+
+        The vertices are the six corners (:func:`prism_planes`: apex, left and right edge,
+        each at the back and the front end); a triangle whose normal points towards the
+        prism's centroid is turned round.
+        """
+        corners = self.corners[index].astype(np.float64)
+        faces = np.array([[0, 2, 4], [1, 3, 5],                    # the ends
+                          [0, 1, 3], [0, 3, 2], [2, 3, 5], [2, 5, 4], [4, 5, 1], [4, 1, 0]])
+        v0, v1, v2 = (corners[faces[:, k]] for k in range(3))
+        inward = np.einsum("ij,ij->i", np.cross(v1 - v0, v2 - v0), (v0 + v1 + v2) / 3 - corners.mean(axis=0)) < 0
+        faces[inward] = faces[inward][:, ::-1]
+        return corners, faces

@@ -7,14 +7,17 @@ All spheres of a scene are one :class:`Spheres`. The ray-sphere test
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
+import rtref.shapes.keys as keys
+from rtref.base.record import Record, Vec3
 from rtref.base.shape import Shape, Surface
-from rtref.scene.model import Sphere
 from rtref.shapes.instances import Instances, rows
 from rtref.util.vecmath import normalize
 
-__all__ = ["Spheres", "intersect_sphere", "sphere_roots"]
+__all__ = ["Sphere", "Spheres", "intersect_sphere", "sphere_roots"]
 
 
 def _discriminant(origin, direction, center, radius):
@@ -91,12 +94,24 @@ def intersect_sphere(origin: np.ndarray, direction: np.ndarray, center, radius) 
     return result
 
 
+@dataclass(frozen=True)
+class Sphere(Record):
+    """The record of a ``type = "sphere"`` object: centre ``center`` and radius ``radius``."""
+
+    center: Vec3 = keys.center()
+    radius: float = keys.radius()
+    material: str = keys.material()
+    velocity: Vec3 = keys.velocity()
+    type: str = field(default="sphere", init=False)
+
+
 class Spheres(Instances, Shape):
     """All spheres of a scene: centres ``C`` (S, 3), radii ``r`` (S,)."""
 
     type_name = "sphere"
     record = Sphere
     curved = True
+    position_key = "center"
 
     def __init__(self, objects: list[Sphere], dtype, kernels=None):
         """``kernels``: a :class:`rtref.base.kernels.Kernels` (None: rtref's own ``intersect_sphere``)."""
@@ -144,6 +159,15 @@ class Spheres(Instances, Shape):
 
     def bounding_sphere(self, index=0):
         return self.center[index], float(self.radius[index])
+
+    def mesh(self, index=0, resolution=(48, 32), around=None):
+        """The quads of :meth:`sample`'s map: ``resolution`` cells of longitude ``phi`` and of ``z``.
+
+        ``u_1`` runs east and ``u_2`` south (``z = 1 - 2 u_2``), so the map's quads wind
+        clockwise seen from outside: they are turned round.
+        """
+        points, quads = Shape.mesh(self, index, resolution)
+        return points, quads[:, ::-1]
 
     def projected_area(self, index=0):
         """``pi r^2``: a sphere shows a disk from every direction (``kappa = A / A_proj = 4``)."""

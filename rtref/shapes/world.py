@@ -13,10 +13,11 @@ when nothing moves); every ray sees the scene as it is at its own time. Without 
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from rtref.base.shape import Surface
-from rtref.scene.model import Scene, replace
 from rtref.shapes import SHAPES
 
 __all__ = ["World", "Motion"]
@@ -49,10 +50,11 @@ class Motion:
 
 
 def _moved(shape, t: float):
-    """The object where it is at time ``t``: its position key moved by ``velocity * t``."""
+    """The object where it is at time ``t``: the field that places it (its shape class's
+    ``position_key``) moved by ``velocity * t``."""
     if not t or not any(shape.velocity):
         return shape
-    key = next(k for k in ("point", "center", "position") if hasattr(shape, k))
+    key = SHAPES[shape.type].position_key
     return replace(shape, **{key: tuple(x + v * t for x, v in zip(getattr(shape, key), shape.velocity))})
 
 
@@ -61,7 +63,7 @@ class World:
 
     Parameters
     ----------
-    scene : Scene
+    scene : rtref.scene.Scene
     dtype : numpy dtype
     instant : float
         The time the objects are placed at (``x + v instant``); rays with times of their own
@@ -70,7 +72,7 @@ class World:
         The intersection kernels (rtref's own by default).
     """
 
-    def __init__(self, scene: Scene, dtype=np.float64, instant: float = 0.0, kernels=None):
+    def __init__(self, scene, dtype=np.float64, instant: float = 0.0, kernels=None):
         self.dtype = np.dtype(dtype)
         self.groups = []  # (the shapes of one type, their object ids)
         objects = [_moved(o, instant) for o in scene.objects]

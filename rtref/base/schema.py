@@ -1,7 +1,8 @@
 """The value checkers of the scene format, and the reading of one table into a record.
 
-Each key of the scene format is a field of a record of :mod:`rtref.scene.model` whose
-metadata holds a :class:`Key`: its meaning, its unit, and its *check*, one of the value
+Each key of the scene format is a field of a record (:class:`rtref.base.record.Record`, made
+with :func:`rtref.base.record.key`) whose metadata holds a :class:`Key`: its meaning, its
+unit, and its *check*, one of the value
 kinds below (:class:`Number`, :class:`Array`, :class:`Choice`, ...) that checks one
 value and converts it. :func:`read_record` checks a whole table against the keys of a
 record class; the loader, the writer and the generated documentation all read the same
@@ -286,9 +287,10 @@ class Bool:
 
 @dataclasses.dataclass(frozen=True)
 class Choice:
-    """One of a fixed set of strings."""
+    """One of a set of strings: a tuple, or a registry (a dict read at each check, so that a
+    name registered after the records were defined is known)."""
 
-    options: tuple[str, ...]
+    options: tuple[str, ...] | Mapping[str, Any]
 
     def check(self, value: Any, path: str) -> str:
         if isinstance(value, str) and value in self.options:
@@ -482,15 +484,16 @@ def as_given(key: str, value: Any, table: Mapping) -> str:
     return show(table[key]) if key in table else f"{show(value)} (the default)"
 
 
-def orthogonal_up(normal, up, path: str, table: Mapping) -> tuple[float, ...]:
+def orthogonal_up(normal, up, path: str, table: Mapping, keys: tuple[str, str] = ("normal", "up")) -> tuple[float, ...]:
     """``up`` made orthogonal to the unit ``normal`` and normalized.
 
+    ``keys``: the names of the two keys in the table (a prism's ``axis`` and ``apex_direction``).
     Gram-Schmidt, done twice: for an ``up`` nearly along ``normal`` one pass leaves
     a residual cosine of about ``eps / sin(angle)``, the second brings it to ``eps``.
     """
     if parallel(up, normal):
-        raise Invalid(join(path, "up"), f"must not be parallel to normal {show(normal)}, "
-                                        f"got {as_given('up', up, table)}")
+        raise Invalid(join(path, keys[1]), f"must not be parallel to {keys[0]} {show(normal)}, "
+                                           f"got {as_given(keys[1], up, table)}")
     for _ in range(2):
         along = dot(up, normal)
         if abs(along) <= _EXACT:
