@@ -9,7 +9,7 @@ import pytest
 
 import rtref
 from rtref.parallel import TileError, guided_bands, run_tiles, tile_bands
-from rtref.renderer import render_band
+from rtref.samplers import SAMPLERS, CenterSampler
 from tests.scenes import plane, point_light, scene_dict, sphere
 
 MATS = {"glass": {"diffuse": 0.0, "specular": 0.5, "reflection": 0.1, "transmission": 0.85, "ior": 1.5},
@@ -234,29 +234,31 @@ def _children(pid: int) -> list:
     return path.read_text().split() if path.exists() else []
 
 
-def _broken_band(context, band):
-    if band[0] >= 6:
-        raise ZeroDivisionError("boom")
-    return _real_render_band(context, band)
+class BrokenSampler(CenterSampler):
+    """The centre sampler, but the rows from 6 on fail: a tile that raises (in a worker, with workers)."""
 
+    type_name = "broken"
 
-_real_render_band = render_band
+    def render_rows(self, trace, rows):
+        if rows[0] >= 6:
+            raise ZeroDivisionError("boom")
+        return super().render_rows(trace, rows)
 
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_failing_worker_is_named_and_writes_no_file(workers, tmp_path, monkeypatch, capsys):
-    from rtref import cli, renderer
+    from rtref import cli
     from rtref.parallel import workers as pool
     from rtref.parallel.workers import shutdown_pool
 
     if workers > 1 and not sys.platform.startswith("linux"):
-        pytest.skip("the workers see the broken function only when forked")
-    shutdown_pool()   # new workers, forked with the broken function (whatever threads run here)
+        pytest.skip("the workers see the registered sampler only when forked")
+    shutdown_pool()   # new workers, forked with the broken sampler registered (whatever threads run here)
     monkeypatch.setattr(pool, "start_method", lambda: "fork")
-    monkeypatch.setattr(renderer, "render_band", _broken_band)
+    monkeypatch.setitem(SAMPLERS, "broken", BrokenSampler)
     out = tmp_path / "x.png"
     argv = ["render", "whitted", "--size", "16x12", "--tile-rows", "3", "--workers", str(workers),
-            "-o", str(out)]
+            "--sampler", "broken", "-o", str(out)]
     try:
         assert cli.main(argv) == 2
     finally:
