@@ -41,6 +41,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("the plan", ("rtref.plan",)),
     ("the tracer", ("rtref.integrator",)),
     ("tiles", ("rtref.parallel",)),
+    ("the render context", ("rtref.context",)),
     ("rendering", ("rtref.renderer",)),
     ("measuring", ("rtref.bench",)),
     ("tools", ("rtref.study", "rtref.homework", "rtref.viewer")),

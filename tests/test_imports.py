@@ -28,15 +28,7 @@ COMMAND_LINE = ("rtref.cli", "rtref.__main__", "rtref.homework.__main__")
 #: Imports against the layer order that the source still has, by file: each is to be removed
 #: (and its line here deleted) by the change that moves it. The test fails on any other such
 #: import, and on a line here whose import is gone.
-KNOWN_AGAINST_THE_ORDER = {
-    # The default kernels are rtref's own formulas, which live above base/: wired one layer up.
-    "rtref/base/kernels.py": {"rtref.integrator", "rtref.materials", "rtref.samplers", "rtref.shapes"},
-    # trace_pixel builds its render context through the renderer (one context object serves both).
-    "rtref/integrator/raytree.py": {"rtref.renderer"},
-    # The spectral path of the tracer sits with the spectral data; it belongs above the camera
-    # and the samplers (with the integrator), the data below the materials.
-    "rtref/spectral/transport.py": {"rtref.camera", "rtref.samplers"},
-}
+KNOWN_AGAINST_THE_ORDER: dict[str, set[str]] = {}
 
 #: Module cycles that the source still has: each is to be removed by the change that breaks it.
 KNOWN_CYCLES: list[list[str]] = []

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, reject, settings, strategies as st
 
 from rtref import samplers
-from rtref.base.kernels import Kernels
+from rtref.integrator.kernels import Kernels
 from rtref.samplers import SAMPLERS, FixedSampler
 from rtref.scene import RenderSettings
 from rtref.base.schema import Invalid

@@ -38,11 +38,11 @@ import sys
 from pathlib import Path
 from typing import Callable
 
-from rtref.base.kernels import KERNEL_NAMES, Kernels
 from rtref.homework.errors import HomeworkError
 from rtref.homework.output_checks import OUTPUT_CHECKS
 from rtref.homework.student_folder import Student, load_student
 from rtref.homework.student_function import StudentFunction
+from rtref.integrator.kernels import KERNEL_NAMES, Kernels
 
 __all__ = ["student_kernels", "kernels_of", "student_functions", "TRACER_CALLS"]
 

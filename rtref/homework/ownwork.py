@@ -46,8 +46,8 @@ def own_code(assignment) -> dict[str, dict]:
     dict
         ``{function name: {code object: "module.qualname"}}``.
     """
-    from rtref.base.kernels import Kernels
     from rtref.homework.reference_functions import reference_functions
+    from rtref.integrator.kernels import Kernels
 
     references, defaults = reference_functions(), Kernels()
     out = {}

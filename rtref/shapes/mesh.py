@@ -29,7 +29,6 @@ from rtref.base.schema import VECTOR, Array, Invalid, Number, join
 from rtref.base.shape import Shape, Surface
 from rtref.shapes.bvh import BVH
 from rtref.shapes.mesh_data import MeshData, MeshFile, OptionalBool, Rows, Scale, mesh_from_arrays, read_mesh_file
-from rtref.shapes.triangle import intersect_triangle
 from rtref.util.vecmath import cross, dot, normalize
 
 __all__ = ["MeshObject", "Mesh", "Placed", "rotation", "placed"]
@@ -165,7 +164,8 @@ class Mesh(Shape):
     position_key = "position"
 
     def __init__(self, objects: list[MeshObject], dtype, kernels=None):
-        own = kernels is None or kernels.intersect_triangle is intersect_triangle
+        # rtref's own triangle test, in a mesh, is the watertight one of the BVH (intersect=None)
+        own = kernels is None or kernels.own("intersect_triangle")
         self.intersect = None if own else kernels.intersect_triangle
         self.dtype = np.dtype(dtype)
         self.parts = [placed(o) for o in objects]
