@@ -10,6 +10,7 @@ The public contract::
     rtref.plan_effects(scene)
     rtref.trace_pixel(scene, x, y)
     rtref.view(scene, pixel=(x, y))   # the ray-tree viewer: in a notebook inline, else a window
+    rtref.render(scene, kernels=rtref.Kernels(reflect=my_reflect))   # a formula replaced
 
 Submodules are imported on first use, so ``import rtref`` stays fast and pulls in
 nothing heavier than NumPy.
@@ -28,6 +29,7 @@ _LAZY = {
     "plan_effects": "rtref.plan",
     "trace_pixel": "rtref.renderer",
     "SceneError": "rtref.scene",
+    "Kernels": "rtref.integrator.kernels",
     "view": "rtref.viewer.notebook",
 }
 _SUBMODULES = {"optics", "scene", "camera", "film", "plan", "util", "shapes", "lights", "materials",

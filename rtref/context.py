@@ -139,7 +139,7 @@ def render_context(scene, kernels=None, spectral=None, chunk_samples=None, **ove
     settings = with_overrides(scene, **overrides).render
     kernels = Kernels() if kernels is None else kernels
     if not isinstance(kernels, Kernels):
-        raise ValueError(f"kernels: expected an rtref.base.kernels.Kernels, got {type(kernels).__name__}")
+        raise ValueError(f"kernels: expected an rtref.Kernels, got {type(kernels).__name__}")
     if chunk_samples is None:
         chunk_samples = CHUNK_SAMPLES
     if not isinstance(chunk_samples, (int, np.integer)) or chunk_samples < 1:

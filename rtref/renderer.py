@@ -87,8 +87,10 @@ def render(scene, width=None, height=None, spp=None, sampler=None, max_depth=Non
         :func:`rtref.parallel.guided_bands`).
     scheduler : str, optional
         Address of a Dask distributed scheduler to send the tiles to.
-    kernels : rtref.base.kernels.Kernels, optional
-        The formulas to render with (rtref's own by default). Kernels that are not all
+    kernels : rtref.Kernels, optional
+        The formulas to render with (rtref's own by default): ``rtref.Kernels(reflect=f)``
+        replaces one (``rtref.Kernels`` is :class:`rtref.base.kernels.Kernels`, imported
+        from :mod:`rtref.integrator.kernels`, which provides rtref's own as its defaults). Kernels that are not all
         rtref's own (a student's) render in this process: ``workers`` and ``scheduler`` are
         then not used, as other processes could not import a student's functions.
     spectral : bool, optional

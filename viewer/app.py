@@ -585,16 +585,15 @@ class RayTreeViewer(Stepping):
         str
             The path written.
         """
-        import imageio.v3 as iio
+        from rtref.film import write_8bit, write_atomically
+
         if step is not None:
             self.set_step(step)
         if window_size is not None:
             self.plotter.window_size = list(window_size)
         self.render()
         img = self.plotter.screenshot(None, return_img=True)
-        from rtref.film import write_atomically
-
-        write_atomically(path, lambda tmp: iio.imwrite(tmp, img, extension=".png"))
+        write_atomically(path, lambda tmp: write_8bit(tmp, img[..., :3]))
         return os.fspath(path)
 
     def close(self) -> None:

@@ -195,10 +195,13 @@ class NotebookViewer(Stepping):
 
     def frame_png(self) -> bytes:
         """The current 3D view as PNG bytes."""
-        import imageio.v3 as iio
+        import io
 
-        return iio.imwrite("<bytes>", self.plotter.screenshot(None, return_img=True),
-                           extension=".png")
+        from rtref.film import write_8bit
+
+        png = io.BytesIO()
+        write_8bit(png, self.plotter.screenshot(None, return_img=True)[..., :3])
+        return png.getvalue()
 
     def close(self) -> None:
         """Close the view: no frame is pushed any more, the browser's view is let go, then the plotter."""

@@ -98,8 +98,9 @@ class TreeLog(Recorder):
         for parent, o, d, dist, s, amount in zip(rays.node[lit], origin, L[lit], r[lit], S, light_in):
             p = self.nodes[parent]
             i = len(self.nodes)
+            light = _v(amount) * self.scale     # RGB, or in a spectral tree the sample's wavelengths
             self.nodes.append(RayNode(
                 i, int(parent), kind, p.depth, p.sample, _v(o), _v(d), float(dist), bool(s < 1),
                 light_index=int(light_index), transmittance=np.full(3, float(s)),
-                weight=p.weight.copy(), contribution=np.zeros(3), light=_v(amount) * self.scale))
+                weight=p.weight.copy(), contribution=np.zeros_like(light), light=light))
             p.children.append(i)
