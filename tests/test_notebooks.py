@@ -238,10 +238,12 @@ def test_a_cell_ending_in_the_viewer_shows_it_once_and_no_text_beside_it(tmp_pat
                            f"backend='static', window=(64, 48))", store_history=True)
             first = list(shown)
             shown.clear()
-            shell.run_cell("v = _\nv", store_history=True)
+            # the cell's value from the output cache: ``_`` is left alone where ``builtins._``
+            # exists, as it does after a doctest ran in this process
+            shell.run_cell("v = Out[max(Out)]\nv", store_history=True)
     finally:
         publisher.publish, hook.write_format_data = publish, write
-        shell.run_cell("_.close()")
+        shell.run_cell("if Out: Out[max(Out)].close()")
         InteractiveShell.clear_instance()
     assert [kind for kind, _ in first] == ["display"]
     assert "application/vnd.jupyter.widget-view+json" in first[0][1]
