@@ -9,14 +9,16 @@ mesh, aimed at random points of its bounding box (some miss). Reported:
   line fitted to ``log(seconds per ray)`` against ``log(n)`` (brute force: about 1; a BVH: far
   below);
 - **side by side** on one mesh of about 100k triangles and the same rays: rtref's BVH,
-  trimesh's ``RayMeshIntersector`` (pure Python and NumPy, without embree), VTK's
-  ``vtkStaticCellLocator`` and ``vtkOBBTree`` (``IntersectWithLine``, one call per ray, as a
-  Python user calls them): rays per second, build seconds, peak memory (tracemalloc for
-  NumPy and Python; VTK's own allocations are not seen by it), and the nearest hits' agreement
-  with rtref's.
+  trimesh's ``RayMeshIntersector`` with embree (the ``embreex`` package) and without it (pure
+  Python and NumPy), VTK's ``vtkStaticCellLocator`` and ``vtkOBBTree`` (``IntersectWithLine``,
+  one call per ray, as a Python user calls them): rays per second, build seconds, and the
+  nearest hits' agreement with rtref's; rtref's rows give their ratio to the fastest peer.
 
-trimesh's intersector needs ``rtree``, VTK needs ``vtk`` (the ``viewer`` extra installs it);
-a library that cannot be imported is reported as such. They are imported here only.
+Fair to every peer: imports and builds happen outside the timed region, each is called once
+to warm up, then timed ``repeat`` times (:func:`time_rays`: the best run, and the median);
+VTK gets Python lists and segments that end just past the mesh's bounding box. trimesh's
+intersector needs ``rtree``, VTK needs ``vtk`` (the ``viewer`` extra installs it), embree
+``embreex``; a library that cannot be imported is reported as such. They are imported here only.
 """
 
 from __future__ import annotations
@@ -26,9 +28,12 @@ import tracemalloc
 
 import numpy as np
 
-__all__ = ["run_mesh_bench", "torus", "rays_at"]
+from rtref.bench.timing import repeat_timed
+
+__all__ = ["run_mesh_bench", "torus", "rays_at", "time_rays", "peer_rows", "box_span"]
 
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
+REPEAT = 5      # timed runs of each, after a warm-up
 
 
 def torus(n: int):
@@ -128,101 +133,195 @@ def _print_scaling(row):
     print("  ".join(parts), flush=True)
 
 
-def _trimesh(v, f, o, d):
+def time_rays(cast, o, d, repeat: int = REPEAT) -> dict:
+    """Rays per second of ``cast(o, d) -> t``: one warm-up call, then ``repeat`` timed calls.
+
+    The warm-up (on the first 100 rays) runs whatever a first call does once (caches, lazy
+    arrays); the best run is the speed the function reaches, the median how steady it is.
+    """
+    cast(o[:100], d[:100])
+    runs = repeat_timed(lambda: cast(o, d), repeat)
+    return {"rays": len(o), "rays_per_second": len(o) / runs.min,
+            "rays_per_second_median": len(o) / runs.median, "t": runs.result}
+
+
+def _trimesh(v, f, embree: bool):
+    """trimesh's ray intersector (``embree``: the embreex one, else pure Python and NumPy): ``(build seconds, cast)``."""
     from trimesh import Trimesh
-    from trimesh.ray.ray_triangle import RayMeshIntersector
 
+    if embree:
+        from trimesh.ray.ray_pyembree import RayMeshIntersector      # ImportError without embreex
+    else:
+        from trimesh.ray.ray_triangle import RayMeshIntersector
     mesh = Trimesh(v, f, process=False)
-    intersector = RayMeshIntersector(mesh)
     start = time.perf_counter()
-    mesh.triangles_tree        # its r-tree: the build
+    intersector = RayMeshIntersector(mesh)
+    if embree:
+        intersector._scene                 # embree's scene, built on first use
+    else:
+        mesh.triangles_tree                # its r-tree
     build = time.perf_counter() - start
-    locations, ray, tri = intersector.intersects_location(o, d, multiple_hits=False)
-    t = np.full(len(o), np.inf)
-    t[ray] = np.linalg.norm(locations - o[ray], axis=1)
-    return t, build
+
+    def cast(o, d):
+        tri, ray, locations = intersector.intersects_id(o, d, multiple_hits=False, return_locations=True)
+        t = np.full(len(o), np.inf)
+        t[ray] = np.linalg.norm(locations - o[ray], axis=1)
+        return t
+    return build, cast
 
 
-def _vtk(v, f, o, d, kind: str):
-    import vtk
-    from vtk.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+def _vtk(v, f, kind: str = "locator"):
+    """VTK's ``vtkStaticCellLocator`` (``kind = "locator"``) or ``vtkOBBTree``: ``(build seconds, cast)``.
 
-    points = vtk.vtkPoints()
-    points.SetData(numpy_to_vtk(np.ascontiguousarray(v), deep=True))
-    cells = vtk.vtkCellArray()
+    Called as a knowledgeable Python user calls it: one ``IntersectWithLine`` per ray, with
+    the signature that returns only the nearest hit (``t``, point, parametric coordinates,
+    sub-id, cell id) for the locator, Python lists for the points, and each segment from the
+    ray's origin to just past the mesh's bounding box (a ray that misses the box is not
+    sent: VTK's cost grows with the segment's length).
+    """
+    from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+    from vtkmodules.vtkCommonCore import mutable, vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData, vtkStaticCellLocator
+    from vtkmodules.vtkFiltersGeneral import vtkOBBTree
+
+    points = vtkPoints()
+    points.SetData(numpy_to_vtk(np.ascontiguousarray(v, dtype=np.float64), deep=True))
+    cells = vtkCellArray()
     ids = np.hstack([np.full((len(f), 1), 3), f]).astype(np.int64).ravel()
     cells.SetCells(len(f), numpy_to_vtkIdTypeArray(ids, deep=True))
-    poly = vtk.vtkPolyData()
+    poly = vtkPolyData()
     poly.SetPoints(points)
     poly.SetPolys(cells)
     start = time.perf_counter()
-    locator = vtk.vtkStaticCellLocator() if kind == "locator" else vtk.vtkOBBTree()
+    locator = vtkStaticCellLocator() if kind == "locator" else vtkOBBTree()
     locator.SetDataSet(poly)
     locator.BuildLocator()
     build = time.perf_counter() - start
-    reach = 8 * np.linalg.norm(v.max(axis=0) - v.min(axis=0))    # past the far side of the mesh
-    far = o + reach * d
-    t = np.full(len(o), np.inf)
-    if kind == "locator":
-        tt, x, pc = vtk.mutable(0.0), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-        sub, cell = vtk.mutable(0), vtk.mutable(0)
-        for i in range(len(o)):                  # VTK is called once per ray, as from Python
-            if locator.IntersectWithLine(o[i], far[i], 0.0, tt, x, pc, sub, cell):
-                t[i] = reach * float(tt)
-    else:
-        hits = vtk.vtkPoints()
-        for i in range(len(o)):
-            if locator.IntersectWithLine(o[i], far[i], hits, None) and hits.GetNumberOfPoints():
-                t[i] = np.linalg.norm(np.asarray(hits.GetPoint(0)) - o[i])
-    return t, build
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    margin = 1e-6 * (1 + np.linalg.norm(hi - lo))
+
+    def cast(o, d):
+        t_in, t_out = box_span(o, d, lo, hi)
+        sent = np.flatnonzero(t_in <= t_out)
+        reach = t_out[sent] + margin
+        ends = (o[sent] + reach[:, None] * d[sent]).tolist()
+        starts = o[sent].tolist()
+        t = np.full(len(o), np.inf)
+        if kind == "locator":
+            tt, x, pc, sub, cell = mutable(0.0), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], mutable(0), mutable(0)
+            for j, a, b in zip(sent.tolist(), starts, ends):
+                if locator.IntersectWithLine(a, b, 0.0, tt, x, pc, sub, cell):
+                    t[j] = float(tt)
+            t[sent] *= reach
+        else:
+            hits = vtkPoints()
+            for j, a, b in zip(sent.tolist(), starts, ends):
+                if locator.IntersectWithLine(a, b, hits, None) and hits.GetNumberOfPoints():
+                    t[j] = np.linalg.norm(np.subtract(hits.GetPoint(0), a))
+        return t
+    return build, cast
 
 
-def side_by_side(n: int = 100_000, rays: int = 100_000, echo: bool = True) -> dict:
-    """rtref's BVH, trimesh and VTK on one mesh and the same rays (fewer for the slow ones)."""
+def box_span(o, d, lo, hi):
+    """``(t_in, t_out)`` of rays ``O + t D`` (N, 3) through the box ``lo .. hi`` (the slab test; ``t_in > t_out``: a miss)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a, b = (lo - o) / d, (hi - o) / d
+    t_in = np.nanmax(np.maximum(np.minimum(a, b), -np.inf), axis=1).clip(0)
+    t_out = np.nanmin(np.maximum(a, b), axis=1)
+    return t_in, t_out
+
+
+# name: (the builder, the rays it is timed on at most: the slow ones get fewer)
+PEERS = {
+    "trimesh (embree)": (lambda v, f: _trimesh(v, f, embree=True), 100_000),
+    "trimesh (no embree)": (lambda v, f: _trimesh(v, f, embree=False), 200),
+    "vtkStaticCellLocator": (lambda v, f: _vtk(v, f, "locator"), 100_000),
+    "vtkOBBTree": (lambda v, f: _vtk(v, f, "obb"), 1_000),
+}
+
+
+def peer_rows(v, f, o, d, repeat: int = REPEAT, peers=PEERS, t_ref=None) -> dict:
+    """Each peer built (imports and build outside the timed region) and timed as :func:`time_rays`.
+
+    A peer that cannot be imported is reported ``{"unavailable": reason}``. With ``t_ref``
+    (rtref's nearest ``t`` of the same rays), the agreement of hit or miss and of ``t``.
+    """
+    report = {}
+    for name, (build, most) in peers.items():
+        try:
+            build_seconds, cast = build(v, f)
+        except ImportError as err:
+            report[name] = {"unavailable": str(err)}
+            continue
+        m = min(most, len(o))
+        row = time_rays(cast, o[:m], d[:m], repeat)
+        row["build_seconds"] = build_seconds
+        t = row.pop("t")
+        if t_ref is not None:
+            ref = t_ref[:m]
+            both = np.isfinite(t) & np.isfinite(ref)
+            row["same_hit_or_miss"] = float(np.mean(np.isfinite(t) == np.isfinite(ref)))
+            row["same_t_1e-6"] = (float(np.mean(np.abs(t[both] - ref[both]) <= 1e-6 * (1 + ref[both])))
+                                  if both.any() else 1.0)
+        report[name] = row
+    return report
+
+
+def side_by_side(n: int = 100_000, rays: int = 100_000, repeat: int = REPEAT, echo: bool = True) -> dict:
+    """rtref's BVH, trimesh and VTK on one mesh and the same rays (fewer for the slow ones).
+
+    Each is built outside the timed region and timed by :func:`time_rays`; rtref's rows carry
+    their ratio to the fastest peer that ran (``over_best_peer``).
+    """
     v, f = torus(n)
     o, d = rays_at(v, rays, seed=1)
     report = {"triangles": len(f)}
     bvh, build, build_peak = _peak(lambda: _bvh(v, f))
-    bvh.traverse(o[:100], d[:100])
-    (t_ref, _), seconds, peak = _peak(lambda: bvh.traverse(o, d))
-    report["rtref_bvh_f64"] = {"rays": rays, "rays_per_second": rays / seconds, "build_seconds": build,
-                               "peak_mib": max(peak, build_peak)}
-    o32, d32 = o.astype(np.float32), d.astype(np.float32)
-    bvh.traverse(o32[:100], d32[:100])
-    (_, _), seconds, peak = _peak(lambda: bvh.traverse(o32, d32))
-    report["rtref_bvh_f32"] = {"rays": rays, "rays_per_second": rays / seconds, "build_seconds": build,
-                               "peak_mib": max(peak, build_peak)}
-    others = {"trimesh (no embree)": (lambda oo, dd: _trimesh(v, f, oo, dd), 200),
-              "vtkStaticCellLocator": (lambda oo, dd: _vtk(v, f, oo, dd, "locator"), 20_000),
-              "vtkOBBTree": (lambda oo, dd: _vtk(v, f, oo, dd, "obb"), 2_000)}
-    for name, (run, m) in others.items():
-        try:
-            (t, other_build), seconds, peak = _peak(lambda: run(o[:m], d[:m]))
-        except ImportError as err:
-            report[name] = {"unavailable": str(err)}
-            continue
-        both = np.isfinite(t) & np.isfinite(t_ref[:m])
-        agree = np.mean(np.isfinite(t) == np.isfinite(t_ref[:m]))
-        close = np.mean(np.abs(t[both] - t_ref[:m][both]) <= 1e-6 * (1 + t_ref[:m][both])) if both.any() else 1.0
-        report[name] = {"rays": m, "rays_per_second": m / (seconds - other_build), "build_seconds": other_build,
-                        "peak_mib": peak, "same_hit_or_miss": float(agree), "same_t_1e-6": float(close)}
+    t_ref = None
+    for name, dtype in (("rtref_bvh_f64", np.float64), ("rtref_bvh_f32", np.float32)):
+        oo, dd = o.astype(dtype), d.astype(dtype)
+        row = time_rays(lambda a, b: bvh.traverse(a, b)[0], oo, dd, repeat)
+        t = row.pop("t")
+        t_ref = t if t_ref is None else t_ref
+        (_, _), _, peak = _peak(lambda: bvh.traverse(oo, dd))
+        report[name] = row | {"build_seconds": build, "peak_mib": max(peak, build_peak)}
+    report |= peer_rows(v, f, o, d, repeat, t_ref=t_ref)
+    ran = {k: r["rays_per_second"] for k, r in report.items() if k in PEERS and "rays_per_second" in r}
+    if ran:
+        best = max(ran, key=ran.get)
+        report["best_peer"] = best
+        for name in ("rtref_bvh_f64", "rtref_bvh_f32"):
+            ours = report[name]["rays_per_second"]
+            report[name]["over_best_peer"] = ours / ran[best]
+            report[name]["over_peer"] = {peer: ours / speed for peer, speed in ran.items()}
     if echo:
-        print(f"side by side on a torus of {len(f):,} triangles, the same rays:", flush=True)
-        for name, row in report.items():
-            if name == "triangles":
-                continue
-            if "unavailable" in row:
-                print(f"  {name:<24} unavailable: {row['unavailable']}", flush=True)
-                continue
-            extra = (f"  hit/miss as rtref {row['same_hit_or_miss']:.4f}, t within 1e-6 {row['same_t_1e-6']:.4f}"
-                     if "same_hit_or_miss" in row else "")
-            print(f"  {name:<24} {row['rays_per_second'] / 1e3:9.2f}k rays/s ({row['rays']} rays)  "
-                  f"build {row['build_seconds']:7.3f} s  peak {row['peak_mib']:8.1f} MiB{extra}", flush=True)
+        _print_side_by_side(report)
     return report
 
 
-def run_mesh_bench(quick: bool = False, echo: bool = True) -> dict:
+def _print_side_by_side(report):
+    print(f"side by side on a torus of {report['triangles']:,} triangles, the same rays "
+          f"(best of the runs after a warm-up; median in brackets; builds not timed with the rays):", flush=True)
+    for name, row in report.items():
+        if not isinstance(row, dict):
+            continue
+        if "unavailable" in row:
+            print(f"  {name:<24} unavailable: {row['unavailable']}", flush=True)
+            continue
+        extra = (f"  hit/miss as rtref {row['same_hit_or_miss']:.4f}, t within 1e-6 {row['same_t_1e-6']:.4f}"
+                 if "same_hit_or_miss" in row else "")
+        if "over_best_peer" in row:
+            extra += f"  {row['over_best_peer']:.2f}x the best peer ({report['best_peer']})"
+            if "vtkStaticCellLocator" in row["over_peer"] and report["best_peer"] != "vtkStaticCellLocator":
+                extra += f", {row['over_peer']['vtkStaticCellLocator']:.2f}x vtkStaticCellLocator"
+        print(f"  {name:<24} {row['rays_per_second'] / 1e3:9.2f}k rays/s "
+              f"({row['rays_per_second_median'] / 1e3:.2f}k; {row['rays']} rays)  "
+              f"build {row['build_seconds']:7.3f} s{extra}", flush=True)
+
+
+def run_mesh_bench(quick: bool = False, echo: bool = True, repeat: int = REPEAT) -> dict:
     """Both parts; ``quick``: sizes up to 100k and 20k rays."""
     sizes = SIZES[:3] if quick else SIZES
     rays = 20_000 if quick else 100_000
-    return {"scaling": scaling(sizes, rays, echo), "side_by_side": side_by_side(rays=rays, echo=echo)}
+    return {"scaling": scaling(sizes, rays, echo),
+            "side_by_side": side_by_side(rays=rays, repeat=repeat, echo=echo)}

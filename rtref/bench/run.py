@@ -6,7 +6,8 @@ the weight cutoff off (every ray of non-zero weight is traced) and on (the defau
 the same with the weight cutoff on two worker processes; the Whitted scene and a
 distributed-effects scene (area light, glossy surfaces) at their own sizes; the scene of
 tinyraytracer (``scenes/bench_tinyraytracer.toml``, a one-file C++ ray tracer) in float32 and
-float64, on one process and on two workers. Each case is
+float64, on one process and on two workers; the mesh scenes ``mesh_knot`` (a 76,800-triangle
+knot) and ``mesh_glass`` at their own 320x240 in float64 and float32. Each case is
 timed ``repeat`` times and the median is reported; peak memory is measured in a separate
 run under ``tracemalloc`` (NumPy reports its buffers to it), so that the timed runs are not
 slowed down (with workers, it is the main process's memory only). The timing harness is
@@ -55,6 +56,10 @@ CASES = [
     ("tinyraytracer-f32", "bench_tinyraytracer.toml", dict(dtype="float32")),
     ("tinyraytracer-f64", "bench_tinyraytracer.toml", dict(dtype="float64")),
     ("tinyraytracer-f32-2workers", "bench_tinyraytracer.toml", dict(dtype="float32", workers=2)),
+    ("mesh_knot-f64", "mesh_knot.toml", dict(dtype="float64")),
+    ("mesh_knot-f32", "mesh_knot.toml", dict(dtype="float32")),
+    ("mesh_glass-f64", "mesh_glass.toml", dict(dtype="float64")),
+    ("mesh_glass-f32", "mesh_glass.toml", dict(dtype="float32")),
 ]
 
 # the cases that a ``compare`` command is timed beside
