@@ -21,12 +21,15 @@
 #   mesh, `N = normalize((1 - u - v) N0 + u N1 + v N2)`.
 # - The slab test of a box `[lo, hi]`: per axis `t = (lo - O) / D` and `(hi - O) / D`; the
 #   ray is in the box for `max_k min(t_k) <= t <= min_k max(t_k)`.
-# - Cost: brute force tests `F` triangles per ray, `time ~ F`; a BVH of depth `log2(F / 4)`
+# - Cost: brute force tests `F` triangles per ray, `time ~ F`; a BVH of depth `log4(F / 4)`
 #   tests `O(log F)` boxes, `time ~ log F`: on log-log axes a slope of 1 against a slope
 #   that tends to 0.
-# - The surface-area heuristic (SAH) that builds the BVH: a ray that meets a box `B` meets a
-#   box `b` inside it with probability `A(b) / A(B)`, so a split into `L` and `R` costs about
-#   `A(L) n_L + A(R) n_R` triangle tests; the build takes the cheapest of the planes it tries.
+# - The object median that builds the BVH: a node's triangles are sorted along the axis on
+#   which their centroids spread the most and cut into halves, each half cut again: four
+#   children per node, every node of a level at once. (The surface-area heuristic weighs a
+#   split into `L` and `R` by `A(L) n_L + A(R) n_R` triangle tests, since a ray that meets a
+#   box `B` meets a box `b` inside it with probability `A(b) / A(B)`; here it built slower
+#   trees that traversed no faster.)
 #
 # **rtref functions introduced.** `rtref.shapes.triangle.intersect_triangle` (the kernel of
 # homework 6, `rtref homework new triangle`), the scene's `type = "mesh"` objects, the

@@ -114,19 +114,19 @@ def soups(draw):
     d = unit(rng.uniform(-2, 2, (64, 3)) - o)
     d[:8, 0] = 0.0                   # rays in the planes of the boxes' faces, and -0.0 components
     d[8:16, 1] = -0.0
-    return tri[:, 0], tri[:, 1], tri[:, 2], o, unit(d), draw(st.integers(1, 8))
+    return tri[:, 0], tri[:, 1], tri[:, 2], o, unit(d), draw(st.integers(1, 8)), draw(st.sampled_from([2, 4]))
 
 
 @FEW
 @given(soups())
 def test_bvh_structure_and_traversal_match_brute_force(soup):
-    v0, v1, v2, o, d, leaf = soup
-    bvh = BVH(v0, v1, v2, leaf_size=leaf)
+    v0, v1, v2, o, d, leaf, width = soup
+    bvh = BVH(v0, v1, v2, leaf_size=leaf, width=width)
     leaves = np.flatnonzero(bvh.first < 0)
     held = np.concatenate([bvh.triangles(k) for k in leaves])
     assert np.array_equal(np.sort(held), np.arange(len(v0)))                    # each in exactly one leaf
     inner = np.flatnonzero(bvh.first >= 0)
-    for k in (0, 1):
+    for k in range(bvh.width):
         child = bvh.first[inner] + k
         assert (bvh.lower[child] >= bvh.lower[inner]).all() and (bvh.upper[child] <= bvh.upper[inner]).all()
         assert (bvh.depth[child] == bvh.depth[inner] + 1).all()

@@ -4,21 +4,27 @@ Testing every ray against every triangle costs ``N F`` tests. A BVH puts the tri
 tree of axis-aligned boxes: a ray that misses a node's box misses every triangle below it,
 so a ray tests ``O(log F)`` boxes and a few triangles.
 
-Build: the surface-area heuristic (SAH). A ray that meets a box ``B`` meets its child box ``b``
-with probability ``A(b) / A(B)`` (for rays spread uniformly in direction and position,
-``A`` the surface area), so splitting a node into ``L`` and ``R`` costs about
-``A(L) n_L + A(R) n_R`` triangle tests; the build bins the triangles' centroids into
-``bins`` slabs along each axis and takes the cheapest of the ``3 (bins - 1)`` planes
-between bins. It runs level by level, every node of a level at once (sorts and
-``reduceat`` over segments), never a Python loop over nodes or triangles.
+Build: the object median, level by level. A node of more than ``leaf_size`` triangles is
+cut in two halves at the median of its triangles' centroids along the axis on which they
+spread the most, and each half cut again the same way: its ``width = 4`` children are the
+four quarters (``width = 2``: the two halves). Every node of a level is cut at once (one
+sort of all their triangles, keyed by node and position along the node's axis, then
+``reduceat`` over the segments for the boxes), never a Python loop over nodes or triangles.
+The tree is balanced, with about ``log_4 (F / leaf_size)`` levels. (The binned
+surface-area heuristic, which weighs many planes by ``A(L) n_L + A(R) n_R``, built binary
+trees 5-7 times slower on a 100k-triangle torus, which traversed at about the same speed.)
 
-Traversal: a wavefront of ``(ray, node)`` pairs. Each step tests the pairs' boxes (the slab
-test), replaces the pairs of inner nodes by pairs with the nodes' children, and tests the
-pairs of leaves against their triangles (the watertight test of
-:mod:`rtref.shapes.triangle`); a box farther than the nearest hit found so far is dropped.
+Traversal: a wavefront of ``(ray, node)`` pairs. Each step replaces the pairs of inner nodes
+by the pairs with those of the nodes' children that the ray enters (the slab test, on the
+row of a node's ``width`` children at once), and tests the pairs of leaves against their
+triangles (the watertight test of :mod:`rtref.shapes.triangle`); a box farther than the
+nearest hit found so far is dropped, and a shadow ray (``any_hit``) leaves the wavefront at
+its first hit.
 
-The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + 1``; a leaf has
-``first = -1`` and the triangles ``order[start[k] : start[k] + size[k]]``).
+The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + width - 1``; a
+leaf has ``first = -1`` and the triangles ``order[start[k] : start[k] + size[k]]``). Every
+split makes ``width`` nodes, laid out together, so the nodes after the root come in rows of
+``width`` siblings.
 """
 
 from __future__ import annotations
@@ -32,7 +38,7 @@ from rtref.shapes.triangle import Shear, edge_functions_t
 __all__ = ["BVH", "segment_ranges"]
 
 LEAF_SIZE = 4
-BINS = 16
+WIDTH = 4
 
 
 def segment_ranges(start: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -42,36 +48,75 @@ def segment_ranges(start: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.
     return np.repeat(start, size) + (np.arange(len(owner)) - first[owner]), owner
 
 
-def _area(lo, hi):
-    """Surface area of boxes ``2 (dx dy + dy dz + dz dx)`` (0 for empty boxes, ``lo > hi``)."""
-    e = np.maximum(hi - lo, 0)
-    return 2 * (e[..., 0] * e[..., 1] + e[..., 1] * e[..., 2] + e[..., 2] * e[..., 0])
+def halve(order, centroid, start, size):
+    """Split each segment ``order[start : start + size]`` at the median of its longest axis, in place.
+
+    The triangles of a segment are sorted by their centroids' coordinate along the axis on
+    which those centroids spread the most, and the segment is cut in two halves (the first
+    ``size // 2``). Every segment at once: one sort of all their triangles by the key
+    ``segment + position along the axis in [0, 1)``. Returns the halves' ``start, size``, in
+    the order (segment, half).
+    """
+    pos, owner = segment_ranges(start, size)
+    tri = order[pos]
+    c = centroid.take(tri, axis=0)
+    bounds = np.cumsum(size) - size
+    cmin = np.minimum.reduceat(c, bounds, axis=0)
+    extent = np.maximum.reduceat(c, bounds, axis=0) - cmin
+    axis = np.argmax(extent, axis=1)
+    rows = np.arange(len(tri))
+    along = c[rows, axis[owner]] - cmin[owner, axis[owner]]
+    spread = extent[np.arange(len(size)), axis]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        key = owner + np.where(spread[owner] > 0, 0.5 * along / spread[owner], 0)
+    order[pos] = tri[np.argsort(key)]
+    left = size // 2
+    return np.stack([start, start + left], axis=1).ravel(), np.stack([left, size - left], axis=1).ravel()
+
+
+def _boxes(lo, hi, order, start, size):
+    """The boxes (S, 3) of the segments ``order[start : start + size]`` of triangle boxes ``lo, hi``; empty: ``inf, -inf``."""
+    lower = np.full((len(start), 3), np.inf)
+    upper = np.full((len(start), 3), -np.inf)
+    full = size > 0
+    pos, _ = segment_ranges(start[full], size[full])
+    tri = order[pos]
+    bounds = np.cumsum(size[full]) - size[full]
+    if len(tri):
+        lower[full] = np.minimum.reduceat(lo.take(tri, axis=0), bounds, axis=0)
+        upper[full] = np.maximum.reduceat(hi.take(tri, axis=0), bounds, axis=0)
+    return lower, upper
 
 
 class BVH:
-    """A binary BVH of triangles ``v0, v1, v2`` (F, 3), float64.
+    """A BVH of triangles ``v0, v1, v2`` (F, 3), float64, of ``width`` children per inner node.
 
     Attributes
     ----------
     lower, upper : ndarray, shape (K, 3)
-        Each node's box; node 0 is the root.
+        Each node's box; node 0 is the root. An empty node (of a node of fewer triangles
+        than children) has ``lower = inf``, ``upper = -inf``: no ray enters it.
     depth : ndarray of int, shape (K,)
         The root is at depth 0.
     first : ndarray of int, shape (K,)
-        The first of a node's two children, -1 for a leaf (see :meth:`children`).
+        The first of a node's children, -1 for a leaf (see :meth:`children`).
     start, size : ndarray of int, shape (K,)
         A leaf's triangles: ``order[start : start + size]`` (see :meth:`triangles`).
     order : ndarray of int, shape (F,)
         The triangles in leaf order.
+    width : int
+        Children per inner node (2 or 4): a split halves a node once, or twice.
     build_seconds : float
     """
 
-    def __init__(self, v0, v1, v2, leaf_size: int = LEAF_SIZE, bins: int = BINS):
+    def __init__(self, v0, v1, v2, leaf_size: int = LEAF_SIZE, width: int = WIDTH):
         start_time = time.perf_counter()
         self.v0, self.v1, self.v2 = (np.ascontiguousarray(v, dtype=np.float64) for v in (v0, v1, v2))
         if len(self.v0) == 0:
             raise ValueError("a BVH needs at least one triangle")
-        self.leaf_size, self.bins = leaf_size, bins
+        if width not in (2, 4):
+            raise ValueError(f"width: expected 2 or 4 children per node, got {width!r}")
+        self.leaf_size, self.width = leaf_size, width
         self._build()
         self._cache = {}
         self.build_seconds = time.perf_counter() - start_time
@@ -79,6 +124,12 @@ class BVH:
     # ------------------------------------------------------------------ build
 
     def _build(self):
+        """The tree level by level: every node of a level split at once by :func:`halve` (object median).
+
+        A node of more than ``leaf_size`` triangles is halved, and for ``width = 4`` its halves
+        halved again: its children are the (two or four) pieces, laid out together after the
+        nodes made so far.
+        """
         lo = np.minimum(np.minimum(self.v0, self.v1), self.v2)
         hi = np.maximum(np.maximum(self.v0, self.v1), self.v2)
         centroid = (lo + hi) / 2
@@ -88,86 +139,19 @@ class BVH:
         start, size = np.zeros(1, np.intp), np.full(1, n, np.intp)
         count = 1        # nodes made so far
         while len(start):
-            pos, owner = segment_ranges(start, size)
-            tri = order[pos]
-            bounds = np.cumsum(size) - size
-            lower = np.minimum.reduceat(lo.take(tri, axis=0), bounds, axis=0)
-            upper = np.maximum.reduceat(hi.take(tri, axis=0), bounds, axis=0)
+            lower, upper = _boxes(lo, hi, order, start, size)
             split = size > self.leaf_size
             first = np.full(len(start), -1, np.intp)
-            first[split] = count + 2 * np.arange(split.sum())
-            count += 2 * int(split.sum())
-            levels.append((lower, upper, first, start, size))
-            keep = split[owner]
-            if not keep.any():
-                break
-            left = self._sides(centroid, lo, hi, tri[keep], owner[keep], split)
-            # a stable partition of each splitting segment: its left triangles first
-            pos_k, tri_k, own_k = pos[keep], tri[keep], owner[keep]
-            perm = np.argsort(own_k * 2 + ~left, kind="stable")
-            order[pos_k] = tri_k[perm]
-            n_left = np.bincount(own_k, weights=left, minlength=len(start)).astype(np.intp)[split]
-            s0, sz = start[split], size[split]
-            start = np.stack([s0, s0 + n_left], axis=1).ravel()
-            size = np.stack([n_left, sz - n_left], axis=1).ravel()
+            first[split] = count + self.width * np.arange(split.sum())
+            count += self.width * int(split.sum())
+            levels.append((lower, upper, first, start, np.where(split, 0, size)))
+            start, size = start[split], size[split]
+            for _ in range(self.width // 2):
+                start, size = halve(order, centroid, start, size)
         self.order = order
         self.lower, self.upper, self.first, self.start, self.size = (
             np.concatenate([level[i] for level in levels]) for i in range(5))
         self.depth = np.concatenate([np.full(len(level[0]), d, np.intp) for d, level in enumerate(levels)])
-        self.size = np.where(self.first < 0, self.size, 0)
-
-    def _sides(self, centroid, lo, hi, tri, owner, split):
-        """Which triangles go to the left child (bool, per triangle), by the binned SAH."""
-        nodes = np.flatnonzero(split)
-        local = np.searchsorted(nodes, owner)            # the splitting node, 0 .. S - 1
-        S = len(nodes)
-        # as many bins as a level's nodes have triangles on average, up to ``bins``: small nodes
-        # have few candidate planes worth telling apart, and the bins' arrays are S B long
-        B = int(min(self.bins, max(4, 2 ** np.ceil(np.log2(max(len(tri) / S, 1))))))
-        c = centroid.take(tri, axis=0)      # (a take of rows costs a fraction of indexing with [tri])
-        boundaries = np.flatnonzero(np.r_[True, local[1:] != local[:-1]])
-        cmin = np.minimum.reduceat(c, boundaries, axis=0)
-        cmax = np.maximum.reduceat(c, boundaries, axis=0)
-        extent = cmax - cmin
-        with np.errstate(divide="ignore", invalid="ignore"):
-            scale = np.where(extent > 0, B / extent, 0)
-        b = np.minimum(((c - cmin.take(local, axis=0)) * scale.take(local, axis=0)).astype(np.intp), B - 1)   # (M, 3) bins
-        lo_t, hi_t = lo.take(tri, axis=0), hi.take(tri, axis=0)     # the triangles' own boxes
-        best_cost = np.full(S, np.inf)
-        best_axis = np.zeros(S, np.intp)
-        best_bin = np.zeros(S, np.intp)
-        for axis in range(3):     # a loop over the three axes, not over nodes
-            key = local * B + b[:, axis]
-            counts = np.bincount(key, minlength=S * B).reshape(S, B)
-            order = np.argsort(key, kind="stable")        # the triangles bin by bin
-            sorted_key = key[order]
-            first = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
-            lo_bin = np.full((S * B, 3), np.inf)
-            hi_bin = np.full((S * B, 3), -np.inf)
-            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t.take(order, axis=0), first, axis=0)
-            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t.take(order, axis=0), first, axis=0)
-            lo_bin, hi_bin = lo_bin.reshape(S, B, 3), hi_bin.reshape(S, B, 3)
-            left_lo = np.minimum.accumulate(lo_bin, axis=1)[:, :-1]
-            left_hi = np.maximum.accumulate(hi_bin, axis=1)[:, :-1]
-            right_lo = np.minimum.accumulate(lo_bin[:, ::-1], axis=1)[:, ::-1][:, 1:]
-            right_hi = np.maximum.accumulate(hi_bin[:, ::-1], axis=1)[:, ::-1][:, 1:]
-            n_left = np.cumsum(counts, axis=1)[:, :-1]
-            n_right = counts.sum(axis=1, keepdims=True) - n_left
-            cost = _area(left_lo, left_hi) * n_left + _area(right_lo, right_hi) * n_right
-            cost = np.where((n_left > 0) & (n_right > 0), cost, np.inf)
-            i = np.argmin(cost, axis=1)
-            c_axis = cost[np.arange(S), i]
-            better = c_axis < best_cost
-            best_cost[better], best_axis[better], best_bin[better] = c_axis[better], axis, i[better]
-        left = b[np.arange(len(tri)), best_axis[local]] <= best_bin[local]
-        # no plane separates the centroids (all in one bin): halve the segment as it stands
-        stuck = ~np.isfinite(best_cost)
-        if stuck.any():
-            rank = np.arange(len(tri)) - boundaries[local]
-            seg_size = np.diff(np.r_[boundaries, len(tri)])
-            halve = stuck[local]
-            left[halve] = rank[halve] < seg_size[local[halve]] // 2
-        return left
 
     # ------------------------------------------------------------------ the tree
 
@@ -182,7 +166,7 @@ class BVH:
     def children(self, node: int) -> np.ndarray:
         """The children of ``node`` (empty for a leaf)."""
         f = self.first[node]
-        return np.arange(f, f + 2) if f >= 0 else np.zeros(0, np.intp)
+        return np.arange(f, f + self.width) if f >= 0 else np.zeros(0, np.intp)
 
     def triangles(self, node: int) -> np.ndarray:
         """The triangles of leaf ``node`` (empty for an inner node)."""
@@ -205,7 +189,9 @@ class BVH:
         """
         dtype = np.dtype(dtype)
         if dtype not in self._cache:
-            pad = 8 * np.finfo(dtype).eps * (np.maximum(np.abs(self.lower), np.abs(self.upper)) + 1e-30)
+            with np.errstate(invalid="ignore"):        # empty nodes: inf - inf
+                pad = 8 * np.finfo(dtype).eps * (np.maximum(np.abs(self.lower), np.abs(self.upper)) + 1e-30)
+            pad[~np.isfinite(pad)] = 0
             lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
             upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
             w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
@@ -311,6 +297,43 @@ class BVH:
             alive &= t0 < tb
             return alive
 
+        width = self.width
+        near_children = [a[1:].reshape(-1, width) for a in near]     # a node's children are a row
+        far_children = [a[1:].reshape(-1, width) for a in far]
+
+        def enters_children(ray, first):
+            """:func:`enters` for every child of the nodes ``first`` of ray ``ray[j]`` at once: (P, width).
+
+            A node's children are consecutive, so their boxes are one row of ``width`` numbers
+            (nodes ``1 + width b`` to ``width (b + 1)``); each ray's coordinates are gathered
+            once and broadcast along its row.
+            """
+            row = (first - 1) // width
+            tb = t_best.take(ray)[:, None]
+            with np.errstate(invalid="ignore"):
+                ok, ik = o[0].take(ray)[:, None], inv[0].take(ray)[:, None]
+                t0 = near_children[0].take(row, axis=0)
+                t0 -= ok
+                t0 *= ik
+                np.fmax(t0, 0, out=t0)
+                t1 = far_children[0].take(row, axis=0)
+                t1 -= ok
+                t1 *= ik
+                np.fmin(t1, tb, out=t1)
+                for k in (1, 2):
+                    ok, ik = o[k].take(ray)[:, None], inv[k].take(ray)[:, None]
+                    s = near_children[k].take(row, axis=0)
+                    s -= ok
+                    s *= ik
+                    np.fmax(t0, s, out=t0)
+                    s = far_children[k].take(row, axis=0)
+                    s -= ok
+                    s *= ik
+                    np.fmin(t1, s, out=t1)
+            alive = t0 <= t1
+            alive &= t0 < tb
+            return alive.ravel()
+
         def triangles(ray, pos):
             """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
             if intersect is not None:
@@ -318,40 +341,40 @@ class BVH:
                 return np.asarray(tt, dtype=dtype)
             return sheared_test(o, shear, (kx, ky, kz), ray, w, pos)
 
+        def leaves(ray, node):
+            """Test the pairs ``(ray, leaf)`` against the leaves' triangles; a closer hit updates ``t_best`` and ``slot``."""
+            pos, owner = segment_ranges(self.start.take(node), self.size.take(node))
+            r = ray.take(owner)
+            t = triangles(r, pos)
+            hit = t < t_best.take(r)
+            r, t, pos = r[hit], t[hit], pos[hit]
+            if any_hit:
+                t_best[r], slot[r] = t, pos
+            else:
+                np.minimum.at(t_best, r, t)
+                win = t == t_best.take(r)
+                slot[r[win]] = pos[win]
+
         ray = np.arange(len(origin))
-        node = np.zeros(len(origin), np.intp)
-        alive = enters(ray, node)
-        ray, node = ray[alive], node[alive]
+        ray = ray[enters(ray, np.zeros(len(ray), np.intp))]
+        node = np.zeros(len(ray), np.intp)
         while len(ray):
             if record is not None:
                 record.append(node)
             first = self.first.take(node)
             leaf = first < 0
             if leaf.any():
-                at_leaf = node[leaf]
-                pos, owner = segment_ranges(self.start.take(at_leaf), self.size.take(at_leaf))
-                r = ray[leaf].take(owner)
-                t = triangles(r, pos)
-                hit = t < t_best.take(r)
-                r, t, pos = r[hit], t[hit], pos[hit]
-                if any_hit:
-                    t_best[r], slot[r] = t, pos
-                else:
-                    np.minimum.at(t_best, r, t)
-                    win = t == t_best.take(r)
-                    r, pos = r[win], pos[win]
-                    slot[r] = pos
+                leaves(ray[leaf], node[leaf])
                 inner = ~leaf
                 ray, first = ray[inner], first[inner]
             if any_hit:
                 undecided = slot.take(ray) == none
                 ray, first = ray[undecided], first[undecided]
-            # the pairs with both children of each node, in the order (pair, child)
-            ray = np.repeat(ray, 2)
-            node = np.repeat(first, 2)
-            node[1::2] += 1
-            alive = enters(ray, node)
-            ray, node = ray[alive], node[alive]
+            # the pairs with every child of each node that the ray enters, in the order (pair, child)
+            entered = np.flatnonzero(enters_children(ray, first))
+            parent = entered // self.width
+            ray = ray.take(parent)
+            node = first.take(parent) + entered % self.width
         return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
@@ -401,8 +424,8 @@ class BVH:
             win = (distance == best[r]) & np.isfinite(distance)
             slot[r[win]] = pos[win]
             inner = ~leaf
-            rows = np.repeat(rows[inner], 2)
-            node = (self.first[node[inner]][:, None] + np.arange(2)).ravel()
+            rows = np.repeat(rows[inner], self.width)
+            node = (self.first[node[inner]][:, None] + np.arange(self.width)).ravel()
         found = slot < len(self.order)
         return np.where(found, self.order[np.minimum(slot, len(self.order) - 1)], -1)
 
