@@ -203,10 +203,10 @@ class BVH:
     def traverse(self, origin, direction, tmax=None, any_hit=False, intersect=None, record=None):
         """Nearest (or any) hits of rays ``O + t D`` (N, 3) with the triangles, in ``(0, tmax)``.
 
-        The rays are traversed in groups of one direction octant and one dominant axis: in a
-        group, the near and far planes of every box are the same ones (``lower`` along an
-        axis the rays travel up, ``upper`` along one they travel down), and so is the axis
-        permutation of the watertight test.
+        The rays are traversed in groups of one direction octant: in a group, the near and
+        far planes of every box are the same ones (``lower`` along an axis the rays travel up,
+        ``upper`` along one they travel down). Each ray first goes down one path of the tree
+        to a leaf, the boxes it enters first, whose hit bounds the search (see ``descend``).
 
         Parameters
         ----------
@@ -236,12 +236,10 @@ class BVH:
         n = len(origin)
         t = np.full(n, np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
         slot = np.full(n, len(self.order), np.intp)
-        shear = Shear(direction)
         negative = np.signbit(direction)        # -0.0 counts as negative: its 1 / D is -inf
         octant = negative[:, 0] * 1 + negative[:, 1] * 2 + negative[:, 2] * 4
-        group = octant * 3 + shear.kz
-        for g in np.unique(group):            # at most 24 groups: a loop over groups, not rays
-            rays = np.flatnonzero(group == g)
+        for g in np.unique(octant):            # at most 8 groups: a loop over groups, not rays
+            rays = np.flatnonzero(octant == g)
             tg, sg = self._traverse_group(origin[rays], direction[rays], t[rays], any_hit, intersect, record)
             t[rays], slot[rays] = tg, sg
         found = slot < len(self.order)
@@ -249,7 +247,7 @@ class BVH:
         return np.where(found, t, np.inf), triangle
 
     def _traverse_group(self, origin, direction, t_best, any_hit, intersect, record):
-        """:meth:`traverse` for rays of one octant and one dominant axis; ``t_best`` (N,) updated in place.
+        """:meth:`traverse` for rays of one octant; ``t_best`` (N,) updated in place.
 
         Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
         """
@@ -264,7 +262,8 @@ class BVH:
         with np.errstate(divide="ignore"):
             inv = [1.0 / direction[:, k] for k in range(3)]
         shear = Shear(direction)
-        kx, ky, kz = int(shear.kx[0]), int(shear.ky[0]), int(shear.kz[0])
+        # the axis permutation of the watertight test, by dominant axis ``kz`` (swapped where D_kz < 0)
+        axes = [((z + 1) % 3, (z + 2) % 3, z) if not down[z] else ((z + 2) % 3, (z + 1) % 3, z) for z in range(3)]
 
         def enters(ray, node):
             """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``.
@@ -298,48 +297,56 @@ class BVH:
             return alive
 
         width = self.width
-        near_children = [a[1:].reshape(-1, width) for a in near]     # a node's children are a row
-        far_children = [a[1:].reshape(-1, width) for a in far]
+        # a node's children are a column: (width, K // width), the siblings of child j in row j
+        near_children = [np.ascontiguousarray(a[1:].reshape(-1, width).T) for a in near]
+        far_children = [np.ascontiguousarray(a[1:].reshape(-1, width).T) for a in far]
 
         def enters_children(ray, first):
-            """:func:`enters` for every child of the nodes ``first`` of ray ``ray[j]`` at once: (P, width).
+            """:func:`enters` for every child of the nodes ``first`` of ray ``ray[j]`` at once, and the entry ``t``: (width, P).
 
-            A node's children are consecutive, so their boxes are one row of ``width`` numbers
-            (nodes ``1 + width b`` to ``width (b + 1)``); each ray's coordinates are gathered
-            once and broadcast along its row.
+            A node's children are consecutive (nodes ``1 + width b`` to ``width (b + 1)``), so their
+            boxes are one column ``b`` of the arrays ``(width, K // width)``; each ray's
+            coordinates are gathered once and broadcast along the columns (the long, contiguous
+            axis: broadcast along a short one, the arithmetic costs twice as much).
             """
-            row = (first - 1) // width
-            tb = t_best.take(ray)[:, None]
+            column = (first - 1) // width
+            tb = t_best.take(ray)
             with np.errstate(invalid="ignore"):
-                ok, ik = o[0].take(ray)[:, None], inv[0].take(ray)[:, None]
-                t0 = near_children[0].take(row, axis=0)
+                ok, ik = o[0].take(ray), inv[0].take(ray)
+                t0 = near_children[0].take(column, axis=1)
                 t0 -= ok
                 t0 *= ik
                 np.fmax(t0, 0, out=t0)
-                t1 = far_children[0].take(row, axis=0)
+                t1 = far_children[0].take(column, axis=1)
                 t1 -= ok
                 t1 *= ik
                 np.fmin(t1, tb, out=t1)
                 for k in (1, 2):
-                    ok, ik = o[k].take(ray)[:, None], inv[k].take(ray)[:, None]
-                    s = near_children[k].take(row, axis=0)
+                    ok, ik = o[k].take(ray), inv[k].take(ray)
+                    s = near_children[k].take(column, axis=1)
                     s -= ok
                     s *= ik
                     np.fmax(t0, s, out=t0)
-                    s = far_children[k].take(row, axis=0)
+                    s = far_children[k].take(column, axis=1)
                     s -= ok
                     s *= ik
                     np.fmin(t1, s, out=t1)
             alive = t0 <= t1
             alive &= t0 < tb
-            return alive.ravel()
+            return alive, t0
 
         def triangles(ray, pos):
             """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
             if intersect is not None:
                 tt, _, _ = intersect(origin[ray], direction[ray], w[0][:, pos].T, w[1][:, pos].T, w[2][:, pos].T)
                 return np.asarray(tt, dtype=dtype)
-            return sheared_test(o, shear, (kx, ky, kz), ray, w, pos)
+            kz = shear.kz.take(ray)
+            t = np.empty(len(ray), dtype)
+            for z in range(3):             # the pairs of each dominant axis: one permutation each
+                at = np.flatnonzero(kz == z)
+                if len(at):
+                    t[at] = sheared_test(o, shear, axes[z], ray.take(at), w, pos.take(at))
+            return t
 
         def leaves(ray, node):
             """Test the pairs ``(ray, leaf)`` against the leaves' triangles; a closer hit updates ``t_best`` and ``slot``."""
@@ -355,9 +362,39 @@ class BVH:
                 win = t == t_best.take(r)
                 slot[r[win]] = pos[win]
 
+        def descend(ray, node):
+            """Each ray down one path of the tree: at each level into the child it enters first.
+
+            The leaf it reaches gives most rays a hit, a bound beyond which the wavefront drops
+            every box. Returns the pairs with the other children it entered on the way
+            ``(ray, node, t)``, ``t`` where it enters the box.
+            """
+            later = []
+            while len(ray):
+                first = self.first.take(node)
+                leaf = first < 0
+                if leaf.any():
+                    leaves(ray[leaf], node[leaf])
+                    ray, first = ray[~leaf], first[~leaf]
+                alive, t0 = enters_children(ray, first)
+                t0[~alive] = np.inf
+                nearest = np.zeros_like(alive)
+                nearest[np.argmin(t0, axis=0), np.arange(len(ray))] = True
+                nearest &= alive
+                other = np.flatnonzero(alive & ~nearest)
+                child, parent = np.divmod(other, len(ray))
+                later.append((ray.take(parent), first.take(parent) + child, t0.ravel().take(other)))
+                child, parent = np.divmod(np.flatnonzero(nearest), len(ray))
+                ray, node = ray.take(parent), first.take(parent) + child
+            return (np.concatenate(a) for a in zip(*later)) if later else (np.zeros(0, np.intp),) * 3
+
         ray = np.arange(len(origin))
         ray = ray[enters(ray, np.zeros(len(ray), np.intp))]
         node = np.zeros(len(ray), np.intp)
+        if record is None:          # the visits recorded are those of the plain wavefront, level by level
+            ray, node, t0 = descend(ray, node)
+            closer = np.flatnonzero(t0 < t_best.take(ray))
+            ray, node = ray.take(closer), node.take(closer)
         while len(ray):
             if record is not None:
                 record.append(node)
@@ -370,11 +407,10 @@ class BVH:
             if any_hit:
                 undecided = slot.take(ray) == none
                 ray, first = ray[undecided], first[undecided]
-            # the pairs with every child of each node that the ray enters, in the order (pair, child)
-            entered = np.flatnonzero(enters_children(ray, first))
-            parent = entered // self.width
+            # the pairs with every child of each node that the ray enters, in the order (child, pair)
+            child, parent = np.divmod(np.flatnonzero(enters_children(ray, first)[0]), len(ray))
             ray = ray.take(parent)
-            node = first.take(parent) + entered % self.width
+            node = first.take(parent) + child
         return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
