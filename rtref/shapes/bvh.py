@@ -35,10 +35,11 @@ import numpy as np
 
 from rtref.shapes.triangle import Shear, edge_functions_t
 
-__all__ = ["BVH", "segment_ranges"]
+__all__ = ["BVH", "Wavefront", "segment_ranges"]
 
 LEAF_SIZE = 4
 WIDTH = 4
+CHUNK = 16384     # rays per wavefront: its arrays stay in the processor's cache
 
 
 def segment_ranges(start: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -176,16 +177,20 @@ class BVH:
         """Memory held by the tree's arrays (the triangles included), in bytes."""
         arrays = (self.v0, self.v1, self.v2, self.order, self.lower, self.upper, self.first,
                   self.start, self.size, self.depth)
-        extra = sum(a.nbytes for cached in self._cache.values() for a in cached)
+        extra = sum(a.nbytes for cached in self._cache.values() for a in cached[:4])   # ``flat`` views ``w``
         return int(sum(a.nbytes for a in arrays)) + extra
 
     def _arrays(self, dtype):
-        """The boxes (3, K) and the triangles' vertices in leaf order (3 vertices, 3 axes, F), in ``dtype``.
+        """The boxes and the triangles in ``dtype``, laid out for the traversal (kept per dtype).
 
-        Component-major (one contiguous array per coordinate), so that gathering one
-        coordinate of many nodes is one ``take``. The boxes are widened by a few units in the
-        last place of their coordinates, so that the rounding of the slab test never drops a
-        box whose triangles the ray meets. Kept per dtype.
+        Returns ``(lower, upper, boxes, w, flat)``: ``lower, upper`` (3, K) component-major;
+        ``boxes`` the children's boxes, flat, of shape ``(2, 3, width, K // width)`` (side
+        ``lower, upper``, axis, child, parent's row: node ``1 + width b + j`` is child ``j`` of
+        row ``b``); ``w`` the triangles' vertices in leaf order (3 vertices, 3 axes, F) and
+        ``flat`` each vertex's (3 F,). A gather of many nodes' or triangles' coordinates is then
+        one ``take`` with an index computed per pair (an axis or side chosen per ray). The boxes
+        are widened by a few units in the last place of their coordinates, so that the rounding
+        of the slab test never drops a box whose triangles the ray meets.
         """
         dtype = np.dtype(dtype)
         if dtype not in self._cache:
@@ -194,8 +199,9 @@ class BVH:
             pad[~np.isfinite(pad)] = 0
             lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
             upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
+            boxes = np.stack([side[:, 1:].reshape(3, -1, self.width).transpose(0, 2, 1) for side in (lower, upper)])
             w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
-            self._cache[dtype] = (lower, upper, w)
+            self._cache[dtype] = (lower, upper, np.ascontiguousarray(boxes).ravel(), w, [v.ravel() for v in w])
         return self._cache[dtype]
 
     # ------------------------------------------------------------------ traversal
@@ -203,10 +209,10 @@ class BVH:
     def traverse(self, origin, direction, tmax=None, any_hit=False, intersect=None, record=None):
         """Nearest (or any) hits of rays ``O + t D`` (N, 3) with the triangles, in ``(0, tmax)``.
 
-        The rays are traversed in groups of one direction octant: in a group, the near and
-        far planes of every box are the same ones (``lower`` along an axis the rays travel up,
-        ``upper`` along one they travel down). Each ray first goes down one path of the tree
-        to a leaf, the boxes it enters first, whose hit bounds the search (see ``descend``).
+        A wavefront (:class:`Wavefront`) per chunk of ``CHUNK`` rays, the rays sorted by the
+        octant of their direction (rays of similar directions visit similar boxes). Each ray
+        first goes down one path of the tree to a leaf, into the box it enters first at each
+        level; the hit found there bounds its search.
 
         Parameters
         ----------
@@ -233,185 +239,19 @@ class BVH:
         origin = np.asarray(origin)
         dtype = origin.dtype
         direction = np.asarray(direction, dtype=dtype)
-        n = len(origin)
-        t = np.full(n, np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
-        slot = np.full(n, len(self.order), np.intp)
-        negative = np.signbit(direction)        # -0.0 counts as negative: its 1 / D is -inf
+        t = np.full(len(origin), np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
+        slot = np.full(len(origin), len(self.order), np.intp)
+        negative = np.signbit(direction)
         octant = negative[:, 0] * 1 + negative[:, 1] * 2 + negative[:, 2] * 4
-        for g in np.unique(octant):            # at most 8 groups: a loop over groups, not rays
-            rays = np.flatnonzero(octant == g)
-            tg, sg = self._traverse_group(origin[rays], direction[rays], t[rays], any_hit, intersect, record)
-            t[rays], slot[rays] = tg, sg
+        by_octant = np.argsort(octant, kind="stable")
+        for start in range(0, len(origin), CHUNK):        # a loop over chunks of rays, not over rays
+            rays = by_octant[start:start + CHUNK]
+            front = Wavefront(self, origin[rays], direction[rays], t[rays], any_hit, intersect)
+            slot[rays] = front.run(record)
+            t[rays] = front.t_best
         found = slot < len(self.order)
         triangle = np.where(found, self.order[np.minimum(slot, len(self.order) - 1)], -1)
         return np.where(found, t, np.inf), triangle
-
-    def _traverse_group(self, origin, direction, t_best, any_hit, intersect, record):
-        """:meth:`traverse` for rays of one octant; ``t_best`` (N,) updated in place.
-
-        Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
-        """
-        dtype = origin.dtype
-        lower, upper, w = self._arrays(dtype)
-        none = len(self.order)
-        slot = np.full(len(origin), none, np.intp)
-        down = np.signbit(direction[0])
-        near = [upper[k] if down[k] else lower[k] for k in range(3)]
-        far = [lower[k] if down[k] else upper[k] for k in range(3)]
-        o = [np.ascontiguousarray(origin[:, k]) for k in range(3)]
-        with np.errstate(divide="ignore"):
-            inv = [1.0 / direction[:, k] for k in range(3)]
-        shear = Shear(direction)
-        # the axis permutation of the watertight test, by dominant axis ``kz`` (swapped where D_kz < 0)
-        axes = [((z + 1) % 3, (z + 2) % 3, z) if not down[z] else ((z + 2) % 3, (z + 1) % 3, z) for z in range(3)]
-
-        def enters(ray, node):
-            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``.
-
-            Every coordinate is gathered with one ``take`` into a flat array of the pairs, and the
-            arithmetic runs in place (a gather of rows of a 2-d array, or an operand broadcast
-            along a short axis, costs several times more).
-            """
-            tb = t_best.take(ray)
-            with np.errstate(invalid="ignore"):
-                t0 = near[0].take(node)
-                t0 -= o[0].take(ray)
-                t0 *= inv[0].take(ray)
-                np.fmax(t0, 0, out=t0)
-                t1 = far[0].take(node)
-                t1 -= o[0].take(ray)
-                t1 *= inv[0].take(ray)
-                np.fmin(t1, tb, out=t1)
-                for k in (1, 2):
-                    ok, ik = o[k].take(ray), inv[k].take(ray)
-                    s = near[k].take(node)
-                    s -= ok
-                    s *= ik
-                    np.fmax(t0, s, out=t0)
-                    s = far[k].take(node)
-                    s -= ok
-                    s *= ik
-                    np.fmin(t1, s, out=t1)
-            alive = t0 <= t1
-            alive &= t0 < tb
-            return alive
-
-        width = self.width
-        # a node's children are a column: (width, K // width), the siblings of child j in row j
-        near_children = [np.ascontiguousarray(a[1:].reshape(-1, width).T) for a in near]
-        far_children = [np.ascontiguousarray(a[1:].reshape(-1, width).T) for a in far]
-
-        def enters_children(ray, first):
-            """:func:`enters` for every child of the nodes ``first`` of ray ``ray[j]`` at once, and the entry ``t``: (width, P).
-
-            A node's children are consecutive (nodes ``1 + width b`` to ``width (b + 1)``), so their
-            boxes are one column ``b`` of the arrays ``(width, K // width)``; each ray's
-            coordinates are gathered once and broadcast along the columns (the long, contiguous
-            axis: broadcast along a short one, the arithmetic costs twice as much).
-            """
-            column = (first - 1) // width
-            tb = t_best.take(ray)
-            with np.errstate(invalid="ignore"):
-                ok, ik = o[0].take(ray), inv[0].take(ray)
-                t0 = near_children[0].take(column, axis=1)
-                t0 -= ok
-                t0 *= ik
-                np.fmax(t0, 0, out=t0)
-                t1 = far_children[0].take(column, axis=1)
-                t1 -= ok
-                t1 *= ik
-                np.fmin(t1, tb, out=t1)
-                for k in (1, 2):
-                    ok, ik = o[k].take(ray), inv[k].take(ray)
-                    s = near_children[k].take(column, axis=1)
-                    s -= ok
-                    s *= ik
-                    np.fmax(t0, s, out=t0)
-                    s = far_children[k].take(column, axis=1)
-                    s -= ok
-                    s *= ik
-                    np.fmin(t1, s, out=t1)
-            alive = t0 <= t1
-            alive &= t0 < tb
-            return alive, t0
-
-        def triangles(ray, pos):
-            """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
-            if intersect is not None:
-                tt, _, _ = intersect(origin[ray], direction[ray], w[0][:, pos].T, w[1][:, pos].T, w[2][:, pos].T)
-                return np.asarray(tt, dtype=dtype)
-            kz = shear.kz.take(ray)
-            t = np.empty(len(ray), dtype)
-            for z in range(3):             # the pairs of each dominant axis: one permutation each
-                at = np.flatnonzero(kz == z)
-                if len(at):
-                    t[at] = sheared_test(o, shear, axes[z], ray.take(at), w, pos.take(at))
-            return t
-
-        def leaves(ray, node):
-            """Test the pairs ``(ray, leaf)`` against the leaves' triangles; a closer hit updates ``t_best`` and ``slot``."""
-            pos, owner = segment_ranges(self.start.take(node), self.size.take(node))
-            r = ray.take(owner)
-            t = triangles(r, pos)
-            hit = t < t_best.take(r)
-            r, t, pos = r[hit], t[hit], pos[hit]
-            if any_hit:
-                t_best[r], slot[r] = t, pos
-            else:
-                np.minimum.at(t_best, r, t)
-                win = t == t_best.take(r)
-                slot[r[win]] = pos[win]
-
-        def descend(ray, node):
-            """Each ray down one path of the tree: at each level into the child it enters first.
-
-            The leaf it reaches gives most rays a hit, a bound beyond which the wavefront drops
-            every box. Returns the pairs with the other children it entered on the way
-            ``(ray, node, t)``, ``t`` where it enters the box.
-            """
-            later = []
-            while len(ray):
-                first = self.first.take(node)
-                leaf = first < 0
-                if leaf.any():
-                    leaves(ray[leaf], node[leaf])
-                    ray, first = ray[~leaf], first[~leaf]
-                alive, t0 = enters_children(ray, first)
-                t0[~alive] = np.inf
-                nearest = np.zeros_like(alive)
-                nearest[np.argmin(t0, axis=0), np.arange(len(ray))] = True
-                nearest &= alive
-                other = np.flatnonzero(alive & ~nearest)
-                child, parent = np.divmod(other, len(ray))
-                later.append((ray.take(parent), first.take(parent) + child, t0.ravel().take(other)))
-                child, parent = np.divmod(np.flatnonzero(nearest), len(ray))
-                ray, node = ray.take(parent), first.take(parent) + child
-            return (np.concatenate(a) for a in zip(*later)) if later else (np.zeros(0, np.intp),) * 3
-
-        ray = np.arange(len(origin))
-        ray = ray[enters(ray, np.zeros(len(ray), np.intp))]
-        node = np.zeros(len(ray), np.intp)
-        if record is None:          # the visits recorded are those of the plain wavefront, level by level
-            ray, node, t0 = descend(ray, node)
-            closer = np.flatnonzero(t0 < t_best.take(ray))
-            ray, node = ray.take(closer), node.take(closer)
-        while len(ray):
-            if record is not None:
-                record.append(node)
-            first = self.first.take(node)
-            leaf = first < 0
-            if leaf.any():
-                leaves(ray[leaf], node[leaf])
-                inner = ~leaf
-                ray, first = ray[inner], first[inner]
-            if any_hit:
-                undecided = slot.take(ray) == none
-                ray, first = ray[undecided], first[undecided]
-            # the pairs with every child of each node that the ray enters, in the order (child, pair)
-            child, parent = np.divmod(np.flatnonzero(enters_children(ray, first)[0]), len(ray))
-            ray = ray.take(parent)
-            node = first.take(parent) + child
-        return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
         """The triangle each point (N, 3) lies on: of the triangles whose boxes hold it, the nearest (N,).
@@ -478,26 +318,186 @@ class BVH:
         return [np.sort(nodes) for nodes in record]
 
 
-def sheared_test(o, shear: Shear, axes, ray, w, pos):
-    """The watertight test (:func:`rtref.shapes.triangle.watertight_pairs`) for rays of one permutation.
+class Wavefront:
+    """One traversal of a :class:`BVH` by rays ``O + t D``: the pairs ``(ray, node)`` level by level.
 
-    ``o`` the three coordinate arrays of the origins, ``axes = (kx, ky, kz)`` the rays' common
-    permutation, ``w`` (3, 3, F) the vertices, ``pos`` the triangle of each pair.
+    Per ray, the slab test's near plane along axis ``k`` is the box's ``lower`` where
+    ``D_k >= 0`` and its ``upper`` where ``D_k < 0`` (``-0.0`` counts as negative: its
+    ``1 / D`` is ``-inf``), the far plane the other one; the watertight test permutes the
+    axes by the ray's dominant axis. Both choices are offsets into the flat arrays of
+    :meth:`BVH._arrays`, computed once per ray, so rays of every direction share one wavefront.
+
+    Attributes
+    ----------
+    t_best : ndarray, shape (N,)
+        The nearest hit so far (at first ``tmax``); updated in place.
+    slot : ndarray of int, shape (N,)
+        Each ray's hit as a position in leaf order (``F``: none).
     """
-    kx, ky, kz = axes
+
+    def __init__(self, bvh: BVH, origin, direction, t_best, any_hit=False, intersect=None):
+        self.bvh, self.origin, self.direction = bvh, origin, direction
+        self.t_best, self.any_hit, self.intersect = t_best, any_hit, intersect
+        self.lower, self.upper, self.boxes, self.w, self.flat = bvh._arrays(origin.dtype)
+        self.none = len(bvh.order)
+        self.slot = np.full(len(origin), self.none, np.intp)
+        self.width = bvh.width
+        self.row = max(len(bvh) - 1, 1) // bvh.width        # parents' rows: the length of one (side, axis, child)
+        self.o = [np.ascontiguousarray(origin[:, k]) for k in range(3)]
+        with np.errstate(divide="ignore"):
+            self.inv = [1.0 / direction[:, k] for k in range(3)]
+        down = np.signbit(direction).astype(np.intp)
+        size = 3 * self.width * self.row                      # one side
+        self.near = [(down[:, k] * size + k * self.width * self.row) for k in range(3)]
+        self.far = [((1 - down[:, k]) * size + k * self.width * self.row) for k in range(3)]
+        self.shear = Shear(direction)
+        rows = np.arange(len(origin))
+        F = len(bvh.order)
+        self.axes = [k * F for k in (self.shear.kx, self.shear.ky, self.shear.kz)]   # offsets into ``flat``
+        self.o_sheared = [origin[rows, k] for k in (self.shear.kx, self.shear.ky, self.shear.kz)]
+
+    def enters_root(self, ray):
+        """The slab test of the root's box for rays ``ray``: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k``."""
+        tb = self.t_best.take(ray)
+        t0, t1 = np.zeros(len(ray), tb.dtype), tb.copy()
+        with np.errstate(invalid="ignore"):
+            for k in range(3):
+                down = np.signbit(self.direction[ray, k])
+                near = np.where(down, self.upper[k, 0], self.lower[k, 0])
+                far = np.where(down, self.lower[k, 0], self.upper[k, 0])
+                ok, ik = self.o[k].take(ray), self.inv[k].take(ray)
+                np.fmax(t0, (near - ok) * ik, out=t0)
+                np.fmin(t1, (far - ok) * ik, out=t1)
+        return (t0 <= t1) & (t0 < tb)
+
+    def enters_children(self, ray, first):
+        """The slab test of every child of the nodes ``first`` (P,) for rays ``ray`` (P,): ``(alive, t0)``, (width, P).
+
+        ``t0`` is where the ray enters the box. The pairs' coordinates are gathered with one
+        ``take`` each from the flat boxes, at ``side + axis + child + row``; each ray's
+        origin and ``1 / D`` are gathered once and broadcast along the children (the long,
+        contiguous axis: broadcast along a short one costs twice as much).
+        """
+        width, row = self.width, self.row
+        base = (first - 1) // width + (np.arange(width) * row)[:, None]      # (width, P)
+        tb = self.t_best.take(ray)
+        t0, t1 = None, None
+        with np.errstate(invalid="ignore"):
+            for k in range(3):
+                ok, ik = self.o[k].take(ray), self.inv[k].take(ray)
+                s = self.boxes.take(base + self.near[k].take(ray))
+                s -= ok
+                s *= ik
+                t0 = np.fmax(s, 0, out=s) if t0 is None else np.fmax(t0, s, out=t0)
+                s = self.boxes.take(base + self.far[k].take(ray))
+                s -= ok
+                s *= ik
+                t1 = np.fmin(s, tb, out=s) if t1 is None else np.fmin(t1, s, out=t1)
+        alive = t0 <= t1
+        alive &= t0 < tb
+        return alive, t0
+
+    def triangles(self, ray, pos):
+        """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
+        if self.intersect is not None:
+            w = self.w
+            tt, _, _ = self.intersect(self.origin[ray], self.direction[ray], w[0][:, pos].T, w[1][:, pos].T,
+                                      w[2][:, pos].T)
+            return np.asarray(tt, dtype=self.origin.dtype)
+        at = [pos + axis.take(ray) for axis in self.axes]
+        return sheared_test([o.take(ray) for o in self.o_sheared], self.shear, ray, self.flat, at)
+
+    def leaves(self, ray, node):
+        """Test the pairs ``(ray, leaf)`` against the leaves' triangles; a closer hit updates ``t_best`` and ``slot``."""
+        bvh, t_best, slot = self.bvh, self.t_best, self.slot
+        pos, owner = segment_ranges(bvh.start.take(node), bvh.size.take(node))
+        r = ray.take(owner)
+        t = self.triangles(r, pos)
+        hit = t < t_best.take(r)
+        r, t, pos = r[hit], t[hit], pos[hit]
+        if self.any_hit:
+            t_best[r], slot[r] = t, pos
+        else:
+            np.minimum.at(t_best, r, t)
+            win = t == t_best.take(r)
+            slot[r[win]] = pos[win]
+
+    def descend(self, ray, node):
+        """Each ray down one path of the tree: at each level into the child it enters first.
+
+        The leaf it reaches gives most rays a hit, a bound beyond which the wavefront drops
+        every box. Returns the pairs with the other children it entered on the way
+        ``(ray, node, t)``, ``t`` where it enters the box.
+        """
+        later = []
+        while len(ray):
+            first = self.bvh.first.take(node)
+            leaf = first < 0
+            if leaf.any():
+                self.leaves(ray[leaf], node[leaf])
+                ray, first = ray[~leaf], first[~leaf]
+            alive, t0 = self.enters_children(ray, first)
+            t0[~alive] = np.inf
+            nearest = np.zeros_like(alive)
+            nearest[np.argmin(t0, axis=0), np.arange(len(ray))] = True
+            nearest &= alive
+            other = np.flatnonzero((alive & ~nearest).T)        # in the order (pair, child): rays stay sorted
+            parent, child = np.divmod(other, self.width)
+            later.append((ray.take(parent), first.take(parent) + child, t0.T.ravel().take(other)))
+            parent, child = np.divmod(np.flatnonzero(nearest.T), self.width)
+            ray, node = ray.take(parent), first.take(parent) + child
+        return (np.concatenate(a) for a in zip(*later)) if later else (np.zeros(0, np.intp),) * 3
+
+    def run(self, record=None):
+        """The traversal: :meth:`descend`, then the wavefront of the pairs it left; returns ``slot``.
+
+        ``record`` receives the nodes of each step; then there is no descent, and the steps
+        are the tree's levels from the root.
+        """
+        ray = np.flatnonzero(self.enters_root(np.arange(len(self.origin))))
+        node = np.zeros(len(ray), np.intp)
+        if record is None:
+            ray, node, t0 = self.descend(ray, node)
+            closer = np.flatnonzero(t0 < self.t_best.take(ray))
+            ray, node = ray.take(closer), node.take(closer)
+        while len(ray):
+            if record is not None:
+                record.append(node)
+            first = self.bvh.first.take(node)
+            leaf = first < 0
+            if leaf.any():
+                self.leaves(ray[leaf], node[leaf])
+                ray, first = ray[~leaf], first[~leaf]
+            if self.any_hit:
+                undecided = self.slot.take(ray) == self.none
+                ray, first = ray[undecided], first[undecided]
+            # the pairs with every child of each node that the ray enters, in the order (pair, child):
+            # the rays stay in order, and so gathers of their numbers stay local in memory
+            parent, child = np.divmod(np.flatnonzero(self.enters_children(ray, first)[0].T), self.width)
+            ray, node = ray.take(parent), first.take(parent) + child
+        return self.slot
+
+
+def sheared_test(o, shear: Shear, ray, flat, at):
+    """The watertight test (:func:`rtref.shapes.triangle.watertight_pairs`) on pairs ``(ray, triangle)``.
+
+    ``o`` the origins' coordinates along the pairs' rays' permuted axes ``(kx, ky, kz)``
+    (each (M,)), ``flat`` each vertex's coordinates (3 F,), ``at`` the positions in them of
+    the pairs' triangles' coordinates along ``kx``, ``ky`` and ``kz`` (each (M,)).
+    """
     sx, sy, sz = shear.sx.take(ray), shear.sy.take(ray), shear.sz.take(ray)
-    ox, oy, oz = o[kx].take(ray), o[ky].take(ray), o[kz].take(ray)
+    ox, oy, oz = o
 
     def sheared(v):
         """``(A_x - S_x A_z, A_y - S_y A_z, A_z)`` for ``A = v - O``, in place on the gathered coordinates."""
-        az = v[kz].take(pos)
+        az = v.take(at[2])
         az -= oz
-        ax, ay = v[kx].take(pos), v[ky].take(pos)
+        ax, ay = v.take(at[0]), v.take(at[1])
         ax -= ox
         ax -= sx * az
         ay -= oy
         ay -= sy * az
         return ax, ay, az
 
-    (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(w[0]), sheared(w[1]), sheared(w[2])
+    (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(flat[0]), sheared(flat[1]), sheared(flat[2])
     return edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz)[0]
