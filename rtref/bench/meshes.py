@@ -34,6 +34,7 @@ __all__ = ["run_mesh_bench", "torus", "rays_at", "time_rays", "peer_rows", "box_
 
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
 REPEAT = 5      # timed runs of each, after a warm-up
+CELLS_PER_NODE = 4     # vtkStaticCellLocator's buckets: of 1, 2, 4 and 10 (its default), 4 the fastest here
 
 
 def torus(n: int):
@@ -175,7 +176,8 @@ def _vtk(v, f, kind: str = "locator"):
 
     Called as a knowledgeable Python user calls it: one ``IntersectWithLine`` per ray, with
     the signature that returns only the nearest hit (``t``, point, parametric coordinates,
-    sub-id, cell id) for the locator, Python lists for the points, and each segment from the
+    sub-id, cell id) for the locator, built with ``CELLS_PER_NODE`` cells per bucket, Python
+    lists for the points, and each segment from the
     ray's origin to just past the mesh's bounding box (a ray that misses the box is not
     sent: VTK's cost grows with the segment's length).
     """
@@ -187,13 +189,15 @@ def _vtk(v, f, kind: str = "locator"):
     points = vtkPoints()
     points.SetData(numpy_to_vtk(np.ascontiguousarray(v, dtype=np.float64), deep=True))
     cells = vtkCellArray()
-    ids = np.hstack([np.full((len(f), 1), 3), f]).astype(np.int64).ravel()
-    cells.SetCells(len(f), numpy_to_vtkIdTypeArray(ids, deep=True))
+    cells.SetData(numpy_to_vtkIdTypeArray(np.arange(0, 3 * len(f) + 1, 3, dtype=np.int64), deep=True),
+                  numpy_to_vtkIdTypeArray(np.ascontiguousarray(f, dtype=np.int64).ravel(), deep=True))
     poly = vtkPolyData()
     poly.SetPoints(points)
     poly.SetPolys(cells)
     start = time.perf_counter()
     locator = vtkStaticCellLocator() if kind == "locator" else vtkOBBTree()
+    if kind == "locator":
+        locator.SetNumberOfCellsPerNode(CELLS_PER_NODE)
     locator.SetDataSet(poly)
     locator.BuildLocator()
     build = time.perf_counter() - start

@@ -10,16 +10,21 @@ spread the most, and each half cut again the same way: its ``width = 4`` childre
 four quarters (``width = 2``: the two halves). Every node of a level is cut at once (one
 sort of all their triangles, keyed by node and position along the node's axis, then
 ``reduceat`` over the segments for the boxes), never a Python loop over nodes or triangles.
-The tree is balanced, with about ``log_4 (F / leaf_size)`` levels. (The binned
-surface-area heuristic, which weighs many planes by ``A(L) n_L + A(R) n_R``, built binary
-trees 5-7 times slower on a 100k-triangle torus, which traversed at about the same speed.)
+The tree is balanced, with about ``log_4 (F / leaf_size)`` levels. (A surface-area heuristic
+build, which weighs the cuts by ``A(L) n_L + A(R) n_R``, gave trees that traversed the rays
+of the knot scene 15-20 % faster and a torus's no faster, but built 4-7 times slower.)
 
-Traversal: a wavefront of ``(ray, node)`` pairs. Each step replaces the pairs of inner nodes
-by the pairs with those of the nodes' children that the ray enters (the slab test, on the
-row of a node's ``width`` children at once), and tests the pairs of leaves against their
-triangles (the watertight test of :mod:`rtref.shapes.triangle`); a box farther than the
-nearest hit found so far is dropped, and a shadow ray (``any_hit``) leaves the wavefront at
-its first hit.
+Traversal: a wavefront of ``(ray, node)`` pairs (:class:`Wavefront`). Each ray first goes
+down one path, into the child box it enters first at each level, to a leaf: its hit there,
+if any, bounds the search. Then each step replaces the pairs of inner nodes by the pairs
+with those of the nodes' children that the ray enters (the slab test, on all ``width``
+children of a node at once), and tests the pairs of leaves against their triangles (the
+watertight test of :mod:`rtref.shapes.triangle`); a box farther than the nearest hit found
+so far is dropped, and a shadow ray (``any_hit``) leaves the wavefront at its first hit.
+Measured on 100k rays and 100k triangles, the first descent gains 10-15 % in float64 and
+little in float32; the children's boxes tested together, 20 %; one wavefront for rays of
+all directions (rather than groups of one octant), 2-5 times on the small batches of
+secondary rays in a render.
 
 The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + width - 1``; a
 leaf has ``first = -1`` and the triangles ``order[start[k] : start[k] + size[k]]``). Every
