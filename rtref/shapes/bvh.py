@@ -246,10 +246,12 @@ class BVH:
         direction = np.asarray(direction, dtype=dtype)
         t = np.full(len(origin), np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
         slot = np.full(len(origin), len(self.order), np.intp)
-        negative = np.signbit(direction)
+        lower, upper = self._arrays(dtype)[:2]
+        entering = np.flatnonzero(enters_box(origin, direction, t, lower[:, 0], upper[:, 0]))
+        negative = np.signbit(direction[entering])
         octant = negative[:, 0] * 1 + negative[:, 1] * 2 + negative[:, 2] * 4
-        by_octant = np.argsort(octant, kind="stable")
-        for start in range(0, len(origin), CHUNK):        # a loop over chunks of rays, not over rays
+        by_octant = entering[np.argsort(octant, kind="stable")]
+        for start in range(0, len(by_octant), CHUNK):        # a loop over chunks of rays, not over rays
             rays = by_octant[start:start + CHUNK]
             front = Wavefront(self, origin[rays], direction[rays], t[rays], any_hit, intersect)
             slot[rays] = front.run(record)
@@ -323,8 +325,26 @@ class BVH:
         return [np.sort(nodes) for nodes in record]
 
 
+def enters_box(origin, direction, tmax, lower, upper):
+    """Whether rays ``O + t D`` (N, 3) enter the box ``lower .. upper`` (each (3,)) at some ``0 <= t < tmax`` (N,).
+
+    The slab test, ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k``, ``near_k`` the
+    box's ``lower`` along an axis the ray travels up and ``upper`` along one it travels down.
+    """
+    t0, t1 = np.zeros(len(origin), tmax.dtype), tmax.copy()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in range(3):
+            down = np.signbit(direction[:, k])
+            near = np.where(down, upper[k], lower[k])
+            far = np.where(down, lower[k], upper[k])
+            inv = 1.0 / direction[:, k]
+            np.fmax(t0, (near - origin[:, k]) * inv, out=t0)
+            np.fmin(t1, (far - origin[:, k]) * inv, out=t1)
+    return (t0 <= t1) & (t0 < tmax)
+
+
 class Wavefront:
-    """One traversal of a :class:`BVH` by rays ``O + t D``: the pairs ``(ray, node)`` level by level.
+    """One traversal of a :class:`BVH` by rays ``O + t D`` that enter its root: the pairs ``(ray, node)`` level by level.
 
     Per ray, the slab test's near plane along axis ``k`` is the box's ``lower`` where
     ``D_k >= 0`` and its ``upper`` where ``D_k < 0`` (``-0.0`` counts as negative: its
@@ -360,20 +380,6 @@ class Wavefront:
         F = len(bvh.order)
         self.axes = [k * F for k in (self.shear.kx, self.shear.ky, self.shear.kz)]   # offsets into ``flat``
         self.o_sheared = [origin[rows, k] for k in (self.shear.kx, self.shear.ky, self.shear.kz)]
-
-    def enters_root(self, ray):
-        """The slab test of the root's box for rays ``ray``: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k``."""
-        tb = self.t_best.take(ray)
-        t0, t1 = np.zeros(len(ray), tb.dtype), tb.copy()
-        with np.errstate(invalid="ignore"):
-            for k in range(3):
-                down = np.signbit(self.direction[ray, k])
-                near = np.where(down, self.upper[k, 0], self.lower[k, 0])
-                far = np.where(down, self.lower[k, 0], self.upper[k, 0])
-                ok, ik = self.o[k].take(ray), self.inv[k].take(ray)
-                np.fmax(t0, (near - ok) * ik, out=t0)
-                np.fmin(t1, (far - ok) * ik, out=t1)
-        return (t0 <= t1) & (t0 < tb)
 
     def enters_children(self, ray, first):
         """The slab test of every child of the nodes ``first`` (P,) for rays ``ray`` (P,): ``(alive, t0)``, (width, P).
@@ -459,7 +465,7 @@ class Wavefront:
         ``record`` receives the nodes of each step; then there is no descent, and the steps
         are the tree's levels from the root.
         """
-        ray = np.flatnonzero(self.enters_root(np.arange(len(self.origin))))
+        ray = np.arange(len(self.origin))           # every ray enters the root (see :meth:`BVH.traverse`)
         node = np.zeros(len(ray), np.intp)
         if record is None:
             ray, node, t0 = self.descend(ray, node)
