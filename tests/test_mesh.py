@@ -145,6 +145,30 @@ def test_bvh_structure_and_traversal_match_brute_force(soup):
     np.testing.assert_array_equal(np.isfinite(s), (expected < tmax[:, None]).any(axis=1))
 
 
+def test_chunks_of_rays_and_the_first_descent_change_no_hit(monkeypatch):
+    """Rays of every direction, in chunks of 7 or all at once, with the first descent or without, hit alike."""
+    import rtref.shapes.bvh as bvh_module
+
+    _, v0, v1, v2 = icosphere(3)
+    rng = np.random.default_rng(5)
+    o = 3 * unit(rng.normal(size=(300, 3)))
+    d = unit(1.2 * unit(rng.normal(size=(300, 3))) * rng.uniform(0, 1, (300, 1)) - o)   # all enter the root box
+    bvh = BVH(v0, v1, v2)
+    t, tri = bvh.traverse(o, d)
+    np.testing.assert_array_equal(t, brute_force(o, d, v0, v1, v2).min(axis=1))
+    assert 100 < np.isfinite(t).sum() < 300
+    assert bvh_module.enters_box(o, d, np.full(len(o), np.inf), bvh.lower[0], bvh.upper[0]).all()
+    plain = bvh_module.Wavefront(bvh, o, d, np.full(len(o), np.inf))
+    plain.run(record=[])                                          # recording: no first descent
+    np.testing.assert_array_equal(np.where(plain.slot < len(v0), plain.t_best, np.inf), t)
+    o32, d32 = o.astype(np.float32), d.astype(np.float32)
+    t32, _ = bvh.traverse(o32, d32)
+    monkeypatch.setattr(bvh_module, "CHUNK", 7)
+    t7, _ = bvh.traverse(o32, d32)
+    np.testing.assert_array_equal(t7, t32)
+    np.testing.assert_array_equal(np.isfinite(t32), np.isfinite(t))
+
+
 def test_visits_are_levels_from_the_root():
     _, v0, v1, v2 = icosphere(3)
     bvh = BVH(v0, v1, v2)

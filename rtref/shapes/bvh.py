@@ -12,7 +12,7 @@ sort of all their triangles, keyed by node and position along the node's axis, t
 ``reduceat`` over the segments for the boxes), never a Python loop over nodes or triangles.
 The tree is balanced, with about ``log_4 (F / leaf_size)`` levels. (A surface-area heuristic
 build, which weighs the cuts by ``A(L) n_L + A(R) n_R``, gave trees that traversed the rays
-of the knot scene 15-20 % faster and a torus's no faster, but built 4-7 times slower.)
+of the knot scene 5-20 % faster and a torus's no faster, but built 2.5-7 times slower.)
 
 Traversal: a wavefront of ``(ray, node)`` pairs (:class:`Wavefront`). Each ray first goes
 down one path, into the child box it enters first at each level, to a leaf: its hit there,
