@@ -22,7 +22,8 @@ children of a node at once), and tests the pairs of leaves against their triangl
 watertight test of :mod:`rtref.shapes.triangle`); a box farther than the nearest hit found
 so far is dropped, and a shadow ray (``any_hit``) leaves the wavefront at its first hit.
 Measured on 100k rays and 100k triangles, the first descent gains 10-15 % in float64 and
-little in float32; the children's boxes tested together, 20 %; one wavefront for rays of
+little in float32 (for shadow rays, which stop at any hit, it costs more than it saves:
+they go without it); the children's boxes tested together, 20 %; one wavefront for rays of
 all directions (rather than groups of one octant), 2-5 times on the small batches of
 secondary rays in a render.
 
@@ -217,7 +218,7 @@ class BVH:
         A wavefront (:class:`Wavefront`) per chunk of ``CHUNK`` rays, the rays sorted by the
         octant of their direction (rays of similar directions visit similar boxes). Each ray
         first goes down one path of the tree to a leaf, into the box it enters first at each
-        level; the hit found there bounds its search.
+        level; the hit found there bounds its search (nearest hits only).
 
         Parameters
         ----------
@@ -463,11 +464,12 @@ class Wavefront:
         """The traversal: :meth:`descend`, then the wavefront of the pairs it left; returns ``slot``.
 
         ``record`` receives the nodes of each step; then there is no descent, and the steps
-        are the tree's levels from the root.
+        are the tree's levels from the root. Shadow rays (``any_hit``) go without the descent:
+        they leave at their first hit anyway, and for them it cost more than it saved.
         """
         ray = np.arange(len(self.origin))           # every ray enters the root (see :meth:`BVH.traverse`)
         node = np.zeros(len(ray), np.intp)
-        if record is None:
+        if record is None and not self.any_hit:
             ray, node, t0 = self.descend(ray, node)
             closer = np.flatnonzero(t0 < self.t_best.take(ray))
             ray, node = ray.take(closer), node.take(closer)
