@@ -15,7 +15,8 @@ mesh, aimed at random points of its bounding box (some miss). Reported:
   nearest hits' agreement with rtref's; rtref's rows give their ratio to the fastest peer.
 
 Fair to every peer: imports and builds happen outside the timed region, each is called once
-to warm up, then timed ``repeat`` times (:func:`time_rays`: the best run, and the median);
+to warm up, then all are timed in alternation, ``repeat`` rounds (:func:`time_rays`: the
+best run, and the median);
 VTK gets Python lists and segments that end just past the mesh's bounding box. trimesh's
 intersector needs ``rtree``, VTK needs ``vtk`` (the ``viewer`` extra installs it), embree
 ``embreex``; a library that cannot be imported is reported as such. They are imported here only.
@@ -28,7 +29,7 @@ import tracemalloc
 
 import numpy as np
 
-from rtref.bench.timing import repeat_timed
+from rtref.bench.timing import Runs
 
 __all__ = ["run_mesh_bench", "torus", "rays_at", "time_rays", "peer_rows", "box_span"]
 
@@ -134,16 +135,24 @@ def _print_scaling(row):
     print("  ".join(parts), flush=True)
 
 
-def time_rays(cast, o, d, repeat: int = REPEAT) -> dict:
-    """Rays per second of ``cast(o, d) -> t``: one warm-up call, then ``repeat`` timed calls.
+def time_rays(casts: dict, repeat: int = REPEAT) -> dict:
+    """Rays per second of each ``cast(o, d) -> t`` of ``casts`` (``{name: (cast, o, d)}``), timed in alternation.
 
-    The warm-up (on the first 100 rays) runs whatever a first call does once (caches, lazy
-    arrays); the best run is the speed the function reaches, the median how steady it is.
+    Each is called once to warm up (on its first 100 rays: whatever a first call does once,
+    caches, lazy arrays), then ``repeat`` rounds call each once, so that a drift of a shared
+    machine's speed slows all alike. The best run is the speed a function reaches, the
+    median how steady it is. Returns ``{name: {"rays", "rays_per_second",
+    "rays_per_second_median", "t"}}``.
     """
-    cast(o[:100], d[:100])
-    runs = repeat_timed(lambda: cast(o, d), repeat)
-    return {"rays": len(o), "rays_per_second": len(o) / runs.min,
-            "rays_per_second_median": len(o) / runs.median, "t": runs.result}
+    for cast, o, d in casts.values():
+        cast(o[:100], d[:100])
+    runs = {name: Runs() for name in casts}
+    for _ in range(max(1, repeat)):
+        for name, (cast, o, d) in casts.items():
+            runs[name].add(lambda: cast(o, d))
+    return {name: {"rays": len(casts[name][1]), "rays_per_second": len(casts[name][1]) / r.min,
+                   "rays_per_second_median": len(casts[name][1]) / r.median, "t": r.result}
+            for name, r in runs.items()}
 
 
 def _trimesh(v, f, embree: bool):
@@ -244,52 +253,57 @@ PEERS = {
 }
 
 
-def peer_rows(v, f, o, d, repeat: int = REPEAT, peers=PEERS, t_ref=None) -> dict:
-    """Each peer built (imports and build outside the timed region) and timed as :func:`time_rays`.
+def peer_rows(v, f, o, d, repeat: int = REPEAT, peers=PEERS, t_ref=None, beside=None) -> dict:
+    """Each peer built (imports and build outside the timed region), then all timed in alternation by :func:`time_rays`.
 
+    ``beside``: more casts ``{name: (cast, o, d)}`` to time in the same alternation (rtref's).
     A peer that cannot be imported is reported ``{"unavailable": reason}``. With ``t_ref``
     (rtref's nearest ``t`` of the same rays), the agreement of hit or miss and of ``t``.
     """
-    report = {}
+    report, casts, builds = {}, dict(beside or {}), {}
     for name, (build, most) in peers.items():
         try:
-            build_seconds, cast = build(v, f)
+            builds[name], cast = build(v, f)
         except ImportError as err:
             report[name] = {"unavailable": str(err)}
             continue
         m = min(most, len(o))
-        row = time_rays(cast, o[:m], d[:m], repeat)
-        row["build_seconds"] = build_seconds
+        casts[name] = (cast, o[:m], d[:m])
+    for name, row in time_rays(casts, repeat).items():
         t = row.pop("t")
+        report[name] = row
+        if name not in builds:
+            continue
+        row["build_seconds"] = builds[name]
         if t_ref is not None:
-            ref = t_ref[:m]
+            ref = t_ref[:len(t)]
             both = np.isfinite(t) & np.isfinite(ref)
             row["same_hit_or_miss"] = float(np.mean(np.isfinite(t) == np.isfinite(ref)))
             row["same_t_1e-6"] = (float(np.mean(np.abs(t[both] - ref[both]) <= 1e-6 * (1 + ref[both])))
                                   if both.any() else 1.0)
-        report[name] = row
     return report
 
 
 def side_by_side(n: int = 100_000, rays: int = 100_000, repeat: int = REPEAT, echo: bool = True) -> dict:
     """rtref's BVH, trimesh and VTK on one mesh and the same rays (fewer for the slow ones).
 
-    Each is built outside the timed region and timed by :func:`time_rays`; rtref's rows carry
-    their ratio to the fastest peer that ran (``over_best_peer``).
+    Each is built outside the timed region, and all are timed in alternation by
+    :func:`time_rays`; rtref's rows carry their ratio to the fastest peer that ran
+    (``over_best_peer``) and to each (``over_peer``).
     """
     v, f = torus(n)
     o, d = rays_at(v, rays, seed=1)
     report = {"triangles": len(f)}
     bvh, build, build_peak = _peak(lambda: _bvh(v, f))
-    t_ref = None
+    ours = {}
     for name, dtype in (("rtref_bvh_f64", np.float64), ("rtref_bvh_f32", np.float32)):
         oo, dd = o.astype(dtype), d.astype(dtype)
-        row = time_rays(lambda a, b: bvh.traverse(a, b)[0], oo, dd, repeat)
-        t = row.pop("t")
-        t_ref = t if t_ref is None else t_ref
         (_, _), _, peak = _peak(lambda: bvh.traverse(oo, dd))
-        report[name] = row | {"build_seconds": build, "peak_mib": max(peak, build_peak)}
-    report |= peer_rows(v, f, o, d, repeat, t_ref=t_ref)
+        report[name] = {"build_seconds": build, "peak_mib": max(peak, build_peak)}
+        ours[name] = (lambda a, b: bvh.traverse(a, b)[0], oo, dd)
+    t_ref = bvh.traverse(o, d)[0]
+    for name, row in peer_rows(v, f, o, d, repeat, t_ref=t_ref, beside=ours).items():
+        report[name] = report.get(name, {}) | row
     ran = {k: r["rays_per_second"] for k, r in report.items() if k in PEERS and "rays_per_second" in r}
     if ran:
         best = max(ran, key=ran.get)
@@ -305,7 +319,7 @@ def side_by_side(n: int = 100_000, rays: int = 100_000, repeat: int = REPEAT, ec
 
 def _print_side_by_side(report):
     print(f"side by side on a torus of {report['triangles']:,} triangles, the same rays "
-          f"(best of the runs after a warm-up; median in brackets; builds not timed with the rays):", flush=True)
+          f"(timed in alternation after a warm-up: the best run, the median in brackets; builds apart):", flush=True)
     for name, row in report.items():
         if not isinstance(row, dict):
             continue
