@@ -24,7 +24,7 @@ so far is dropped, and a shadow ray (``any_hit``) leaves the wavefront at its fi
 Measured on 100k rays and 100k triangles, the first descent gains 10-15 % in float64 and
 little in float32 (for shadow rays, which stop at any hit, it costs more than it saves:
 they go without it); the children's boxes tested together, 20 %; one wavefront for rays of
-all directions (rather than groups of one octant), 2-5 times on the small batches of
+all directions (rather than groups of one octant), 2-6 times on the small batches of
 secondary rays in a render.
 
 The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + width - 1``; a
