@@ -114,19 +114,19 @@ def soups(draw):
     d = unit(rng.uniform(-2, 2, (64, 3)) - o)
     d[:8, 0] = 0.0                   # rays in the planes of the boxes' faces, and -0.0 components
     d[8:16, 1] = -0.0
-    return tri[:, 0], tri[:, 1], tri[:, 2], o, unit(d), draw(st.integers(1, 8))
+    return tri[:, 0], tri[:, 1], tri[:, 2], o, unit(d), draw(st.integers(1, 8)), draw(st.sampled_from([2, 4]))
 
 
 @FEW
 @given(soups())
 def test_bvh_structure_and_traversal_match_brute_force(soup):
-    v0, v1, v2, o, d, leaf = soup
-    bvh = BVH(v0, v1, v2, leaf_size=leaf)
+    v0, v1, v2, o, d, leaf, width = soup
+    bvh = BVH(v0, v1, v2, leaf_size=leaf, width=width)
     leaves = np.flatnonzero(bvh.first < 0)
     held = np.concatenate([bvh.triangles(k) for k in leaves])
     assert np.array_equal(np.sort(held), np.arange(len(v0)))                    # each in exactly one leaf
     inner = np.flatnonzero(bvh.first >= 0)
-    for k in (0, 1):
+    for k in range(bvh.width):
         child = bvh.first[inner] + k
         assert (bvh.lower[child] >= bvh.lower[inner]).all() and (bvh.upper[child] <= bvh.upper[inner]).all()
         assert (bvh.depth[child] == bvh.depth[inner] + 1).all()
@@ -143,6 +143,30 @@ def test_bvh_structure_and_traversal_match_brute_force(soup):
     tmax = np.random.default_rng(0).uniform(0, 6, len(o))
     s, _ = bvh.traverse(o, d, tmax=tmax, any_hit=True)
     np.testing.assert_array_equal(np.isfinite(s), (expected < tmax[:, None]).any(axis=1))
+
+
+def test_chunks_of_rays_and_the_first_descent_change_no_hit(monkeypatch):
+    """Rays of every direction, in chunks of 7 or all at once, with the first descent or without, hit alike."""
+    import rtref.shapes.bvh as bvh_module
+
+    _, v0, v1, v2 = icosphere(3)
+    rng = np.random.default_rng(5)
+    o = 3 * unit(rng.normal(size=(300, 3)))
+    d = unit(1.2 * unit(rng.normal(size=(300, 3))) * rng.uniform(0, 1, (300, 1)) - o)   # all enter the root box
+    bvh = BVH(v0, v1, v2)
+    t, tri = bvh.traverse(o, d)
+    np.testing.assert_array_equal(t, brute_force(o, d, v0, v1, v2).min(axis=1))
+    assert 100 < np.isfinite(t).sum() < 300
+    assert bvh_module.enters_box(o, d, np.full(len(o), np.inf), bvh.lower[0], bvh.upper[0]).all()
+    plain = bvh_module.Wavefront(bvh, o, d, np.full(len(o), np.inf))
+    plain.run(record=[])                                          # recording: no first descent
+    np.testing.assert_array_equal(np.where(plain.slot < len(v0), plain.t_best, np.inf), t)
+    o32, d32 = o.astype(np.float32), d.astype(np.float32)
+    t32, _ = bvh.traverse(o32, d32)
+    monkeypatch.setattr(bvh_module, "CHUNK", 7)
+    t7, _ = bvh.traverse(o32, d32)
+    np.testing.assert_array_equal(t7, t32)
+    np.testing.assert_array_equal(np.isfinite(t32), np.isfinite(t))
 
 
 def test_visits_are_levels_from_the_root():

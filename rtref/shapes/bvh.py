@@ -4,21 +4,33 @@ Testing every ray against every triangle costs ``N F`` tests. A BVH puts the tri
 tree of axis-aligned boxes: a ray that misses a node's box misses every triangle below it,
 so a ray tests ``O(log F)`` boxes and a few triangles.
 
-Build: the surface-area heuristic (SAH). A ray that meets a box ``B`` meets its child box ``b``
-with probability ``A(b) / A(B)`` (for rays spread uniformly in direction and position,
-``A`` the surface area), so splitting a node into ``L`` and ``R`` costs about
-``A(L) n_L + A(R) n_R`` triangle tests; the build bins the triangles' centroids into
-``bins`` slabs along each axis and takes the cheapest of the ``3 (bins - 1)`` planes
-between bins. It runs level by level, every node of a level at once (sorts and
-``reduceat`` over segments), never a Python loop over nodes or triangles.
+Build: the object median, level by level. A node of more than ``leaf_size`` triangles is
+cut in two halves at the median of its triangles' centroids along the axis on which they
+spread the most, and each half cut again the same way: its ``width = 4`` children are the
+four quarters (``width = 2``: the two halves). Every node of a level is cut at once (one
+sort of all their triangles, keyed by node and position along the node's axis, then
+``reduceat`` over the segments for the boxes), never a Python loop over nodes or triangles.
+The tree is balanced, with about ``log_4 (F / leaf_size)`` levels. (A surface-area heuristic
+build, which weighs the cuts by ``A(L) n_L + A(R) n_R``, gave trees that traversed the rays
+of the knot scene 5-20 % faster and a torus's no faster, but built 2.5-7 times slower.)
 
-Traversal: a wavefront of ``(ray, node)`` pairs. Each step tests the pairs' boxes (the slab
-test), replaces the pairs of inner nodes by pairs with the nodes' children, and tests the
-pairs of leaves against their triangles (the watertight test of
-:mod:`rtref.shapes.triangle`); a box farther than the nearest hit found so far is dropped.
+Traversal: a wavefront of ``(ray, node)`` pairs (:class:`Wavefront`). Each ray first goes
+down one path, into the child box it enters first at each level, to a leaf: its hit there,
+if any, bounds the search. Then each step replaces the pairs of inner nodes by the pairs
+with those of the nodes' children that the ray enters (the slab test, on all ``width``
+children of a node at once), and tests the pairs of leaves against their triangles (the
+watertight test of :mod:`rtref.shapes.triangle`); a box farther than the nearest hit found
+so far is dropped, and a shadow ray (``any_hit``) leaves the wavefront at its first hit.
+Measured on 100k rays and 100k triangles, the first descent gains 10-15 % in float64 and
+little in float32 (for shadow rays, which stop at any hit, it costs more than it saves:
+they go without it); the children's boxes tested together, 20 %; one wavefront for rays of
+all directions (rather than groups of one octant), 2-6 times on the small batches of
+secondary rays in a render.
 
-The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + 1``; a leaf has
-``first = -1`` and the triangles ``order[start[k] : start[k] + size[k]]``).
+The tree is flat arrays (node ``k``'s children are ``first[k] .. first[k] + width - 1``; a
+leaf has ``first = -1`` and the triangles ``order[start[k] : start[k] + size[k]]``). Every
+split makes ``width`` nodes, laid out together, so the nodes after the root come in rows of
+``width`` siblings.
 """
 
 from __future__ import annotations
@@ -29,10 +41,11 @@ import numpy as np
 
 from rtref.shapes.triangle import Shear, edge_functions_t
 
-__all__ = ["BVH", "segment_ranges"]
+__all__ = ["BVH", "Wavefront", "segment_ranges"]
 
 LEAF_SIZE = 4
-BINS = 16
+WIDTH = 4
+CHUNK = 16384     # rays per wavefront: its arrays stay in the processor's cache
 
 
 def segment_ranges(start: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -42,36 +55,75 @@ def segment_ranges(start: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.
     return np.repeat(start, size) + (np.arange(len(owner)) - first[owner]), owner
 
 
-def _area(lo, hi):
-    """Surface area of boxes ``2 (dx dy + dy dz + dz dx)`` (0 for empty boxes, ``lo > hi``)."""
-    e = np.maximum(hi - lo, 0)
-    return 2 * (e[..., 0] * e[..., 1] + e[..., 1] * e[..., 2] + e[..., 2] * e[..., 0])
+def halve(order, centroid, start, size):
+    """Split each segment ``order[start : start + size]`` at the median of its longest axis, in place.
+
+    The triangles of a segment are sorted by their centroids' coordinate along the axis on
+    which those centroids spread the most, and the segment is cut in two halves (the first
+    ``size // 2``). Every segment at once: one sort of all their triangles by the key
+    ``segment + position along the axis in [0, 1)``. Returns the halves' ``start, size``, in
+    the order (segment, half).
+    """
+    pos, owner = segment_ranges(start, size)
+    tri = order[pos]
+    c = centroid.take(tri, axis=0)
+    bounds = np.cumsum(size) - size
+    cmin = np.minimum.reduceat(c, bounds, axis=0)
+    extent = np.maximum.reduceat(c, bounds, axis=0) - cmin
+    axis = np.argmax(extent, axis=1)
+    rows = np.arange(len(tri))
+    along = c[rows, axis[owner]] - cmin[owner, axis[owner]]
+    spread = extent[np.arange(len(size)), axis]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        key = owner + np.where(spread[owner] > 0, 0.5 * along / spread[owner], 0)
+    order[pos] = tri[np.argsort(key)]
+    left = size // 2
+    return np.stack([start, start + left], axis=1).ravel(), np.stack([left, size - left], axis=1).ravel()
+
+
+def _boxes(lo, hi, order, start, size):
+    """The boxes (S, 3) of the segments ``order[start : start + size]`` of triangle boxes ``lo, hi``; empty: ``inf, -inf``."""
+    lower = np.full((len(start), 3), np.inf)
+    upper = np.full((len(start), 3), -np.inf)
+    full = size > 0
+    pos, _ = segment_ranges(start[full], size[full])
+    tri = order[pos]
+    bounds = np.cumsum(size[full]) - size[full]
+    if len(tri):
+        lower[full] = np.minimum.reduceat(lo.take(tri, axis=0), bounds, axis=0)
+        upper[full] = np.maximum.reduceat(hi.take(tri, axis=0), bounds, axis=0)
+    return lower, upper
 
 
 class BVH:
-    """A binary BVH of triangles ``v0, v1, v2`` (F, 3), float64.
+    """A BVH of triangles ``v0, v1, v2`` (F, 3), float64, of ``width`` children per inner node.
 
     Attributes
     ----------
     lower, upper : ndarray, shape (K, 3)
-        Each node's box; node 0 is the root.
+        Each node's box; node 0 is the root. An empty node (of a node of fewer triangles
+        than children) has ``lower = inf``, ``upper = -inf``: no ray enters it.
     depth : ndarray of int, shape (K,)
         The root is at depth 0.
     first : ndarray of int, shape (K,)
-        The first of a node's two children, -1 for a leaf (see :meth:`children`).
+        The first of a node's children, -1 for a leaf (see :meth:`children`).
     start, size : ndarray of int, shape (K,)
         A leaf's triangles: ``order[start : start + size]`` (see :meth:`triangles`).
     order : ndarray of int, shape (F,)
         The triangles in leaf order.
+    width : int
+        Children per inner node (2 or 4): a split halves a node once, or twice.
     build_seconds : float
     """
 
-    def __init__(self, v0, v1, v2, leaf_size: int = LEAF_SIZE, bins: int = BINS):
+    def __init__(self, v0, v1, v2, leaf_size: int = LEAF_SIZE, width: int = WIDTH):
         start_time = time.perf_counter()
         self.v0, self.v1, self.v2 = (np.ascontiguousarray(v, dtype=np.float64) for v in (v0, v1, v2))
         if len(self.v0) == 0:
             raise ValueError("a BVH needs at least one triangle")
-        self.leaf_size, self.bins = leaf_size, bins
+        if width not in (2, 4):
+            raise ValueError(f"width: expected 2 or 4 children per node, got {width!r}")
+        self.leaf_size, self.width = leaf_size, width
         self._build()
         self._cache = {}
         self.build_seconds = time.perf_counter() - start_time
@@ -79,6 +131,12 @@ class BVH:
     # ------------------------------------------------------------------ build
 
     def _build(self):
+        """The tree level by level: every node of a level split at once by :func:`halve` (object median).
+
+        A node of more than ``leaf_size`` triangles is halved, and for ``width = 4`` its halves
+        halved again: its children are the (two or four) pieces, laid out together after the
+        nodes made so far.
+        """
         lo = np.minimum(np.minimum(self.v0, self.v1), self.v2)
         hi = np.maximum(np.maximum(self.v0, self.v1), self.v2)
         centroid = (lo + hi) / 2
@@ -88,86 +146,19 @@ class BVH:
         start, size = np.zeros(1, np.intp), np.full(1, n, np.intp)
         count = 1        # nodes made so far
         while len(start):
-            pos, owner = segment_ranges(start, size)
-            tri = order[pos]
-            bounds = np.cumsum(size) - size
-            lower = np.minimum.reduceat(lo.take(tri, axis=0), bounds, axis=0)
-            upper = np.maximum.reduceat(hi.take(tri, axis=0), bounds, axis=0)
+            lower, upper = _boxes(lo, hi, order, start, size)
             split = size > self.leaf_size
             first = np.full(len(start), -1, np.intp)
-            first[split] = count + 2 * np.arange(split.sum())
-            count += 2 * int(split.sum())
-            levels.append((lower, upper, first, start, size))
-            keep = split[owner]
-            if not keep.any():
-                break
-            left = self._sides(centroid, lo, hi, tri[keep], owner[keep], split)
-            # a stable partition of each splitting segment: its left triangles first
-            pos_k, tri_k, own_k = pos[keep], tri[keep], owner[keep]
-            perm = np.argsort(own_k * 2 + ~left, kind="stable")
-            order[pos_k] = tri_k[perm]
-            n_left = np.bincount(own_k, weights=left, minlength=len(start)).astype(np.intp)[split]
-            s0, sz = start[split], size[split]
-            start = np.stack([s0, s0 + n_left], axis=1).ravel()
-            size = np.stack([n_left, sz - n_left], axis=1).ravel()
+            first[split] = count + self.width * np.arange(split.sum())
+            count += self.width * int(split.sum())
+            levels.append((lower, upper, first, start, np.where(split, 0, size)))
+            start, size = start[split], size[split]
+            for _ in range(self.width // 2):
+                start, size = halve(order, centroid, start, size)
         self.order = order
         self.lower, self.upper, self.first, self.start, self.size = (
             np.concatenate([level[i] for level in levels]) for i in range(5))
         self.depth = np.concatenate([np.full(len(level[0]), d, np.intp) for d, level in enumerate(levels)])
-        self.size = np.where(self.first < 0, self.size, 0)
-
-    def _sides(self, centroid, lo, hi, tri, owner, split):
-        """Which triangles go to the left child (bool, per triangle), by the binned SAH."""
-        nodes = np.flatnonzero(split)
-        local = np.searchsorted(nodes, owner)            # the splitting node, 0 .. S - 1
-        S = len(nodes)
-        # as many bins as a level's nodes have triangles on average, up to ``bins``: small nodes
-        # have few candidate planes worth telling apart, and the bins' arrays are S B long
-        B = int(min(self.bins, max(4, 2 ** np.ceil(np.log2(max(len(tri) / S, 1))))))
-        c = centroid.take(tri, axis=0)      # (a take of rows costs a fraction of indexing with [tri])
-        boundaries = np.flatnonzero(np.r_[True, local[1:] != local[:-1]])
-        cmin = np.minimum.reduceat(c, boundaries, axis=0)
-        cmax = np.maximum.reduceat(c, boundaries, axis=0)
-        extent = cmax - cmin
-        with np.errstate(divide="ignore", invalid="ignore"):
-            scale = np.where(extent > 0, B / extent, 0)
-        b = np.minimum(((c - cmin.take(local, axis=0)) * scale.take(local, axis=0)).astype(np.intp), B - 1)   # (M, 3) bins
-        lo_t, hi_t = lo.take(tri, axis=0), hi.take(tri, axis=0)     # the triangles' own boxes
-        best_cost = np.full(S, np.inf)
-        best_axis = np.zeros(S, np.intp)
-        best_bin = np.zeros(S, np.intp)
-        for axis in range(3):     # a loop over the three axes, not over nodes
-            key = local * B + b[:, axis]
-            counts = np.bincount(key, minlength=S * B).reshape(S, B)
-            order = np.argsort(key, kind="stable")        # the triangles bin by bin
-            sorted_key = key[order]
-            first = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
-            lo_bin = np.full((S * B, 3), np.inf)
-            hi_bin = np.full((S * B, 3), -np.inf)
-            lo_bin[sorted_key[first]] = np.minimum.reduceat(lo_t.take(order, axis=0), first, axis=0)
-            hi_bin[sorted_key[first]] = np.maximum.reduceat(hi_t.take(order, axis=0), first, axis=0)
-            lo_bin, hi_bin = lo_bin.reshape(S, B, 3), hi_bin.reshape(S, B, 3)
-            left_lo = np.minimum.accumulate(lo_bin, axis=1)[:, :-1]
-            left_hi = np.maximum.accumulate(hi_bin, axis=1)[:, :-1]
-            right_lo = np.minimum.accumulate(lo_bin[:, ::-1], axis=1)[:, ::-1][:, 1:]
-            right_hi = np.maximum.accumulate(hi_bin[:, ::-1], axis=1)[:, ::-1][:, 1:]
-            n_left = np.cumsum(counts, axis=1)[:, :-1]
-            n_right = counts.sum(axis=1, keepdims=True) - n_left
-            cost = _area(left_lo, left_hi) * n_left + _area(right_lo, right_hi) * n_right
-            cost = np.where((n_left > 0) & (n_right > 0), cost, np.inf)
-            i = np.argmin(cost, axis=1)
-            c_axis = cost[np.arange(S), i]
-            better = c_axis < best_cost
-            best_cost[better], best_axis[better], best_bin[better] = c_axis[better], axis, i[better]
-        left = b[np.arange(len(tri)), best_axis[local]] <= best_bin[local]
-        # no plane separates the centroids (all in one bin): halve the segment as it stands
-        stuck = ~np.isfinite(best_cost)
-        if stuck.any():
-            rank = np.arange(len(tri)) - boundaries[local]
-            seg_size = np.diff(np.r_[boundaries, len(tri)])
-            halve = stuck[local]
-            left[halve] = rank[halve] < seg_size[local[halve]] // 2
-        return left
 
     # ------------------------------------------------------------------ the tree
 
@@ -182,7 +173,7 @@ class BVH:
     def children(self, node: int) -> np.ndarray:
         """The children of ``node`` (empty for a leaf)."""
         f = self.first[node]
-        return np.arange(f, f + 2) if f >= 0 else np.zeros(0, np.intp)
+        return np.arange(f, f + self.width) if f >= 0 else np.zeros(0, np.intp)
 
     def triangles(self, node: int) -> np.ndarray:
         """The triangles of leaf ``node`` (empty for an inner node)."""
@@ -192,24 +183,31 @@ class BVH:
         """Memory held by the tree's arrays (the triangles included), in bytes."""
         arrays = (self.v0, self.v1, self.v2, self.order, self.lower, self.upper, self.first,
                   self.start, self.size, self.depth)
-        extra = sum(a.nbytes for cached in self._cache.values() for a in cached)
+        extra = sum(a.nbytes for cached in self._cache.values() for a in cached[:4])   # ``flat`` views ``w``
         return int(sum(a.nbytes for a in arrays)) + extra
 
     def _arrays(self, dtype):
-        """The boxes (3, K) and the triangles' vertices in leaf order (3 vertices, 3 axes, F), in ``dtype``.
+        """The boxes and the triangles in ``dtype``, laid out for the traversal (kept per dtype).
 
-        Component-major (one contiguous array per coordinate), so that gathering one
-        coordinate of many nodes is one ``take``. The boxes are widened by a few units in the
-        last place of their coordinates, so that the rounding of the slab test never drops a
-        box whose triangles the ray meets. Kept per dtype.
+        Returns ``(lower, upper, boxes, w, flat)``: ``lower, upper`` (3, K) component-major;
+        ``boxes`` the children's boxes, flat, of shape ``(2, 3, width, K // width)`` (side
+        ``lower, upper``, axis, child, parent's row: node ``1 + width b + j`` is child ``j`` of
+        row ``b``); ``w`` the triangles' vertices in leaf order (3 vertices, 3 axes, F) and
+        ``flat`` each vertex's (3 F,). A gather of many nodes' or triangles' coordinates is then
+        one ``take`` with an index computed per pair (an axis or side chosen per ray). The boxes
+        are widened by a few units in the last place of their coordinates, so that the rounding
+        of the slab test never drops a box whose triangles the ray meets.
         """
         dtype = np.dtype(dtype)
         if dtype not in self._cache:
-            pad = 8 * np.finfo(dtype).eps * (np.maximum(np.abs(self.lower), np.abs(self.upper)) + 1e-30)
+            with np.errstate(invalid="ignore"):        # empty nodes: inf - inf
+                pad = 8 * np.finfo(dtype).eps * (np.maximum(np.abs(self.lower), np.abs(self.upper)) + 1e-30)
+            pad[~np.isfinite(pad)] = 0
             lower = np.ascontiguousarray((self.lower - pad).T, dtype=dtype)
             upper = np.ascontiguousarray((self.upper + pad).T, dtype=dtype)
+            boxes = np.stack([side[:, 1:].reshape(3, -1, self.width).transpose(0, 2, 1) for side in (lower, upper)])
             w = np.ascontiguousarray(np.stack([v[self.order].T for v in (self.v0, self.v1, self.v2)]), dtype=dtype)
-            self._cache[dtype] = (lower, upper, w)
+            self._cache[dtype] = (lower, upper, np.ascontiguousarray(boxes).ravel(), w, [v.ravel() for v in w])
         return self._cache[dtype]
 
     # ------------------------------------------------------------------ traversal
@@ -217,10 +215,10 @@ class BVH:
     def traverse(self, origin, direction, tmax=None, any_hit=False, intersect=None, record=None):
         """Nearest (or any) hits of rays ``O + t D`` (N, 3) with the triangles, in ``(0, tmax)``.
 
-        The rays are traversed in groups of one direction octant and one dominant axis: in a
-        group, the near and far planes of every box are the same ones (``lower`` along an
-        axis the rays travel up, ``upper`` along one they travel down), and so is the axis
-        permutation of the watertight test.
+        A wavefront (:class:`Wavefront`) per chunk of ``CHUNK`` rays, the rays sorted by the
+        octant of their direction (rays of similar directions visit similar boxes). Each ray
+        first goes down one path of the tree to a leaf, into the box it enters first at each
+        level; the hit found there bounds its search (nearest hits only).
 
         Parameters
         ----------
@@ -247,112 +245,21 @@ class BVH:
         origin = np.asarray(origin)
         dtype = origin.dtype
         direction = np.asarray(direction, dtype=dtype)
-        n = len(origin)
-        t = np.full(n, np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
-        slot = np.full(n, len(self.order), np.intp)
-        shear = Shear(direction)
-        negative = np.signbit(direction)        # -0.0 counts as negative: its 1 / D is -inf
+        t = np.full(len(origin), np.inf, dtype) if tmax is None else np.array(tmax, dtype=dtype, copy=True)
+        slot = np.full(len(origin), len(self.order), np.intp)
+        lower, upper = self._arrays(dtype)[:2]
+        entering = np.flatnonzero(enters_box(origin, direction, t, lower[:, 0], upper[:, 0]))
+        negative = np.signbit(direction[entering])
         octant = negative[:, 0] * 1 + negative[:, 1] * 2 + negative[:, 2] * 4
-        group = octant * 3 + shear.kz
-        for g in np.unique(group):            # at most 24 groups: a loop over groups, not rays
-            rays = np.flatnonzero(group == g)
-            tg, sg = self._traverse_group(origin[rays], direction[rays], t[rays], any_hit, intersect, record)
-            t[rays], slot[rays] = tg, sg
+        by_octant = entering[np.argsort(octant, kind="stable")]
+        for start in range(0, len(by_octant), CHUNK):        # a loop over chunks of rays, not over rays
+            rays = by_octant[start:start + CHUNK]
+            front = Wavefront(self, origin[rays], direction[rays], t[rays], any_hit, intersect)
+            slot[rays] = front.run(record)
+            t[rays] = front.t_best
         found = slot < len(self.order)
         triangle = np.where(found, self.order[np.minimum(slot, len(self.order) - 1)], -1)
         return np.where(found, t, np.inf), triangle
-
-    def _traverse_group(self, origin, direction, t_best, any_hit, intersect, record):
-        """:meth:`traverse` for rays of one octant and one dominant axis; ``t_best`` (N,) updated in place.
-
-        Returns ``t_best`` and each ray's hit as a position in leaf order (``F``: none).
-        """
-        dtype = origin.dtype
-        lower, upper, w = self._arrays(dtype)
-        none = len(self.order)
-        slot = np.full(len(origin), none, np.intp)
-        down = np.signbit(direction[0])
-        near = [upper[k] if down[k] else lower[k] for k in range(3)]
-        far = [lower[k] if down[k] else upper[k] for k in range(3)]
-        o = [np.ascontiguousarray(origin[:, k]) for k in range(3)]
-        with np.errstate(divide="ignore"):
-            inv = [1.0 / direction[:, k] for k in range(3)]
-        shear = Shear(direction)
-        kx, ky, kz = int(shear.kx[0]), int(shear.ky[0]), int(shear.kz[0])
-
-        def enters(ray, node):
-            """The slab test: ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k`` and ``< t_best``.
-
-            Every coordinate is gathered with one ``take`` into a flat array of the pairs, and the
-            arithmetic runs in place (a gather of rows of a 2-d array, or an operand broadcast
-            along a short axis, costs several times more).
-            """
-            tb = t_best.take(ray)
-            with np.errstate(invalid="ignore"):
-                t0 = near[0].take(node)
-                t0 -= o[0].take(ray)
-                t0 *= inv[0].take(ray)
-                np.fmax(t0, 0, out=t0)
-                t1 = far[0].take(node)
-                t1 -= o[0].take(ray)
-                t1 *= inv[0].take(ray)
-                np.fmin(t1, tb, out=t1)
-                for k in (1, 2):
-                    ok, ik = o[k].take(ray), inv[k].take(ray)
-                    s = near[k].take(node)
-                    s -= ok
-                    s *= ik
-                    np.fmax(t0, s, out=t0)
-                    s = far[k].take(node)
-                    s -= ok
-                    s *= ik
-                    np.fmin(t1, s, out=t1)
-            alive = t0 <= t1
-            alive &= t0 < tb
-            return alive
-
-        def triangles(ray, pos):
-            """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
-            if intersect is not None:
-                tt, _, _ = intersect(origin[ray], direction[ray], w[0][:, pos].T, w[1][:, pos].T, w[2][:, pos].T)
-                return np.asarray(tt, dtype=dtype)
-            return sheared_test(o, shear, (kx, ky, kz), ray, w, pos)
-
-        ray = np.arange(len(origin))
-        node = np.zeros(len(origin), np.intp)
-        alive = enters(ray, node)
-        ray, node = ray[alive], node[alive]
-        while len(ray):
-            if record is not None:
-                record.append(node)
-            first = self.first.take(node)
-            leaf = first < 0
-            if leaf.any():
-                at_leaf = node[leaf]
-                pos, owner = segment_ranges(self.start.take(at_leaf), self.size.take(at_leaf))
-                r = ray[leaf].take(owner)
-                t = triangles(r, pos)
-                hit = t < t_best.take(r)
-                r, t, pos = r[hit], t[hit], pos[hit]
-                if any_hit:
-                    t_best[r], slot[r] = t, pos
-                else:
-                    np.minimum.at(t_best, r, t)
-                    win = t == t_best.take(r)
-                    r, pos = r[win], pos[win]
-                    slot[r] = pos
-                inner = ~leaf
-                ray, first = ray[inner], first[inner]
-            if any_hit:
-                undecided = slot.take(ray) == none
-                ray, first = ray[undecided], first[undecided]
-            # the pairs with both children of each node, in the order (pair, child)
-            ray = np.repeat(ray, 2)
-            node = np.repeat(first, 2)
-            node[1::2] += 1
-            alive = enters(ray, node)
-            ray, node = ray[alive], node[alive]
-        return t_best, slot
 
     def locate(self, point: np.ndarray) -> np.ndarray:
         """The triangle each point (N, 3) lies on: of the triangles whose boxes hold it, the nearest (N,).
@@ -401,8 +308,8 @@ class BVH:
             win = (distance == best[r]) & np.isfinite(distance)
             slot[r[win]] = pos[win]
             inner = ~leaf
-            rows = np.repeat(rows[inner], 2)
-            node = (self.first[node[inner]][:, None] + np.arange(2)).ravel()
+            rows = np.repeat(rows[inner], self.width)
+            node = (self.first[node[inner]][:, None] + np.arange(self.width)).ravel()
         found = slot < len(self.order)
         return np.where(found, self.order[np.minimum(slot, len(self.order) - 1)], -1)
 
@@ -419,26 +326,191 @@ class BVH:
         return [np.sort(nodes) for nodes in record]
 
 
-def sheared_test(o, shear: Shear, axes, ray, w, pos):
-    """The watertight test (:func:`rtref.shapes.triangle.watertight_pairs`) for rays of one permutation.
+def enters_box(origin, direction, tmax, lower, upper):
+    """Whether rays ``O + t D`` (N, 3) enter the box ``lower .. upper`` (each (3,)) at some ``0 <= t < tmax`` (N,).
 
-    ``o`` the three coordinate arrays of the origins, ``axes = (kx, ky, kz)`` the rays' common
-    permutation, ``w`` (3, 3, F) the vertices, ``pos`` the triangle of each pair.
+    The slab test, ``max_k (near_k - O_k) / D_k <= min_k (far_k - O_k) / D_k``, ``near_k`` the
+    box's ``lower`` along an axis the ray travels up and ``upper`` along one it travels down.
     """
-    kx, ky, kz = axes
+    t0, t1 = np.zeros(len(origin), tmax.dtype), tmax.copy()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in range(3):
+            down = np.signbit(direction[:, k])
+            near = np.where(down, upper[k], lower[k])
+            far = np.where(down, lower[k], upper[k])
+            inv = 1.0 / direction[:, k]
+            np.fmax(t0, (near - origin[:, k]) * inv, out=t0)
+            np.fmin(t1, (far - origin[:, k]) * inv, out=t1)
+    return (t0 <= t1) & (t0 < tmax)
+
+
+class Wavefront:
+    """One traversal of a :class:`BVH` by rays ``O + t D`` that enter its root: the pairs ``(ray, node)`` level by level.
+
+    Per ray, the slab test's near plane along axis ``k`` is the box's ``lower`` where
+    ``D_k >= 0`` and its ``upper`` where ``D_k < 0`` (``-0.0`` counts as negative: its
+    ``1 / D`` is ``-inf``), the far plane the other one; the watertight test permutes the
+    axes by the ray's dominant axis. Both choices are offsets into the flat arrays of
+    :meth:`BVH._arrays`, computed once per ray, so rays of every direction share one wavefront.
+
+    Attributes
+    ----------
+    t_best : ndarray, shape (N,)
+        The nearest hit so far (at first ``tmax``); updated in place.
+    slot : ndarray of int, shape (N,)
+        Each ray's hit as a position in leaf order (``F``: none).
+    """
+
+    def __init__(self, bvh: BVH, origin, direction, t_best, any_hit=False, intersect=None):
+        self.bvh, self.origin, self.direction = bvh, origin, direction
+        self.t_best, self.any_hit, self.intersect = t_best, any_hit, intersect
+        self.lower, self.upper, self.boxes, self.w, self.flat = bvh._arrays(origin.dtype)
+        self.none = len(bvh.order)
+        self.slot = np.full(len(origin), self.none, np.intp)
+        self.width = bvh.width
+        self.row = max(len(bvh) - 1, 1) // bvh.width        # parents' rows: the length of one (side, axis, child)
+        self.o = [np.ascontiguousarray(origin[:, k]) for k in range(3)]
+        with np.errstate(divide="ignore"):
+            self.inv = [1.0 / direction[:, k] for k in range(3)]
+        down = np.signbit(direction).astype(np.intp)
+        size = 3 * self.width * self.row                      # one side
+        self.near = [(down[:, k] * size + k * self.width * self.row) for k in range(3)]
+        self.far = [((1 - down[:, k]) * size + k * self.width * self.row) for k in range(3)]
+        self.shear = Shear(direction)
+        rows = np.arange(len(origin))
+        F = len(bvh.order)
+        self.axes = [k * F for k in (self.shear.kx, self.shear.ky, self.shear.kz)]   # offsets into ``flat``
+        self.o_sheared = [origin[rows, k] for k in (self.shear.kx, self.shear.ky, self.shear.kz)]
+
+    def enters_children(self, ray, first):
+        """The slab test of every child of the nodes ``first`` (P,) for rays ``ray`` (P,): ``(alive, t0)``, (width, P).
+
+        ``t0`` is where the ray enters the box. The pairs' coordinates are gathered with one
+        ``take`` each from the flat boxes, at ``side + axis + child + row``; each ray's
+        origin and ``1 / D`` are gathered once and broadcast along the children (the long,
+        contiguous axis: broadcast along a short one costs twice as much).
+        """
+        width, row = self.width, self.row
+        base = (first - 1) // width + (np.arange(width) * row)[:, None]      # (width, P)
+        tb = self.t_best.take(ray)
+        t0, t1 = None, None
+        with np.errstate(invalid="ignore"):
+            for k in range(3):
+                ok, ik = self.o[k].take(ray), self.inv[k].take(ray)
+                s = self.boxes.take(base + self.near[k].take(ray))
+                s -= ok
+                s *= ik
+                t0 = np.fmax(s, 0, out=s) if t0 is None else np.fmax(t0, s, out=t0)
+                s = self.boxes.take(base + self.far[k].take(ray))
+                s -= ok
+                s *= ik
+                t1 = np.fmin(s, tb, out=s) if t1 is None else np.fmin(t1, s, out=t1)
+        alive = t0 <= t1
+        alive &= t0 < tb
+        return alive, t0
+
+    def triangles(self, ray, pos):
+        """``t`` of ray ``ray[j]`` with the triangle at leaf position ``pos[j]``."""
+        if self.intersect is not None:
+            w = self.w
+            tt, _, _ = self.intersect(self.origin[ray], self.direction[ray], w[0][:, pos].T, w[1][:, pos].T,
+                                      w[2][:, pos].T)
+            return np.asarray(tt, dtype=self.origin.dtype)
+        at = [pos + axis.take(ray) for axis in self.axes]
+        return sheared_test([o.take(ray) for o in self.o_sheared], self.shear, ray, self.flat, at)
+
+    def leaves(self, ray, node):
+        """Test the pairs ``(ray, leaf)`` against the leaves' triangles; a closer hit updates ``t_best`` and ``slot``."""
+        bvh, t_best, slot = self.bvh, self.t_best, self.slot
+        pos, owner = segment_ranges(bvh.start.take(node), bvh.size.take(node))
+        r = ray.take(owner)
+        t = self.triangles(r, pos)
+        hit = t < t_best.take(r)
+        r, t, pos = r[hit], t[hit], pos[hit]
+        if self.any_hit:
+            t_best[r], slot[r] = t, pos
+        else:
+            np.minimum.at(t_best, r, t)
+            win = t == t_best.take(r)
+            slot[r[win]] = pos[win]
+
+    def descend(self, ray, node):
+        """Each ray down one path of the tree: at each level into the child it enters first.
+
+        The leaf it reaches gives most rays a hit, a bound beyond which the wavefront drops
+        every box. Returns the pairs with the other children it entered on the way
+        ``(ray, node, t)``, ``t`` where it enters the box.
+        """
+        later = []
+        while len(ray):
+            first = self.bvh.first.take(node)
+            leaf = first < 0
+            if leaf.any():
+                self.leaves(ray[leaf], node[leaf])
+                ray, first = ray[~leaf], first[~leaf]
+            alive, t0 = self.enters_children(ray, first)
+            t0[~alive] = np.inf
+            nearest = np.zeros_like(alive)
+            nearest[np.argmin(t0, axis=0), np.arange(len(ray))] = True
+            nearest &= alive
+            other = np.flatnonzero((alive & ~nearest).T)        # in the order (pair, child): rays stay sorted
+            parent, child = np.divmod(other, self.width)
+            later.append((ray.take(parent), first.take(parent) + child, t0.T.ravel().take(other)))
+            parent, child = np.divmod(np.flatnonzero(nearest.T), self.width)
+            ray, node = ray.take(parent), first.take(parent) + child
+        return (np.concatenate(a) for a in zip(*later)) if later else (np.zeros(0, np.intp),) * 3
+
+    def run(self, record=None):
+        """The traversal: :meth:`descend`, then the wavefront of the pairs it left; returns ``slot``.
+
+        ``record`` receives the nodes of each step; then there is no descent, and the steps
+        are the tree's levels from the root. Shadow rays (``any_hit``) go without the descent:
+        they leave at their first hit anyway, and for them it cost more than it saved.
+        """
+        ray = np.arange(len(self.origin))           # every ray enters the root (see :meth:`BVH.traverse`)
+        node = np.zeros(len(ray), np.intp)
+        if record is None and not self.any_hit:
+            ray, node, t0 = self.descend(ray, node)
+            closer = np.flatnonzero(t0 < self.t_best.take(ray))
+            ray, node = ray.take(closer), node.take(closer)
+        while len(ray):
+            if record is not None:
+                record.append(node)
+            first = self.bvh.first.take(node)
+            leaf = first < 0
+            if leaf.any():
+                self.leaves(ray[leaf], node[leaf])
+                ray, first = ray[~leaf], first[~leaf]
+            if self.any_hit:
+                undecided = self.slot.take(ray) == self.none
+                ray, first = ray[undecided], first[undecided]
+            # the pairs with every child of each node that the ray enters, in the order (pair, child):
+            # the rays stay in order, and so gathers of their numbers stay local in memory
+            parent, child = np.divmod(np.flatnonzero(self.enters_children(ray, first)[0].T), self.width)
+            ray, node = ray.take(parent), first.take(parent) + child
+        return self.slot
+
+
+def sheared_test(o, shear: Shear, ray, flat, at):
+    """The watertight test (:func:`rtref.shapes.triangle.watertight_pairs`) on pairs ``(ray, triangle)``.
+
+    ``o`` the origins' coordinates along the pairs' rays' permuted axes ``(kx, ky, kz)``
+    (each (M,)), ``flat`` each vertex's coordinates (3 F,), ``at`` the positions in them of
+    the pairs' triangles' coordinates along ``kx``, ``ky`` and ``kz`` (each (M,)).
+    """
     sx, sy, sz = shear.sx.take(ray), shear.sy.take(ray), shear.sz.take(ray)
-    ox, oy, oz = o[kx].take(ray), o[ky].take(ray), o[kz].take(ray)
+    ox, oy, oz = o
 
     def sheared(v):
         """``(A_x - S_x A_z, A_y - S_y A_z, A_z)`` for ``A = v - O``, in place on the gathered coordinates."""
-        az = v[kz].take(pos)
+        az = v.take(at[2])
         az -= oz
-        ax, ay = v[kx].take(pos), v[ky].take(pos)
+        ax, ay = v.take(at[0]), v.take(at[1])
         ax -= ox
         ax -= sx * az
         ay -= oy
         ay -= sy * az
         return ax, ay, az
 
-    (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(w[0]), sheared(w[1]), sheared(w[2])
+    (ax, ay, az), (bx, by, bz), (cx, cy, cz) = sheared(flat[0]), sheared(flat[1]), sheared(flat[2])
     return edge_functions_t(ax, ay, az, bx, by, bz, cx, cy, cz, sz)[0]
