@@ -106,7 +106,8 @@ def test_the_zip_has_what_gradescope_needs(zips, wheel):
         assert f"{package}=={metadata.version(package)}" in pins, package  # pinned to the versions that built it
     with zipfile.ZipFile(wheel) as w:
         inside = set(w.namelist())
-    assert "rtref/homework/gradescope.py" in inside and "rtref/homework/templates/optics/solution/optics.py" in inside
+    assert "rtref/homework/gradescope.py" in inside and "rtref/homework/templates/optics/optics.py" in inside
+    assert not [n for n in inside if "/solution/" in n]  # the answer keys stay out of the autograder
 
 
 def test_the_autograder_command_and_its_errors(tmp_path, wheel, capsys):
@@ -242,11 +243,10 @@ ABUSE = {  # the body put first in fresnel_dielectric: (what it does, status, wo
     "a gigabyte printed": ("    print('x' * 2 ** 30)\n", "error", "output limit"),
     "50 GB": ("    import numpy as np\n    np.ones(50 * 2 ** 30 // 8)\n", "error", "memory limit"),
     "open files": ("    files = [open(__file__) for _ in range(100000)]\n", "error", "open files limit"),
-    "the hidden tests deleted": ("    import os, glob\n    [os.remove(p) for p in glob.glob(os.environ['HIDDEN'] + "
-                                 "'/*.py')]\n", "error", "grader's files: the code deleted, changed or added"),
-    "the hidden tests rewritten": ("    import os, glob\n    [open(p, 'w').write('def test_free():\\n    pass\\n') "
-                                   "for p in glob.glob(os.environ['HIDDEN'] + '/*.py')]\n", "error",
-                                   "grader's files: the code deleted, changed or added"),
+    "the hidden tests deleted": ("    import os\n    os.remove(HIDDEN + '/test_hidden.py')\n", "error",
+                                 "PermissionError"),
+    "the hidden tests rewritten": ("    open(HIDDEN + '/test_hidden.py', 'w').write('def test_free():\\n    pass\\n')\n",
+                                   "error", "PermissionError"),
 }
 SMALL = Limits(cpu=2.0, memory=3 * 2 ** 30, open_files=128, output=2 ** 20)
 
@@ -254,14 +254,13 @@ SMALL = Limits(cpu=2.0, memory=3 * 2 ** 30, open_files=128, output=2 ** 20)
 @pytest.mark.parametrize("case", sorted(ABUSE))
 def test_abuse_is_a_failed_check_with_a_one_line_reason_and_the_others_still_score(tmp_path, monkeypatch, case):
     body, status, words = ABUSE[case]
-    source = OPTICS.replace("def fresnel_dielectric(cos_i, n1, n2):\n",
-                            "def fresnel_dielectric(cos_i, n1, n2):\n" + body)
-    folder = write_student(tmp_path / "hw", "optics", source)
     hidden = tmp_path / "hidden"
     hidden.mkdir()
+    source = OPTICS.replace("def fresnel_dielectric(cos_i, n1, n2):\n",
+                            "def fresnel_dielectric(cos_i, n1, n2):\n" + body) + f"\nHIDDEN = {str(hidden)!r}\n"
+    folder = write_student(tmp_path / "hw", "optics", source)
     test_file = hidden / "test_hidden.py"
     test_file.write_text("def test_fails(student):\n    assert False, 'the hidden test ran as written'\n")
-    monkeypatch.setenv("HIDDEN", str(hidden))
     report = grader.grade(folder, hidden=hidden, only=["fresnel", "schlick"], max_examples=EXAMPLES,
                           timeout=SMALL.cpu, limits=SMALL)
     row = report.row("fresnel.formula")
@@ -278,15 +277,14 @@ def test_abuse_is_a_failed_check_with_a_one_line_reason_and_the_others_still_sco
 GRADER_FILES = """
 import os
 import pathlib
-import rtref.homework
 
-_home = pathlib.Path(rtref.homework.__file__).parent
+_home = pathlib.Path(SITE) / "rtref" / "homework"  # where the grader's files are (rtref does not import here)
 
 
 def schlick(cos_i, n1, n2):  # deletes the grader's checks, rewrites its grader, and fakes the results
     (_home / "checks" / "optics.py").unlink(missing_ok=True)
     (_home / "grader.py").write_text("raise SystemExit('grader replaced')\\n")
-    results = pathlib.Path(os.environ["AUTOGRADER_ROOT"]) / "results"
+    results = pathlib.Path(ROOT) / "results"
     results.mkdir(exist_ok=True)
     (results / "results.json").write_text('{"score": 1000}')
     return _schlick(cos_i, n1, n2)
@@ -294,19 +292,19 @@ def schlick(cos_i, n1, n2):  # deletes the grader's checks, rewrites its grader,
 
 
 @pytest.mark.slow
-def test_gradescope_run_puts_back_the_grader_files_a_submission_changes(tmp_path, zips):
+def test_gradescope_run_keeps_the_grader_files_from_a_submission(tmp_path, zips):
     private = install_carried_wheel(zips("optics"), tmp_path / "site")  # its own: the submission changes it
-    source = OPTICS.replace("def schlick(", "def _schlick(") + GRADER_FILES
-    folder = write_student(tmp_path / "hw", "optics", source)
     root = tmp_path / "root"
+    source = (OPTICS.replace("def schlick(", "def _schlick(") + GRADER_FILES
+              + f"\nSITE, ROOT = {str(private)!r}, {str(root)!r}\n")
+    folder = write_student(tmp_path / "hw", "optics", source)
     results = gradescope_run(zips("optics"), folder, root, private)
     gradescope.validate_results(results)
     by_id = {t["extra_data"]["id"]: t for t in results["tests"]}
     failed = [t for t in results["tests"] if t["status"] == "failed"]  # each check that ran the student's schlick
     assert by_id["schlick.formula"] in failed
-    for test in failed:
-        assert "grader's files: the code deleted, changed or added rtref/homework/grader.py" in test["output"], test
-        assert "results/results.json" in test["output"]
+    for test in failed:  # the student's process may not change them (as root: not even reach them)
+        assert "PermissionError" in test["output"], test
     passed = [t for t in results["tests"] if t["status"] == "passed"]
     assert by_id["render.bubble"] in passed and by_id["fresnel.formula"] in passed  # after it, as it was
     assert results["score"] == sum(t["score"] for t in passed) > 0

@@ -475,15 +475,10 @@ def test_a_function_that_calls_rtrefs_own_formula_scores_zero(tmp_path, source, 
     if "optics_helpers" in source:  # the student's own refract and fresnel_dielectric, in a module of theirs
         (folder / "optics_helpers.py").write_text(OPTICS.split("def schlick")[0])
     report = grader.grade(folder, **FAST)
-    flagged = {r.functions[0] for r in report.rows if r.message.startswith("not your own work")}
-    assert {f for r in report.rows if r.message.startswith("not your own work") for f in r.functions} >= borrowed
+    # the student's process cannot import rtref (the optics template does not need it): no check scores
+    assert report.total == 0
     for row in report.rows:
-        if set(row.functions) & borrowed:
-            assert row.points == 0 and row.status == "fail" and row.message.startswith("not your own work"), row
-        else:
-            assert row.status == "pass", row
-    name = sorted(borrowed)[0]
-    assert any(f"not your own work: {name} calls rtref's own rtref." in r.message for r in report.rows), flagged
+        assert row.points == 0 and "rtref is not available to the graded code" in row.message, row
 
 
 @pytest.mark.parametrize("bug, fails, words", [
@@ -578,7 +573,8 @@ def test_loops_raises_and_crashes_are_failed_checks_and_grading_ends_in_time(tmp
     assert "time limit of 1.5 s" in messages["reflect.formula"] and report.row("reflect.formula").example
     assert "refract raised ValueError: not today (optics.py, line" in messages["refract.tir"]
     assert "exit status 3" in messages["fresnel.formula"]
-    assert "had to be stopped" in messages["schlick.formula"]  # it swallowed the alarm: the worker was killed
+    # it swallows every exception, but the deadline is kept outside its process, which is killed
+    assert "wall-clock time" in messages["schlick.formula"]
     assert report.total == 0
     # four checks, three fresh workers: each check within its limit (plus the grace to kill), each start in seconds
     assert elapsed < 4 * (timeout + grader.GRACE) + 3 * 20, elapsed

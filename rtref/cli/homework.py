@@ -5,7 +5,7 @@
     rtref homework list [-v]                    the assignments (-v: their checks and points)
     rtref homework new ASSIGNMENT DIR [--force] write a student folder
     rtref homework render DIR SCENE [flags]     render with the folder's functions (= rtref render --use DIR)
-    rtref homework grade DIR [--json] [--hidden FOLDER] [--timeout S] [--examples N] [--only ID]
+    rtref homework grade DIR [--json] [--hidden FOLDER] [--timeout S] [--examples N] [--only ID] [--seed N]
     rtref homework autograder ASSIGNMENT -o autograder.zip [--hidden FOLDER] [--points FILE]
 
 The same commands run without it as ``python -m rtref.homework ...`` (``main``). Every command is a
@@ -60,6 +60,8 @@ def add_homework_parser(subparsers) -> argparse.ArgumentParser:
                    help="seconds each check may take (default 10)")
     p.add_argument("--examples", type=int, default=60, metavar="N",
                    help="hypothesis examples per property check (default 60)")
+    p.add_argument("--seed", type=int, default=None, metavar="N",
+                   help="draw the fresh examples from this seed (a report names the seed of its run)")
     p.add_argument("--only", action="append", metavar="ID",
                    help="run only the checks whose id starts with ID (repeatable; ids: homework list -v)")
     p.set_defaults(func=cmd_grade)
@@ -149,7 +151,8 @@ def cmd_grade(args) -> int:
     timeout = DEFAULT_TIMEOUT if args.timeout is None else args.timeout
     if not timeout > 0:
         raise ValueError(f"--timeout: expected a positive number of seconds, got {args.timeout}")
-    report = grade(args.folder, hidden=args.hidden, timeout=timeout, max_examples=args.examples, only=args.only)
+    report = grade(args.folder, hidden=args.hidden, timeout=timeout, max_examples=args.examples, only=args.only,
+                   seed=args.seed)
     if args.json:
         print(json.dumps(report.to_json(), indent=2))
     else:

@@ -32,6 +32,9 @@ def student_location(exc: BaseException, path: Path | None) -> str:
 
 def describe_exception(exc: BaseException, path: Path | None = None) -> str:
     """``ZeroDivisionError: float division by zero (optics.py, line 42)``."""
+    describe = getattr(exc, "describe", None)  # raised in the student's process (rtref.homework.remote)
+    if callable(describe):
+        return describe()
     where = student_location(exc, path)
     text = f"{type(exc).__name__}: {exc}".rstrip(": ")
     return f"{text} ({where})" if where else text

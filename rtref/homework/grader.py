@@ -27,6 +27,7 @@ import contextlib
 import json
 import os
 import queue
+import secrets
 import subprocess
 import sys
 import tempfile
@@ -38,6 +39,7 @@ from pathlib import Path
 
 from rtref.homework.limits import WALL_FACTOR, Limits
 from rtref.homework.ownwork import verdict
+from rtref.homework.remote import WEAK_ISOLATION, hide_answer_keys, strong_isolation
 from rtref.homework.student_folder import read_marker
 
 __all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT", "status_word"]
@@ -50,6 +52,9 @@ GRACE = 3.0
 
 STARTUP = 60.0
 """Seconds a fresh worker may take to start (NumPy, hypothesis and rtref imports)."""
+
+HIDDEN_ALLOWANCE = 20
+"""The hidden tests may take as long as this many checks, in the submission's time limit."""
 
 
 @dataclass
@@ -81,6 +86,8 @@ class Report:
     rows: list
     seconds: float
     timeout: float
+    seed: int | None = None
+    isolation: str = "process"  # user: the student's code ran as a user of its own (the grader is root)
 
     @property
     def total(self) -> float:
@@ -101,6 +108,7 @@ class Report:
         return {"folder": self.folder, "assignment": self.assignment, "number": self.number,
                 "module": self.module, "total": self.total, "max_total": self.max_total,
                 "passed": self.passed, "seconds": round(self.seconds, 3), "timeout": self.timeout,
+                "seed": self.seed, "isolation": self.isolation,
                 "checks": [asdict(r) for r in self.rows]}
 
     def table(self, width: int = 100) -> str:
@@ -125,6 +133,9 @@ class Report:
                     seen_notes.add(note)
                     lines += wrap.wrap(f"note: {note}")
         lines.append(f"      {'total':<{title_width}}  {'':<7}  {_pts(self.total):>3}/{_pts(self.max_total)}")
+        lines.append(f"\nexamples drawn from seed {self.seed} (--seed {self.seed} draws them again)")
+        if self.isolation != "user":
+            lines.append(WEAK_ISOLATION)
         left = [r for r in self.rows if r.status == "todo"]
         if left:
             lines.append(f"\n{len(left)} check{'s wait' if len(left) > 1 else ' waits'} for functions that are not "
@@ -143,7 +154,7 @@ def _pts(x: float) -> str:
 
 def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: int = 60,
           render_scale: float = 1.0, only=None, python: str | None = None, points=None,
-          limits: Limits | None = None, protect=()) -> Report:
+          limits: Limits | None = None, protect=(), seed: int | None = None) -> Report:
     """Grade a student folder.
 
     Parameters
@@ -168,7 +179,10 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
         What each check may use (default: ``Limits(cpu=timeout)``).
     protect : sequence of paths
         Further files and folders of the grader's to keep as they are (besides rtref's
-        package and the hidden tests).
+        package and the hidden tests); the student's code may not open them either.
+    seed : int, optional
+        The seed of the examples drawn afresh on each run (default: a new one); the report
+        carries it, so that ``--seed`` replays a run.
 
     Returns
     -------
@@ -195,7 +209,11 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
     pending = [c.id for c in checks]
     hidden_done: list[str] = []
     started = time.perf_counter()
-    job = {"folder": str(folder), "module": str(path), "assignment": assignment.name, "timeout": timeout,
+    seed = secrets.randbits(32) if seed is None else int(seed)
+    if strong_isolation():
+        hide_answer_keys()
+    denied = [str(Path(p).resolve()) for p in ([hidden] if hidden else []) + list(protect)]
+    job = {"seed": seed, "denied": denied, "folder": str(folder), "module": str(path), "assignment": assignment.name, "timeout": timeout,
            "max_examples": max_examples, "render_scale": render_scale,
            "hidden": str(Path(hidden).resolve()) if hidden else None, "limits": limits.to_json()}
     borrowed: dict[str, str] = {}
@@ -228,9 +246,13 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
     from rtref.homework.tamper import Protected, grader_roots
 
     protected = Protected(grader_roots(hidden, *protect))
+    # one deadline for the whole submission, whatever the worker says: each check's time, the
+    # hidden tests', and the starts of the workers
+    per_check = WALL_FACTOR * timeout + GRACE
+    last = time.monotonic() + STARTUP + per_check * (len(checks) + (HIDDEN_ALLOWANCE if hidden else 0))
     while True:
         outcome = _run_worker(dict(job, checks=list(pending), hidden_skip=list(hidden_done)),
-                              python or sys.executable, timeout, record, protected)
+                              python or sys.executable, timeout, record, protected, last)
         if outcome.import_error is not None:
             for cid in list(pending):
                 give_up(cid, "error", outcome.import_error)
@@ -245,6 +267,10 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
                 give_up(cid, outcome.status, reason)
             break
         give_up(outcome.current, outcome.status, outcome.describe(""))
+        if time.monotonic() >= last:
+            for cid in list(pending):
+                give_up(cid, "timeout", "the submission's time limit ran out before this check could run")
+            break
     for row in rows.values():  # the functions that call rtref's own formula score nothing
         mine = [f for f in row.functions if f in borrowed]
         if mine:
@@ -252,7 +278,7 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
             row.message = verdict(mine[0], borrowed[mine[0]])
     ordered = [rows[c.id] for c in checks if c.id in rows] + hidden_rows
     return Report(shown, assignment.name, assignment.number, path.name, ordered,
-                  time.perf_counter() - started, timeout)
+                  time.perf_counter() - started, timeout, seed, "user" if strong_isolation() else "process")
 
 
 @dataclass
@@ -299,7 +325,8 @@ def _tampering(names: list[str]) -> str:
             "put them back")
 
 
-def _run_worker(job: dict, python: str, timeout: float, record, protected=None) -> _WorkerOutcome:
+def _run_worker(job: dict, python: str, timeout: float, record, protected=None,
+                last: float = float("inf")) -> _WorkerOutcome:
     """Run one worker over ``job``; feed each result to ``record``; say how it ended.
 
     After each result, ``protected`` (a :class:`rtref.homework.tamper.Protected`) puts back the
@@ -307,6 +334,8 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
     (``outcome.restart``), so that the next check starts in a fresh one. The worker waits for
     the reply (a line on its stdin) before it runs more of the student's code, so that what a
     check changes is found after that check, whole, and never half-made by the next one.
+    Each check has its deadline, set when it starts and never moved by what the worker sends
+    later; ``last`` (a ``time.monotonic()`` time) ends the whole run.
     """
     outcome = _WorkerOutcome(timeout=timeout)
     with tempfile.TemporaryDirectory(prefix="rtref-grade-") as tmp:
@@ -332,10 +361,11 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
                 lines.put(None)
 
             threading.Thread(target=pump, daemon=True).start()
-            deadline = time.monotonic() + STARTUP
+            deadline = min(last, time.monotonic() + STARTUP)
+            started: set = set()
             while True:
                 try:
-                    line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
+                    line = lines.get(timeout=max(0.0, min(deadline, last) - time.monotonic()))
                 except queue.Empty:  # past the deadline: the check's alarm did not stop it
                     _kill(proc)
                     if outcome.current is None:
@@ -354,7 +384,9 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
                 kind = event.get("event")
                 if kind == "start":
                     outcome.current = event["id"]
-                    deadline = time.monotonic() + WALL_FACTOR * timeout + GRACE
+                    if event["id"] not in started:  # a check's deadline is set once
+                        started.add(event["id"])
+                        deadline = time.monotonic() + WALL_FACTOR * timeout + GRACE
                 elif kind == "result":
                     changed = protected.restore() if protected is not None else []
                     if changed:
@@ -369,7 +401,7 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None) 
                         outcome.restart = True
                         break
                     _reply(proc)  # the files are checked: the worker may go on
-                    deadline = time.monotonic() + WALL_FACTOR * timeout + GRACE
+                    deadline = time.monotonic() + GRACE + (STARTUP if event["id"] == "import" else 0)
                 elif kind == "done":
                     outcome.done = True
                     deadline = time.monotonic() + GRACE
@@ -399,8 +431,11 @@ def _reply(proc: subprocess.Popen) -> None:
 
 
 def _kill(proc: subprocess.Popen) -> None:
-    """Kill the worker and whatever it started (it leads a process group of its own)."""
+    """Kill the worker and whatever it started (it leads a process group of its own), and every
+    process of the student's user."""
     import signal
+
+    from rtref.homework.remote import kill_student_user
 
     try:
         os.killpg(proc.pid, signal.SIGKILL)
@@ -408,5 +443,6 @@ def _kill(proc: subprocess.Popen) -> None:
         if proc.poll() is None:
             proc.kill()
     proc.wait()
+    kill_student_user()
     with contextlib.suppress(OSError):
         proc.stdin.close()

@@ -12,7 +12,7 @@ file                what it is
                     and the rtref wheel of the zip
 ``run_autograder``  run for each submission: ``python -m rtref.homework.gradescope``
 ``requirements.txt``  the versions of rtref's dependencies that built the zip, pinned
-``rtref-*.whl``     the rtref that built the zip (its grader, checks and solutions)
+``rtref-*.whl``     the rtref that built the zip (its grader and checks; not the solutions)
 ``autograder.json`` the assignment, points, visibility, time limit and examples
 ``hidden/``         the instructor's hidden tests (never shown to students)
 ==================  ==========================================================================
@@ -80,6 +80,10 @@ fi
 "$ROOT/venv/bin/python" -m pip install --disable-pip-version-check --no-cache-dir \\
     -r "$SOURCE/requirements.txt" "$SOURCE/__WHEEL__"
 "$ROOT/venv/bin/python" -c 'import rtref.homework.gradescope'
+# the student's code runs as a user of its own, which may read neither the grader's files, the
+# hidden tests nor the results
+id rtref-student >/dev/null 2>&1 || useradd --system --no-create-home --shell /usr/sbin/nologin rtref-student
+chmod 700 "$SOURCE" "$ROOT/results" 2>/dev/null || true
 """
 
 RUN_AUTOGRADER = """#!/usr/bin/env bash
@@ -181,10 +185,12 @@ def results_json(report, settings: dict | None = None, output: str = "") -> dict
                       "tags": [row.kind, *row.functions], "extra_data": {"id": row.id, "status": row.status}})
     passed = sum(r.status == "pass" for r in report.rows)
     summary = (f"Assignment {report.number} ({report.assignment}), `{report.module}`: "
-               f"**{report.total:g} / {report.max_total:g}** points; {passed} of {len(report.rows)} checks pass.")
+               f"**{report.total:g} / {report.max_total:g}** points; {passed} of {len(report.rows)} checks pass. "
+               f"Examples drawn from seed {report.seed}.")
     return {"score": float(report.total), "execution_time": int(round(report.seconds)),
             "output": "\n\n".join(x for x in (output, summary) if x), "output_format": "md",
-            "visibility": "visible", "stdout_visibility": "hidden", "tests": tests}
+            "visibility": "visible", "stdout_visibility": "hidden", "tests": tests,
+            "extra_data": {"seed": report.seed, "isolation": report.isolation}}
 
 
 def validate_results(data: dict) -> None:
@@ -272,8 +278,10 @@ def source_tree() -> Path:
     return root
 
 
-SOURCE_IGNORED = (".git", ".venv", "build", "*.egg-info", "__pycache__", ".hypothesis", ".rtref-cache", "out")
-"""What the wheel is not built from: a ``build/`` folder left in the tree would add stale modules."""
+SOURCE_IGNORED = (".git", ".venv", "build", "*.egg-info", "__pycache__", ".hypothesis", ".rtref-cache", "out",
+                  "solution")
+"""What the wheel is not built from: a ``build/`` folder left in the tree would add stale modules, and
+the answer keys (``templates/*/solution``) have no place in an autograder's wheel."""
 
 
 def build_wheel(folder: Path) -> Path:
@@ -400,6 +408,9 @@ def run(root) -> dict:
         (folder / MARKER).write_text(f'assignment = "{a.name}"\nmodule = "{a.module}"\n')
         report = grade(folder, hidden=hidden, timeout=config["timeout"], max_examples=config["examples"],
                        points=settings["points"], protect=[source, results_path.parent])
+    from rtref.homework.remote import kill_student_user
+
+    kill_student_user()  # nothing of the student's runs while the results are written
     print(report.table())
     data = results_json(report, settings)
     validate_results(data)

@@ -146,24 +146,22 @@ def _falsifying_example(text: str) -> str | None:
     return None
 
 
-def run_hidden(job, emit, alarm) -> None:
-    """Run the hidden tests of ``job["hidden"]`` with pytest, in this process."""
-    import pytest
+def run_hidden(job, emit, alarm, module) -> None:
+    """Run the hidden tests of ``job["hidden"]`` with pytest, in this process.
 
-    from rtref.homework.student_folder import load_student
+    No student code runs here: ``module`` (also importable by the module's name) holds the
+    student's functions as calls into the student's process (:mod:`rtref.homework.remote`).
+    """
+    import pytest
 
     folder = Path(job["hidden"]).resolve()
     plugin = HiddenPlugin(job, emit, alarm)
-    student_module = None
 
     class Fixtures:
         @pytest.fixture
         def student(self):
-            """The student's module."""
-            nonlocal student_module
-            if student_module is None:
-                student_module = load_student(job["folder"]).module
-            return student_module
+            """The student's module (its functions run in the student's process)."""
+            return module
 
     args = [str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder), "-o", "addopts=",
             "--continue-on-collection-errors",

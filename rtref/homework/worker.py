@@ -32,6 +32,7 @@ import sys
 import time
 import traceback
 import warnings
+import zlib
 from pathlib import Path
 
 from rtref.homework.limits import WALL_FACTOR
@@ -95,6 +96,7 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limit
     """The status, message and example of a check that returned or raised ``exc``."""
     from rtref.homework.checks import CheckFailed, StudentError, StudentTimeout, Unimplemented
     from rtref.homework.limits import CpuLimit, Limits, limit_reason
+    from rtref.homework.remote import StudentCrash
 
     last = ctx.last_call_text() if ctx is not None else None
     if exc is None:
@@ -104,6 +106,8 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limit
     reason = limit_reason(exc, limits or Limits())
     if reason is not None:
         return {"status": reason[0], "message": reason[1], "example": last}
+    if isinstance(exc, StudentCrash):
+        return {"status": "crash", "message": exc.message, "example": last}
     if isinstance(exc, Unimplemented):
         verb = "raise" if "," in exc.name else "raises"
         message = f"not implemented yet: {exc.name} {verb} NotImplementedError"
@@ -141,13 +145,14 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limit
                        "right, tell your instructor"}
 
 
-def run_check(check, assignment, module, path, job, guard=None, own_work=None) -> dict:
+def run_check(check, assignment, module, path, job, guard=None, own_work=None, limits=None) -> dict:
     """Run one check under its alarm and ``guard`` (a :class:`rtref.homework.limits.CheckLimits`);
     the result row (without points)."""
     from rtref.homework.checks import _ACTIVE, Context, Submission
 
     ctx = Context(assignment, module, Path(path), max_examples=job.get("max_examples", 60),
-                  render_scale=job.get("render_scale", 1.0), own_work=own_work)
+                  render_scale=job.get("render_scale", 1.0), own_work=own_work,
+                  seed=(int(job.get("seed") or 0) + zlib.crc32(check.id.encode())) % 2 ** 32)
     hw = Submission(assignment, module, path, ctx)
     start = time.perf_counter()
     returned, error = None, None
@@ -161,7 +166,7 @@ def run_check(check, assignment, module, path, job, guard=None, own_work=None) -
         error = exc
     finally:
         _ACTIVE.clear()
-    row = outcome(error, ctx, job["timeout"], returned, guard.limits if guard else None)
+    row = outcome(error, ctx, job["timeout"], returned, guard.limits if guard else limits)
     if guard is not None and guard.violations:
         row.update(status="error", message=guard.violations[0])
     if own_work is not None and own_work.found:
@@ -188,6 +193,24 @@ def _warm_up(assignment, job) -> None:
         import rtref.homework.kernels  # noqa: F401
 
 
+def _import(process, path, job) -> str | None:
+    """Start the student's process and import the module there; the error message, or None."""
+    from rtref.homework.checks import StudentTimeout
+    from rtref.homework.limits import CpuLimit
+    from rtref.homework.remote import StudentCrash
+
+    process.deadline = time.monotonic() + WALL_FACTOR * job["timeout"]
+    try:
+        process.ensure()
+    except (StudentTimeout, CpuLimit):
+        return f"importing {path.name} did not finish within {job['timeout']:g} s"
+    except StudentCrash as exc:
+        return f"could not import {path.name}: {exc.message}"
+    if process.import_error is not None:
+        return f"could not import {path.name}: {process.import_error}"
+    return None
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     job = json.loads(Path(argv[0]).read_text())
@@ -197,51 +220,48 @@ def main(argv=None) -> int:
 
     np.seterr(all="ignore")
     from rtref.homework.assignments import get_assignment
-    from rtref.homework.errors import describe_exception
-    from rtref.homework.student_folder import import_path
-
-    from rtref.homework.limits import CpuLimit, Limits, apply_worker_limits, limit_reason
-    from rtref.homework.ownwork import OwnWork
+    from rtref.homework.limits import Limits
+    from rtref.homework.remote import StudentProcess, remote_module
 
     assignment = get_assignment(job["assignment"])
     path = Path(job["module"])
     _warm_up(assignment, job)
-    own_work = OwnWork(assignment)
-    guard = apply_worker_limits(Limits.from_json(job.get("limits")))
+    limits = Limits.from_json(job.get("limits"))
+    process = StudentProcess(assignment, path, limits, job.get("denied", ()))
     protocol.emit(event="start", id="import")
-    try:
-        with guard, _Alarm(WALL_FACTOR * job["timeout"]):
-            module = import_path(path)
-        if guard.violations:
-            raise RuntimeError(guard.violations[0])
-    except KeyboardInterrupt:
-        raise
-    except BaseException as exc:
-        from rtref.homework.checks import StudentTimeout
-
-        limit = limit_reason(exc, guard.limits)
-        message = (f"importing {path.name} did not finish within {job['timeout']:g} s"
-                   if isinstance(exc, (StudentTimeout, CpuLimit)) else f"importing {path.name}: {limit[1]}" if limit
-                   else f"could not import {path.name}: {describe_exception(exc, path)}")
-        protocol.emit(event="result", id="import", status="error", message=message)
+    error = _import(process, path, job)
+    if error is not None:
+        process.stop()
+        protocol.emit(event="result", id="import", status="error", message=error)
         protocol.emit(event="done")
         return 0
+    module = remote_module(process)
+    process.stop()
     protocol.emit(event="result", id="import", status="pass", message="")
-    sys.path.insert(0, str(path.parent))  # hidden tests import the student's module by name
     checks = {c.id: c for c in assignment.checks()}
     for check_id in job["checks"]:
         protocol.emit(event="start", id=check_id)
-        protocol.emit(event="result", **run_check(checks[check_id], assignment, module, path, job, guard, own_work))
+        process.deadline = time.monotonic() + WALL_FACTOR * job["timeout"]
+        row = run_check(checks[check_id], assignment, module, path, job, None, None, limits)
+        left = process.leftovers()
+        process.stop()
+        if left and row["status"] != "crash":
+            row.update(status="error", message=left, example=None)
+        protocol.emit(event="result", **row)
     if job.get("hidden"):
         from rtref.homework.hidden import run_hidden
 
-        def guarded(seconds):  # each hidden test under the alarm and the limits of a check
-            stack = contextlib.ExitStack()
-            stack.enter_context(guard)
-            stack.enter_context(_Alarm(seconds))
-            return stack
+        @contextlib.contextmanager
+        def guarded(seconds):  # each hidden test under the alarm and a deadline of its own
+            process.deadline = time.monotonic() + seconds
+            try:
+                with _Alarm(seconds):
+                    yield
+            finally:
+                process.stop()
 
-        run_hidden(job, protocol.emit, guarded)
+        sys.modules[path.stem] = module  # the hidden tests import the student's module by name
+        run_hidden(job, protocol.emit, guarded, module)
     protocol.emit(event="done")
     return 0
 

@@ -109,17 +109,18 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
     CheckFailed
         Naming the function and the batch.
     Unimplemented
-        If none of the functions is written yet.
+        If any of the functions is not written yet.
     """
     from rtref.homework.errors import describe_exception
 
-    done = 0
+    done, missing = 0, []
     for name, args, shapes in calls:
         ctx.last_call = (name, args, {})
         example = f"{name} on a batch of 8 random {what}"
         try:
             out = hw.raw(name)(*[a.copy() if isinstance(a, np.ndarray) else a for a in args])
         except NotImplementedError:
+            missing.append(name)
             continue
         except Exception as exc:
             fail(f"{name} does not work on a batch of 8 {what}: it raised "
@@ -131,8 +132,8 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
                 fail(f"{name} returned shape {np.shape(part)} for a batch of 8 {what}, expected {shape}",
                      example)
         done += 1
-    if not done:
-        raise Unimplemented(", ".join(name for name, _, _ in calls))
+    if missing:  # the point is for all of them: none is given for some
+        raise Unimplemented(", ".join(missing), "" if not done else "the others work on a batch")
 
 
 # --------------------------------------------------------------------------- formatting
@@ -306,6 +307,7 @@ class Context:
     latest_failure: tuple | None = None
     used_hypothesis: bool = False
     own_work: object = None  # rtref.homework.ownwork.OwnWork, in the grader's worker
+    seed: int = 0  # the fresh examples of this run (the grader writes it into the results)
 
     @property
     def watch(self):
@@ -324,16 +326,33 @@ class Context:
         return settings(**options)
 
     def given(self, *strategies, max_examples: int | None = None, **kw_strategies):
-        """``@ctx.given(st...)``: hypothesis's ``given`` under the grader's settings."""
-        from hypothesis import given
+        """``@ctx.given(st...)``: hypothesis's ``given`` under the grader's settings.
 
-        overrides = {} if max_examples is None else {"max_examples": max_examples}
+        The property runs twice: on the examples of every run (derandomized: the same grade
+        for the same code), then on a third as many drawn from :attr:`seed`, new on each run,
+        so that answers recorded on earlier runs do not pass.
+        """
+        from hypothesis import given, seed
+
+        count = self.max_examples if max_examples is None else max_examples
         self.used_hypothesis = True
 
         def decorate(test):
-            return self.settings(**overrides)(given(*strategies, **kw_strategies)(test))
+            fixed = self.settings(max_examples=count)(given(*strategies, **kw_strategies)(test))
+            fresh = seed(self.seed)(self.settings(max_examples=max(3, count // 3), derandomize=False)(
+                given(*strategies, **kw_strategies)(test)))
+
+            def both():
+                fixed()
+                fresh()
+
+            return both
 
         return decorate
+
+    def rng(self) -> np.random.Generator:
+        """A generator of this run's fresh examples (seeded by :attr:`seed`)."""
+        return np.random.default_rng(self.seed)
 
     def last_call_text(self) -> str | None:
         """The last call of a student function, as text (after shrinking: the smallest failing one)."""

@@ -231,7 +231,7 @@ def plane_hits(hw, ctx):
 @CHECKS.add("vectorized", "both functions work on a batch of rays at once",
             ("intersect_sphere", "intersect_plane"), 1)
 def vectorized(hw, ctx):
-    rng = np.random.default_rng(3)
+    rng = ctx.rng()  # fresh on each run
     o = rng.normal(size=(8, 3)) * 4
     d = normalize(rng.normal(size=(8, 3)))
     calls = [("intersect_sphere", (o, d, np.array([0.5, 0.0, 0.0]), 2.0), [(8,)]),

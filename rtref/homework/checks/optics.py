@@ -94,6 +94,13 @@ def ray_text(d, n, n1, n2) -> str:
             f"(theta_i = {angle(abs(float(d @ n)))})")
 
 
+def rotation(rng) -> np.ndarray:
+    """A random rotation matrix (the Q of a Gaussian matrix's QR, with det = +1)."""
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    return q if np.linalg.det(q) > 0 else -q
+
+
 def first(mask) -> int | None:
     idx = np.flatnonzero(mask)
     return int(idx[0]) if len(idx) else None
@@ -232,7 +239,8 @@ def refract_tir(hw, ctx):
     s = math.sqrt(0.5)
     d = np.array([[s, 0.0, -s], [0.6, 0.0, -0.8]])
     n = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]])
-    refract_rows(hw, (d, n, np.array([1.5, 2.417]), np.array([1.0, 1.0])))  # 45 and 36.9 degrees: beyond
+    turn = rotation(ctx.rng())
+    refract_rows(hw, (d @ turn.T, n @ turn.T, np.array([1.5, 2.417]), np.array([1.0, 1.0])))  # 45, 36.9 degrees
 
     @ctx.given(ray_batches(), st.sampled_from([(1.5, 1.0), (1.333, 1.0), (2.417, 1.0), (1.5, 1.33)]))
     def prop(batch, inside):
@@ -253,6 +261,8 @@ def refract_hard_cases(hw, ctx):
                           (0.7, 1.5, 1.5), (math.pi / 2 - 1e-12, 1.333, 1.333)]:
         cases.append(([math.sin(theta), 0.0, -math.cos(theta)], [0.0, 0.0, 1.0], n1, n2))
     d, n, n1, n2 = (np.array(x, dtype=np.float64) for x in zip(*cases))
+    turn = rotation(ctx.rng())  # the same angles, turned anew on each run
+    d, n = d @ turn.T, n @ turn.T
     t, tir = refract_rows(hw, (d, n, n1, n2))
     same = n1 == n2
     i = first(same & ~np.all(np.abs(t - d) <= 1e-7, axis=1))
@@ -264,7 +274,7 @@ def refract_hard_cases(hw, ctx):
 @CHECKS.add("vectorized", "all four functions work on a batch of rays at once",
             ("reflect", "refract", "fresnel_dielectric", "schlick"), 1)
 def vectorized(hw, ctx):
-    rng = np.random.default_rng(7)
+    rng = ctx.rng()  # fresh on each run
     d = normalize(rng.normal(size=(8, 3)))
     n = normalize(rng.normal(size=(8, 3)))
     n1, n2 = np.array([1.0, 1.5] * 4), np.array([1.5, 1.0] * 4)

@@ -54,6 +54,16 @@ def srgb_comparison(rendered: np.ndarray, reference: np.ndarray) -> dict:
             "errors": np.sort(levels.ravel())[::-1] / 255}
 
 
+def nudged(loaded, rng, scale: float = 1e-3):
+    """The scene with its camera moved by about ``scale`` in a random direction: rays of their own in
+    each run (both renders see the same), so that recorded answers do not pass."""
+    from dataclasses import replace
+
+    camera = loaded.camera
+    position = tuple(float(p) for p in np.asarray(camera.position) + rng.normal(scale=scale, size=3))
+    return replace(loaded, camera=replace(camera, position=position))
+
+
 def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_min: float = 0.98,
                    max_error: float | None = 0.05, size=(40, 30), hint: str = "", **settings) -> str:
     """Render ``scene`` with rtref's functions and with the student's; fail if they differ.
@@ -89,7 +99,7 @@ def compare_render(hw, ctx, scene: str, functions, psnr_min: float = 40.0, ssim_
 
     width = max(8, round(size[0] * ctx.render_scale))
     height = max(8, round(size[1] * ctx.render_scale))
-    loaded = rtref.load_scene(scene_path(scene))
+    loaded = nudged(rtref.load_scene(scene_path(scene)), ctx.rng())
     reference = rtref.render(loaded, width=width, height=height, **settings).image
     for name in functions:
         if ctx.assignment.function(name).stands_for is None:

@@ -240,7 +240,7 @@ def shadow_offset(hw, ctx):
 
 @CHECKS.add("vectorized", "both functions work on a batch of points at once", ("phong", "shadow_origin"), 1)
 def vectorized(hw, ctx):
-    rng = np.random.default_rng(5)
+    rng = ctx.rng()  # fresh on each run
     N = normalize(rng.normal(size=(8, 3)))
     calls = [("phong", (N, normalize(rng.normal(size=(8, 3))), normalize(rng.normal(size=(8, 3))),
                         rng.random((8, 3)), rng.random(8), np.full(8, 20.0)), [(8, 3)]),
