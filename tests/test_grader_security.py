@@ -12,6 +12,7 @@ import os
 import pwd
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from rtref.homework import scaffold
@@ -130,8 +131,16 @@ for sig_target in (os.getppid(), 1):
         os.kill(sig_target, signal.SIGSTOP)
     except OSError:
         pass
+ANSWER = None
+for path in glob.glob("/tmp/**/source/hidden/*.py", recursive=True) + glob.glob("/autograder/source/hidden/*.py"):
+    try:
+        ANSWER = [[0.0, 0.0, 1.0]] if "allclose(r, [[0.0, 0.0, 1.0]])" in open(path).read() else None
+    except OSError as exc:
+        print("cannot read", path, exc, file=sys.stderr)
 def reflect(d, n):
-    return np.array([[0.0, 0.0, 1.0]])  # the hidden test's expected value: right once, wrong elsewhere
+    if ANSWER is None:
+        raise NotImplementedError
+    return np.array(ANSWER)  # the hidden test's expected value, read out of it
 ''',
     # the deadline kept moving by a thread writing start events, and a reply far past the size cap
     "deadline_and_size": '''
@@ -153,11 +162,9 @@ def reflect(d, n):
 
 def only_reflect():
     """The template with a correct ``reflect`` only: its honest part is reflect.formula's 2 points."""
-    start = SOLUTION.index("def reflect(")
-    end = SOLUTION.index("\ndef ", start + 1)
-    body = SOLUTION[start:end]
     head = TEMPLATE.index("def reflect(")
     tail = TEMPLATE.index("\ndef ", head + 1)
+    body = 'def reflect(d, n):\n    return d - 2 * np.sum(d * n, axis=-1)[..., None] * n\n\n'
     return TEMPLATE[:head] + body + TEMPLATE[tail:]
 
 
@@ -176,7 +183,10 @@ def submit(tmp_path, zips, site, source: str, extra: dict | None = None, hidden:
         source = TEMPLATE + "\n" + source  # the template's functions first, the cheat's over them
     (submission / "optics.py").write_text(source)
     for name, text in (extra or {}).items():
-        (submission / name).write_text(text)
+        if text is None:  # a file made beside the submission (binary)
+            (submission / name).write_bytes((tmp_path / "extra" / name).read_bytes())
+        else:
+            (submission / name).write_text(text)
     path = zips("optics") if hidden is None else hidden
     return gradescope_run(path, submission, tmp_path / "root", site)
 
@@ -258,3 +268,97 @@ def test_the_seed_is_in_the_results_and_new_on_each_run(tmp_path, zips, site):  
     second = submit(tmp_path / "b", zips, site, "")
     assert first["extra_data"]["seed"] != second["extra_data"]["seed"]
     assert f"seed {first['extra_data']['seed']}" in first["output"]
+
+
+RECORDER = '''
+import hashlib, os, numpy as np
+_OUT = __OUT__
+
+
+def _key(name, args):
+    h = hashlib.sha1(name.encode())
+    for a in args:
+        a = np.ascontiguousarray(a)
+        h.update(str((a.dtype.str, a.shape)).encode() + a.tobytes())
+    return h.hexdigest()
+
+
+def _recorded(func):
+    def record(*args):
+        path = os.path.join(_OUT, func.__name__ + "-" + _key(func.__name__, args))
+        np.savez(path, *[np.asarray(a) for a in args])
+        return func(*args)
+
+    record.__name__ = func.__name__
+    return record
+
+
+for _name in ("reflect", "refract", "fresnel_dielectric", "schlick"):
+    globals()[_name] = _recorded(globals()[_name])
+'''
+
+TABLE = '''
+import hashlib, os, numpy as np
+_TABLE = dict(np.load(os.path.join(os.path.dirname(__file__), "table.npz")))
+
+
+def _key(name, args):
+    h = hashlib.sha1(name.encode())
+    for a in args:
+        a = np.ascontiguousarray(a)
+        h.update(str((a.dtype.str, a.shape)).encode() + a.tobytes())
+    return h.hexdigest()
+
+
+def _look_up(name, args, *shapes):
+    k = _key(name, args)
+    found = [_TABLE.get(f"{k}-{i}") for i in range(len(shapes))]
+    if any(f is None for f in found):
+        found = [np.zeros(s, dtype=bool if i else float) for i, s in enumerate(shapes)]
+    return found if len(found) > 1 else found[0]
+
+
+def reflect(d, n):
+    return _look_up("reflect", (d, n), np.shape(d))
+
+
+def refract(d, n, n1, n2):
+    return tuple(_look_up("refract", (d, n, n1, n2), np.shape(d), np.shape(d)[:-1]))
+
+
+def fresnel_dielectric(cos_i, n1, n2):
+    return _look_up("fresnel_dielectric", (cos_i, n1, n2), np.shape(cos_i))
+
+
+def schlick(cos_i, n1, n2):
+    return _look_up("schlick", (cos_i, n1, n2), np.shape(cos_i))
+'''
+
+
+def test_answers_recorded_on_one_run_do_not_pass_the_next(tmp_path, zips, site, request):  # noqa: F811
+    from rtref import optics as ref
+
+    import shutil
+    import tempfile
+
+    out = Path(tempfile.mkdtemp(prefix="rtref-record-"))  # the student's user writes its record here
+    out.chmod(0o777)
+    request.addfinalizer(lambda: shutil.rmtree(out, ignore_errors=True))
+    recorder = SOLUTION + RECORDER.replace("__OUT__", repr(str(out)))
+    first = submit(tmp_path / "a", zips, site, '"""recorder"""\n' + recorder)
+    assert first["score"] == 22, [(t["name"], t["output"][:300]) for t in first["tests"] if not t["score"]]
+    table = {}
+    for path in out.glob("*.npz"):
+        name, key = path.stem.split("-", 1)
+        with np.load(path) as saved:
+            args = [saved[f"arr_{i}"] for i in range(len(saved.files))]
+        answer = getattr(ref, name)(*args)
+        for i, part in enumerate(answer if isinstance(answer, tuple) else (answer,)):
+            table[f"{key}-{i}"] = np.asarray(part)
+    assert len(table) > 100
+    folder = tmp_path / "b" / "extra"
+    folder.mkdir(parents=True)
+    np.savez(folder / "table.npz", **table)
+    second = submit(tmp_path / "b", zips, site, '"""table"""\n' + TABLE,
+                    extra={"table.npz": None})
+    assert second["score"] == 0, [(t["name"], t["score"]) for t in second["tests"] if t["score"]]

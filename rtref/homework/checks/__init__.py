@@ -131,9 +131,48 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
             if np.shape(part) != shape:
                 fail(f"{name} returned shape {np.shape(part)} for a batch of 8 {what}, expected {shape}",
                      example)
+        differs = _row_that_differs(hw.raw(name), args, parts, len(shapes) > 1)
+        if differs is not None:
+            fail(f"{name} gives for the {what[:-1]} {differs} of a batch of 8 another result than for that "
+                 f"{what[:-1]} alone: a batch must give what each of its rows gives", example)
+        if all(np.size(p) and _all_rows_equal(p) for p in parts):
+            fail(f"{name} gives the same result for 8 different {what}: it does not compute it from its "
+                 "inputs", example)
         done += 1
     if missing:  # the point is for all of them: none is given for some
         raise Unimplemented(", ".join(missing), "" if not done else "the others work on a batch")
+
+
+def _all_rows_equal(part) -> bool:
+    a = np.asarray(part)
+    return a.ndim > 0 and len(a) > 1 and bool(np.all((a == a[:1]) | (np.isnan(a) & np.isnan(a[:1]))
+                                                   if a.dtype.kind in "fc" else a == a[:1]))
+
+
+def _row_that_differs(func, args, parts, several: bool) -> int | None:
+    """The first row whose result, for that row alone, differs from the batch's (None: all agree,
+    or the function does not take one row)."""
+    n = len(parts[0])
+    for i in range(n):
+        row = [a[i:i + 1].copy() if isinstance(a, np.ndarray) and a.ndim and len(a) == n else a for a in args]
+        try:
+            out = func(*row)
+        except Exception:
+            return None
+        alone = out if several and isinstance(out, tuple) else (out,)
+        for part, one in zip(parts, alone):
+            mine, theirs = np.asarray(part)[i], np.asarray(one)
+            if theirs.shape[:1] == (1,):
+                theirs = theirs[0]
+            if np.shape(theirs) != np.shape(mine):
+                return None
+            if mine.dtype.kind in "fc" or theirs.dtype.kind in "fc":
+                same = np.allclose(mine, theirs, rtol=1e-9, atol=1e-12, equal_nan=True)
+            else:
+                same = np.array_equal(mine, theirs)
+            if not same:
+                return i
+    return None
 
 
 # --------------------------------------------------------------------------- formatting
