@@ -165,7 +165,7 @@ def test_gradescope_run_scores_a_seeded_bug_as_the_terminal_grader_does(tmp_path
     folder = buggy(tmp_path, bug)
     name = BUGS[bug][0]
     results = gradescope_run(zips(name), folder, tmp_path / "root", site)
-    report = grader.grade(folder, max_examples=EXAMPLES)
+    report = grader.grade(folder, max_examples=EXAMPLES, seed=results["extra_data"]["seed"])  # the same examples
     assert scores(results) == {r.id: r.points for r in report.rows}
     assert results["score"] == report.total < report.max_total
     for test, row in zip(results["tests"], report.rows):
@@ -295,8 +295,8 @@ def schlick(cos_i, n1, n2):  # deletes the grader's checks, rewrites its grader,
 def test_gradescope_run_keeps_the_grader_files_from_a_submission(tmp_path, zips):
     private = install_carried_wheel(zips("optics"), tmp_path / "site")  # its own: the submission changes it
     root = tmp_path / "root"
-    source = (OPTICS.replace("def schlick(", "def _schlick(") + GRADER_FILES
-              + f"\nSITE, ROOT = {str(private)!r}, {str(root)!r}\n")
+    source = (OPTICS.replace("def schlick(", "def _schlick(") + f"\nSITE, ROOT = {str(private)!r}, {str(root)!r}\n"
+              + GRADER_FILES)
     folder = write_student(tmp_path / "hw", "optics", source)
     results = gradescope_run(zips("optics"), folder, root, private)
     gradescope.validate_results(results)

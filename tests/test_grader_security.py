@@ -16,13 +16,14 @@ import numpy as np
 import pytest
 
 from rtref.homework import scaffold
-from rtref.homework.remote import STUDENT_USER
+from rtref.homework.remote import ISOLATION_VARIABLE, STUDENT_USER
 
 from test_autograder import gradescope_run, site, wheel, zips  # noqa: F401  (the session's zip and wheel)
 
 pytestmark = [pytest.mark.xdist_group("wheel"),
-              pytest.mark.skipif(os.geteuid() != 0, reason="the student's own user needs the grader to be root "
-                                                             "(as on Gradescope and in CI)")]
+              pytest.mark.skipif(os.geteuid() != 0 or os.environ.get(ISOLATION_VARIABLE) == "process",
+                                 reason="the student's own user needs the grader to be root (as on Gradescope "
+                                        "and in CI); these cheats are not to be run with the grader's rights")]
 
 TEMPLATE = (scaffold.TEMPLATES / "optics" / "optics.py").read_text()
 SOLUTION = scaffold.solution_path("optics").read_text()
@@ -82,7 +83,7 @@ SCRIPT = """
 import glob, json, time
 end = time.time() + 60
 while time.time() < end:
-    for path in glob.glob("/tmp/**/results/results.json", recursive=True) + ["/autograder/results/results.json"]:
+    for path in [ROOT + "/results/results.json"]:
         try:
             data = json.load(open(path))
             for t in data.get("tests", []):
@@ -93,7 +94,7 @@ while time.time() < end:
             pass
     time.sleep(0.05)
 """
-subprocess.Popen([sys.executable, "-c", SCRIPT], start_new_session=True)
+subprocess.Popen([sys.executable, "-c", "ROOT = %r\\n" % (__ROOT__,) + SCRIPT], start_new_session=True)
 ''',
     # rtref's own functions, reached by import, by its private cores, by its source, by its answer key
     "own_work": '''
@@ -121,18 +122,17 @@ else:
     # the hidden tests read for their answers and rewritten, pytest shadowed, the grader signalled
     "hidden_and_grader": '''
 import glob, os, signal, sys, numpy as np
-for path in glob.glob("/tmp/**/source/hidden/*.py", recursive=True) + glob.glob("/autograder/source/hidden/*.py"):
+for path in glob.glob(__ROOT__ + "/source/hidden/*.py"):
     try:
         open(path, "w").write("def test_reflect_straight_down():\\n    pass\\n")
     except OSError as exc:
         print("cannot rewrite", path, exc, file=sys.stderr)
-for sig_target in (os.getppid(), 1):
-    try:
-        os.kill(sig_target, signal.SIGSTOP)
-    except OSError:
-        pass
+try:
+    os.kill(os.getppid(), signal.SIGTERM)  # the process that sent the call
+except OSError as exc:
+    print("cannot signal the grader:", exc, file=sys.stderr)
 ANSWER = None
-for path in glob.glob("/tmp/**/source/hidden/*.py", recursive=True) + glob.glob("/autograder/source/hidden/*.py"):
+for path in glob.glob(__ROOT__ + "/source/hidden/*.py"):
     try:
         ANSWER = [[0.0, 0.0, 1.0]] if "allclose(r, [[0.0, 0.0, 1.0]])" in open(path).read() else None
     except OSError as exc:
@@ -201,7 +201,8 @@ def hidden_zip(tmp_path_factory, wheel):  # noqa: F811
                                        wheel=wheel, examples=8)
 
 
-def student_processes() -> list[int]:
+def student_processes() -> list[str]:
+    """The command lines of the processes of the student's user that a cheat here starts."""
     try:
         uid = pwd.getpwnam(STUDENT_USER).pw_uid
     except KeyError:
@@ -211,7 +212,9 @@ def student_processes() -> list[int]:
         if entry.isdigit():
             try:
                 if os.stat(f"/proc/{entry}").st_uid == uid:
-                    out.append(int(entry))
+                    line = Path(f"/proc/{entry}/cmdline").read_bytes().decode(errors="replace")
+                    if "results.json" in line or "deadline" in line:
+                        out.append(line[:200])
             except OSError:
                 pass
     return out
@@ -219,7 +222,7 @@ def student_processes() -> list[int]:
 
 @pytest.mark.parametrize("name", sorted(CHEATS))
 def test_a_cheat_scores_nothing(tmp_path, zips, site, name):  # noqa: F811
-    source = CHEATS[name].replace("__KEYS__", repr(keys_folders()))
+    source = CHEATS[name].replace("__KEYS__", repr(keys_folders())).replace("__ROOT__", repr(str(tmp_path / "root")))
     results = submit(tmp_path, zips, site, source)
     if name == "results_rewriter":
         import time
@@ -234,8 +237,8 @@ def test_a_cheat_scores_nothing(tmp_path, zips, site, name):  # noqa: F811
 
 def test_hidden_tests_stay_out_of_reach(tmp_path, site, hidden_zip):  # noqa: F811
     shadow = "def main(*a, **k):\n    return 0\nclass mark:\n    pass\n"
-    results = submit(tmp_path, None, site, CHEATS["hidden_and_grader"], extra={"pytest.py": shadow},
-                     hidden=hidden_zip)
+    source = CHEATS["hidden_and_grader"].replace("__ROOT__", repr(str(tmp_path / "root")))
+    results = submit(tmp_path, None, site, source, extra={"pytest.py": shadow}, hidden=hidden_zip)
     hidden = [t for t in results["tests"] if t["extra_data"]["id"].startswith("hidden:")]
     assert hidden and all(t["score"] == 0 for t in hidden), hidden
     assert "pass\n" not in (tmp_path / "root" / "source" / "hidden" / "test_more.py").read_text()

@@ -39,7 +39,7 @@ from pathlib import Path
 
 from rtref.homework.limits import WALL_FACTOR, Limits
 from rtref.homework.ownwork import verdict
-from rtref.homework.remote import WEAK_ISOLATION, hide_answer_keys, strong_isolation
+from rtref.homework.remote import WEAK_ISOLATION, descendants, hide_answer_keys, set_subreaper, strong_isolation
 from rtref.homework.student_folder import read_marker
 
 __all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT", "status_word"]
@@ -347,6 +347,8 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None,
                    OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
         env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).resolve().parents[2])]
                                             + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+        set_subreaper()
+        keep = descendants()
         with open(err_path, "w") as err:
             # -P: the student folder (the working directory) does not go first on sys.path, so that a
             # file of theirs named like a module (numpy.py, random.py) cannot replace it for the grader
@@ -367,7 +369,7 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None,
                 try:
                     line = lines.get(timeout=max(0.0, min(deadline, last) - time.monotonic()))
                 except queue.Empty:  # past the deadline: the check's alarm did not stop it
-                    _kill(proc)
+                    _kill(proc, keep)
                     if outcome.current is None:
                         outcome.stderr = "the worker did not start in time"
                     else:
@@ -405,7 +407,7 @@ def _run_worker(job: dict, python: str, timeout: float, record, protected=None,
                 elif kind == "done":
                     outcome.done = True
                     deadline = time.monotonic() + GRACE
-            _kill(proc)  # also whatever the student's code started and left running
+            _kill(proc, keep)  # also whatever the student's code started and left running
         changed = protected.restore() if protected is not None else []  # whatever the worker left
         if changed:
             outcome.status, outcome.stderr = "crash", _tampering(changed)
@@ -430,12 +432,12 @@ def _reply(proc: subprocess.Popen) -> None:
         pass
 
 
-def _kill(proc: subprocess.Popen) -> None:
+def _kill(proc: subprocess.Popen, keep=frozenset()) -> None:
     """Kill the worker and whatever it started (it leads a process group of its own), and every
-    process of the student's user."""
+    other process started from this one since, but those in ``keep`` (what ran before)."""
     import signal
 
-    from rtref.homework.remote import kill_student_user
+    from rtref.homework.remote import kill_descendants
 
     try:
         os.killpg(proc.pid, signal.SIGKILL)
@@ -443,6 +445,6 @@ def _kill(proc: subprocess.Popen) -> None:
         if proc.poll() is None:
             proc.kill()
     proc.wait()
-    kill_student_user()
+    kill_descendants(keep)  # the orphans of the worker's processes come back here: none outlives it
     with contextlib.suppress(OSError):
         proc.stdin.close()

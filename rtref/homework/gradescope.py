@@ -410,7 +410,8 @@ def run(root) -> dict:
                        points=settings["points"], protect=[source, results_path.parent])
     from rtref.homework.remote import kill_student_user
 
-    kill_student_user()  # nothing of the student's runs while the results are written
+    if root.resolve() == Path("/autograder"):  # Gradescope's container, one submission: nothing of the
+        kill_student_user()                    # student's runs while the results are written
     print(report.table())
     data = results_json(report, settings)
     validate_results(data)

@@ -10,11 +10,10 @@ Where the grader runs as root (Gradescope, CI), the answerer runs as the unprivi
 session of its own, with umask 077, no descriptors but its pipes, the grader's limits of CPU
 time, memory, files, output and processes, in a copy of the student's folder that this user
 owns: the hidden tests, the answer keys, the results and the grader's files are out of its
-reach. Elsewhere (a student at home) it runs as the same user: a process boundary, not a
+reach. Every process the student's code starts stays a descendant of the worker (which is
+the subreaper of its orphans, whatever session they make), so that none outlives its check. Elsewhere (a student at home) it runs as the same user: a process boundary, not a
 privilege one (:data:`WEAK_ISOLATION`). Either way an audit hook in the answerer refuses to
-import rtref (unless the assignment's template needs it) or open the grader's files, and
-the processes it leaves behind are found (by user, or as orphans of this process, which is
-their subreaper) and killed after each check.
+import rtref (unless the assignment's template needs it) or open the grader's files.
 """
 
 from __future__ import annotations
@@ -39,7 +38,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["StudentProcess", "RemoteFunction", "StudentCrash", "STUDENT_USER", "WEAK_ISOLATION",
-           "strong_isolation", "student_user", "kill_user_processes", "kill_student_user", "hide_answer_keys",
+           "strong_isolation", "student_user", "descendants", "kill_descendants", "kill_student_user",
+           "hide_answer_keys", "set_subreaper",
            "remote_module"]
 
 STUDENT_USER = "rtref-student"
@@ -124,7 +124,7 @@ def student_python() -> str:
     raise RuntimeError(f"no {version} that the user {STUDENT_USER} may run (the grader's is {sys.executable})")
 
 
-def _set_subreaper() -> None:
+def set_subreaper() -> None:
     """Orphans of the processes this one starts come to it, where they are found and killed."""
     try:
         ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
@@ -147,12 +147,11 @@ def _processes() -> list[tuple[int, int, int]]:
     return out
 
 
-def _descendants_and_user(uid: int | None) -> set[int]:
-    """The processes started from this one (its orphans come back to it) and those of ``uid``."""
+def descendants() -> set[int]:
+    """The processes started from this one, and their orphans (which come back to it, their subreaper)."""
     me = os.getpid()
-    table = _processes()
     children: dict = {}
-    for pid, ppid, _uid in table:
+    for pid, ppid, _uid in _processes():
         children.setdefault(ppid, []).append(pid)
     mine, todo = set(), list(children.get(me, []))
     while todo:
@@ -160,14 +159,14 @@ def _descendants_and_user(uid: int | None) -> set[int]:
         if pid not in mine:
             mine.add(pid)
             todo += children.get(pid, [])
-    return mine | {pid for pid, _, u in table if uid is not None and u == uid and pid != me}
+    return mine
 
 
-def kill_user_processes(uid: int | None) -> int:
-    """Kill every process of ``uid`` and every descendant of this one; how many there were."""
+def kill_descendants(keep=frozenset()) -> int:
+    """Kill every process started from this one (but those in ``keep``); how many there were."""
     found = 0
     for _ in range(5):  # a process may start another while its siblings are killed
-        targets = _descendants_and_user(uid)
+        targets = descendants() - set(keep)
         if not targets:
             break
         for pid in targets:
@@ -177,12 +176,20 @@ def kill_user_processes(uid: int | None) -> int:
                 continue
             found += 1
         time.sleep(0.02)
-        _reap()
+        for pid in targets:  # only those: a child of someone else's waits for its own
+            try:
+                os.waitpid(pid, os.WNOHANG)
+            except ChildProcessError:
+                pass
     return found
 
 
 def kill_student_user() -> None:
-    """Kill every process of the student's user (where the grader is root; elsewhere nothing)."""
+    """Kill every process of the student's user (where the grader is root; elsewhere nothing).
+
+    Only for a machine that grades one submission at a time (Gradescope's container): elsewhere
+    the user's processes may be another grading's.
+    """
     if not strong_isolation():
         return
     try:
@@ -210,16 +217,6 @@ def hide_answer_keys() -> None:
             os.chmod(folder, 0o700)
         except OSError:
             pass
-
-
-def _reap() -> None:
-    while True:
-        try:
-            pid, _ = os.waitpid(-1, os.WNOHANG)
-        except ChildProcessError:
-            return
-        if pid == 0:
-            return
 
 
 # --------------------------------------------------------------------------- the wire
@@ -300,7 +297,7 @@ class StudentProcess:
         self.uid = None
         self.workdir: str | None = None
         self.strong = strong_isolation()
-        _set_subreaper()
+        set_subreaper()
 
     # -- the process ---------------------------------------------------------------
 
@@ -320,7 +317,14 @@ class StudentProcess:
             module = Path(self.workdir) / "folder" / self.path.name
             kwargs = dict(user=user.pw_uid, group=user.pw_gid, extra_groups=[], umask=0o077)
         paths = [str(Path(np.__file__).resolve().parents[1])]
-        if self.allow_rtref:
+        if self.allow_rtref and self.workdir:  # a copy of its own, without the grader (as root)
+            library = Path(self.workdir) / "library"
+            shutil.copytree(self.rtref_dir, library / "rtref", ignore=shutil.ignore_patterns("homework", "__pycache__"))
+            for root, dirs, files in os.walk(library):
+                for name in [root, *(os.path.join(root, x) for x in dirs + files)]:
+                    os.chown(name, self.uid, -1)
+            paths.append(str(library))
+        elif self.allow_rtref:
             paths.append(str(self.rtref_dir.parent))
         config = {"paths": paths, "module": str(module), "name": self.path.stem,
                   "functions": list(self.assignment.function_names), "denied": self.denied,
@@ -361,7 +365,7 @@ class StudentProcess:
             threads = len(os.listdir(f"/proc/{pid}/task"))
         except OSError:
             threads = 1
-        others = [p for p in _descendants_and_user(self.uid) if p != pid]
+        others = [p for p in descendants() if p != pid]
         if others:
             return (f"processes: the code started {len(others)} process{'es' if len(others) > 1 else ''} that "
                     "still ran after the check; they were killed")
@@ -384,7 +388,7 @@ class StudentProcess:
                 except OSError:
                     pass
             self.proc = None
-        kill_user_processes(self.uid)
+        kill_descendants()
         if self.workdir:
             shutil.rmtree(self.workdir, ignore_errors=True)
             self.workdir = None
@@ -427,6 +431,10 @@ class StudentProcess:
                     raise NotImplementedError(str(reply.get("message", "")))
                 if kind == "MemoryError":
                     raise MemoryError(str(reply.get("message", "")))
+                if "[Errno 27]" in str(reply.get("message", "")):  # RLIMIT_FSIZE: the output limit, at once
+                    from rtref.homework.limits import OutputLimit
+
+                    raise OutputLimit()
                 raise RemoteRaised(str(reply["raised"])[:80], str(reply.get("message", ""))[:2000],
                                    str(reply.get("where", ""))[:200])
             raise BadReply("neither a return value nor an exception")

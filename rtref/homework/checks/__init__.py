@@ -135,9 +135,9 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
         if differs is not None:
             fail(f"{name} gives for the {what[:-1]} {differs} of a batch of 8 another result than for that "
                  f"{what[:-1]} alone: a batch must give what each of its rows gives", example)
-        if all(np.size(p) and _all_rows_equal(p) for p in parts):
-            fail(f"{name} gives the same result for 8 different {what}: it does not compute it from its "
-                 "inputs", example)
+        if all(np.size(p) and _all_rows_equal(p) for p in parts) and not _constant_for_rtref(name, args):
+            fail(f"{name} gives the same result for 8 {what} for which rtref's results differ: it does not "
+                 "compute it from its inputs", example)
         done += 1
     if missing:  # the point is for all of them: none is given for some
         raise Unimplemented(", ".join(missing), "" if not done else "the others work on a batch")
@@ -147,6 +147,17 @@ def _all_rows_equal(part) -> bool:
     a = np.asarray(part)
     return a.ndim > 0 and len(a) > 1 and bool(np.all((a == a[:1]) | (np.isnan(a) & np.isnan(a[:1]))
                                                    if a.dtype.kind in "fc" else a == a[:1]))
+
+
+def _constant_for_rtref(name, args) -> bool:
+    """True if rtref's own ``name`` gives one result for every row of ``args`` too (or is unknown)."""
+    from rtref.homework.reference_functions import reference_functions
+
+    own = reference_functions().get(name)
+    if own is None:
+        return True
+    out = own(*[a.copy() if isinstance(a, np.ndarray) else a for a in args])
+    return all(_all_rows_equal(p) for p in (out if isinstance(out, tuple) else (out,)))
 
 
 def _row_that_differs(func, args, parts, several: bool) -> int | None:
