@@ -646,3 +646,16 @@ def test_grade_command_prints_a_table_or_json(tmp_path, capsys):
     assert data["total"] == data["max_total"] == 2 and data["checks"][0]["status"] == "pass"
     assert main(["grade", str(tmp_path / "nothing")]) == 2
     assert "no such folder" in capsys.readouterr().err
+
+
+def test_without_root_the_student_runs_as_the_grader_and_the_report_says_so(tmp_path, monkeypatch):
+    from rtref.homework.remote import ISOLATION_VARIABLE, WEAK_ISOLATION
+
+    monkeypatch.setenv(ISOLATION_VARIABLE, "process")  # as a grader that is not root runs it
+    report = grader.grade(write_student(tmp_path / "hw", "optics", OPTICS), only=["reflect", "vectorized"], **FAST)
+    assert report.isolation == "process" and WEAK_ISOLATION in report.table()
+    assert report.total == report.max_total > 0
+    borrowing = grader.grade(write_student(tmp_path / "borrows", "optics", DELEGATING), only=["reflect"], **FAST)
+    assert borrowing.total == 0 and "rtref is not available" in borrowing.rows[0].message  # the audit hook
+    again = grader.grade(tmp_path / "hw", only=["reflect"], seed=report.seed, **FAST)
+    assert again.seed == report.seed

@@ -1,24 +1,27 @@
-"""``rtref homework grade``: run the checks of a student folder in a subprocess, with a time limit.
+"""``rtref homework grade``: judge a student folder from outside the student's code, with time limits.
 
-:func:`grade` starts a worker process (:mod:`rtref.homework.worker`) that imports the
-student's module and runs the assignment's checks one after the other, reporting each
-result as it ends. This process only reads those reports, so nothing the student's code
-does can bring the grader down:
+:func:`grade` starts a worker process (:mod:`rtref.homework.worker`) that runs the
+assignment's checks one after the other, reporting each result as it ends. The worker never
+imports the student's module: each check calls the student's functions in a process of the
+student's own (:mod:`rtref.homework.remote`), as a user of its own where the grader is root,
+and judges the arrays that come back. So nothing the student's code does can set a mark or
+bring the grader down:
 
 - an exception, a wrong result or a call of ``sys.exit`` is a failed check;
-- a check that runs past the time limit is stopped by an alarm in the worker, or, if that
-  does not help within a grace period, the worker is killed; the check is ``timeout``;
-- a worker that dies (a crash, ``os._exit``) fails the check it was running (``crash``);
+- a check that runs past its time limit is ``timeout``; the deadline is the worker's, and
+  this process has its own for each check and one for the whole submission, which nothing
+  the worker sends moves;
+- a student's process that dies (a crash, ``os._exit``) fails the check it was in (``crash``);
+- a process the student's code leaves running fails its check and is killed (this process
+  and the worker are the subreapers of every orphan).
 
-and in both of the last cases a fresh worker goes on with the next check. Each check runs
-within limits of CPU time, memory, open files, output and processes
-(:mod:`rtref.homework.limits`); the grader's own files are put back after any check that
-changed them, and that check fails (:mod:`rtref.homework.tamper`); a function that calls
-rtref's own implementation of its formula scores 0 in every check of it
-(:mod:`rtref.homework.ownwork`). The result is a
-:class:`Report`: one row per check with its status, points, message and the first failing
-example (shrunk by hypothesis), and the total. ``--hidden FOLDER`` adds an instructor's
-pytest files (:mod:`rtref.homework.hidden`).
+Each check runs within limits of CPU time, memory, open files, output and processes
+(:mod:`rtref.homework.limits`); the grader's files are put back after any check that changed
+them, and that check fails (:mod:`rtref.homework.tamper`). A third of each property check's
+examples come from a fresh seed (:attr:`Report.seed`). The result is a :class:`Report`: one
+row per check with its status, points, message and the first failing example (shrunk by
+hypothesis), and the total. ``--hidden FOLDER`` adds an instructor's pytest files
+(:mod:`rtref.homework.hidden`), run in the worker against the student's process.
 """
 
 from __future__ import annotations
@@ -38,7 +41,6 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from rtref.homework.limits import WALL_FACTOR, Limits
-from rtref.homework.ownwork import verdict
 from rtref.homework.remote import WEAK_ISOLATION, descendants, hide_answer_keys, set_subreaper, strong_isolation
 from rtref.homework.student_folder import read_marker
 
@@ -213,14 +215,13 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
     if strong_isolation():
         hide_answer_keys()
     denied = [str(Path(p).resolve()) for p in ([hidden] if hidden else []) + list(protect)]
-    job = {"seed": seed, "denied": denied, "folder": str(folder), "module": str(path), "assignment": assignment.name, "timeout": timeout,
-           "max_examples": max_examples, "render_scale": render_scale,
-           "hidden": str(Path(hidden).resolve()) if hidden else None, "limits": limits.to_json()}
-    borrowed: dict[str, str] = {}
+    job = {"seed": seed, "denied": denied, "folder": str(folder), "module": str(path),
+           "assignment": assignment.name, "timeout": timeout, "max_examples": max_examples,
+           "render_scale": render_scale, "hidden": str(Path(hidden).resolve()) if hidden else None,
+           "limits": limits.to_json()}
 
     def record(event: dict) -> None:
         cid = event["id"]
-        borrowed.update(event.get("borrowed") or {})
         if cid in spec:
             c = spec[cid]
             status = event.get("status", "error")
@@ -271,11 +272,6 @@ def grade(folder, hidden=None, timeout: float = DEFAULT_TIMEOUT, max_examples: i
             for cid in list(pending):
                 give_up(cid, "timeout", "the submission's time limit ran out before this check could run")
             break
-    for row in rows.values():  # the functions that call rtref's own formula score nothing
-        mine = [f for f in row.functions if f in borrowed]
-        if mine:
-            row.status, row.points, row.example = "fail", 0, None
-            row.message = verdict(mine[0], borrowed[mine[0]])
     ordered = [rows[c.id] for c in checks if c.id in rows] + hidden_rows
     return Report(shown, assignment.name, assignment.number, path.name, ordered,
                   time.perf_counter() - started, timeout, seed, "user" if strong_isolation() else "process")

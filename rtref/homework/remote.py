@@ -389,6 +389,9 @@ class StudentProcess:
                     pass
             self.proc = None
         kill_descendants()
+        if getattr(self, "stderr", None) is not None:
+            self.stderr.close()
+            self.stderr = None
         if self.workdir:
             shutil.rmtree(self.workdir, ignore_errors=True)
             self.workdir = None

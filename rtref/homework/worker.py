@@ -2,24 +2,20 @@
 
 Started by :func:`rtref.homework.grader.grade` as ``python -m rtref.homework.worker JOB``
 (``JOB`` a JSON file: the folder, the module, the checks to run, the hidden tests, the
-settings). It writes one JSON object per line on its standard output, which nothing else
-may write to: the student's ``print`` goes to stderr instead.
+seed, the settings). No student code runs here: the student's module is imported in a
+process of its own (:class:`rtref.homework.remote.StudentProcess`, a fresh one for each
+check), and the checks call its functions there, draw the inputs, and judge what comes back.
+It writes one JSON object per line on its standard output:
 
 - ``{"event": "start", "id": ...}`` when a check (or ``import``, or a hidden test) begins;
 - ``{"event": "result", "id": ..., "status": ..., "message": ..., "example": ...}`` when it ends;
 - ``{"event": "done"}`` at the end.
 
-After each result it waits for the grader's reply (a line on its standard input, which the
-student's code does not see: it reads an empty one), so that no student code runs while the
-grader looks for files the last check changed (:mod:`rtref.homework.tamper`).
-
-Each check runs under an alarm (``SIGALRM``) of the job's time limit, which raises
-:class:`rtref.homework.checks.StudentTimeout` wherever the student's code is, and within the
-limits of CPU time, memory, open files, output and processes of :mod:`rtref.homework.limits`;
-a hang the alarm cannot break (inside a C routine) or a crash of the process is the parent's
-to handle: it kills the worker, records the check, and starts a new worker at the next one.
-The first calls of each student function are watched for calls of rtref's own code of the
-same formula (:mod:`rtref.homework.ownwork`); each result carries what was found (``borrowed``).
+After each result it waits for the grader's reply (a line on its standard input), so that the
+grader may look for files the last check changed (:mod:`rtref.homework.tamper`) before the
+next one starts. Each check has a deadline (``WALL_FACTOR`` times its time limit), counted
+here, and its student's process is killed at the end of it, with whatever it started: a
+process or thread still running then fails the check.
 """
 
 from __future__ import annotations
