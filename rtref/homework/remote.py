@@ -317,6 +317,9 @@ class StudentProcess:
             module = Path(self.workdir) / "folder" / self.path.name
             kwargs = dict(user=user.pw_uid, group=user.pw_gid, extra_groups=[], umask=0o077)
         paths = [str(Path(np.__file__).resolve().parents[1])]
+        if self.strong and not _reachable_by_others(Path(np.__file__).resolve().parent):
+            raise RuntimeError(f"NumPy ({paths[0]}) is not readable by the user {STUDENT_USER} that the student's "
+                               "code runs as; install the grader's environment where every user may read it")
         if self.allow_rtref and self.workdir:  # a copy of its own, without the grader (as root)
             library = Path(self.workdir) / "library"
             shutil.copytree(self.rtref_dir, library / "rtref", ignore=shutil.ignore_patterns("homework", "__pycache__"))
