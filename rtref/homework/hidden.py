@@ -14,6 +14,7 @@ the built-in checks. A hidden test imports the student's module by its name
 
 from __future__ import annotations
 
+import os
 import re
 import time
 from pathlib import Path
@@ -163,7 +164,11 @@ def run_hidden(job, emit, alarm, module) -> None:
             """The student's module (its functions run in the student's process)."""
             return module
 
-    args = [str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder), "-o", "addopts=",
+    # the folder's own settings or none, and its conftest.py files only: nothing from above it (a
+    # world-writable /tmp, where the student's code may write) is read by this trusted process
+    ini = folder / "pytest.ini"
+    args = [str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder), "--confcutdir", str(folder),
+            "-c", str(ini if ini.is_file() else os.devnull), "-o", "addopts=",
             "--continue-on-collection-errors",
             "--no-header", "-o", "console_output_style=classic"]
     pytest.main(args, plugins=[plugin, _install_alarm(plugin), Fixtures()])
