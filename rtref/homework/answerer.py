@@ -133,7 +133,7 @@ def apply_limits(limits):
         soft, hard = resource.getrlimit(kind)
         value = value if hard == resource.RLIM_INFINITY else min(value, hard)
         try:
-            resource.setrlimit(kind, (value, value + 1 if kind == resource.RLIMIT_CPU else value))
+            resource.setrlimit(kind, (value, limits["cpu_total"] if kind == resource.RLIMIT_CPU else value))
         except (ValueError, OSError):
             pass
 
@@ -201,7 +201,24 @@ def main():
     write_message(replies, {"event": "import", "functions": {n: signature(f) for n, f in functions.items()}}, [], np)
     while True:
         request, arrays = read_message(requests, np)
+        if request.get("control") == "cpu":  # a new check: its CPU time counts from now
+            set_cpu(request["seconds"])
+            write_message(replies, {"ok": True}, [], np)
+            continue
         answer(request, arrays, functions, path, requests, replies, np)
+
+
+def set_cpu(seconds):
+    """Move the soft CPU limit to the CPU time used so far plus ``seconds`` (under the hard one)."""
+    import resource
+
+    used = resource.getrusage(resource.RUSAGE_SELF)
+    soft, hard = resource.getrlimit(resource.RLIMIT_CPU)
+    want = int(used.ru_utime + used.ru_stime + seconds + 0.999)
+    try:
+        resource.setrlimit(resource.RLIMIT_CPU, (want if hard == resource.RLIM_INFINITY else min(want, hard), hard))
+    except (ValueError, OSError):
+        pass
 
 
 def signature(func):

@@ -52,6 +52,9 @@ MAX_REPLY = 256 * 2 ** 20
 """Bytes a reply of the student's process may take (all its arrays together)."""
 
 MAX_HEADER = 2 ** 20
+CHECKS_PER_PROCESS = 40
+"""A student's process is kept from check to check (while they end cleanly): its hard CPU limit
+is that of this many checks, its soft limit each check's own (:meth:`StudentProcess.new_check`)."""
 PROCESSES = 64
 """Processes (and threads) the student's user may have at once."""
 
@@ -332,7 +335,8 @@ class StudentProcess:
         config = {"paths": paths, "module": str(module), "name": self.path.stem,
                   "functions": list(self.assignment.function_names), "denied": self.denied,
                   "allow_rtref": self.allow_rtref,
-                  "limits": dict(self.limits.to_json(), processes=PROCESSES if self.strong else 0)}
+                  "limits": dict(self.limits.to_json(), processes=PROCESSES if self.strong else 0,
+                                 cpu_total=int(CHECKS_PER_PROCESS * self.limits.cpu + 1))}
         source = (Path(__file__).parent / "answerer.py").read_text()
         env = {"PATH": "/usr/bin:/bin", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
                "MKL_NUM_THREADS": "1", "PYTHONDONTWRITEBYTECODE": "1", "HOME": self.workdir or str(module.parent)}
@@ -354,6 +358,23 @@ class StudentProcess:
             if not isinstance(found, dict):
                 raise BadReply("no functions")
             self.functions = {n: s for n, s in found.items() if n in self.assignment.function_names}
+
+    def new_check(self) -> None:
+        """Give the running process (if any) a check's CPU time afresh; stop it if it does not answer."""
+        if self.proc is None:
+            return
+        deadline, self.deadline = self.deadline, min(self.deadline, time.monotonic() + 5.0)
+        try:
+            self._write({"control": "cpu", "seconds": self.limits.cpu}, [])
+            reply, _ = self._read()
+            if reply.get("ok") is not True:
+                self.stop()
+        except KeyboardInterrupt:
+            raise
+        except BaseException:  # noqa: B036 - it does not answer (a timeout, a crash): a fresh one comes
+            self.stop()
+        finally:
+            self.deadline = deadline
 
     def ensure(self) -> None:
         if self.proc is None:

@@ -3,8 +3,8 @@
 Started by :func:`rtref.homework.grader.grade` as ``python -m rtref.homework.worker JOB``
 (``JOB`` a JSON file: the folder, the module, the checks to run, the hidden tests, the
 seed, the settings). No student code runs here: the student's module is imported in a
-process of its own (:class:`rtref.homework.remote.StudentProcess`, a fresh one for each
-check), and the checks call its functions there, draw the inputs, and judge what comes back.
+process of its own (:class:`rtref.homework.remote.StudentProcess`, kept from check to check
+while they end cleanly), and the checks call its functions there, draw the inputs, and judge what comes back.
 It writes one JSON object per line on its standard output:
 
 - ``{"event": "start", "id": ...}`` when a check (or ``import``, or a hidden test) begins;
@@ -14,8 +14,9 @@ It writes one JSON object per line on its standard output:
 After each result it waits for the grader's reply (a line on its standard input), so that the
 grader may look for files the last check changed (:mod:`rtref.homework.tamper`) before the
 next one starts. Each check has a deadline (``WALL_FACTOR`` times its time limit), counted
-here, and its student's process is killed at the end of it, with whatever it started: a
-process or thread still running then fails the check.
+here; a process or thread the student's code left running then fails the check and is
+killed, and after any end but pass, fail or todo the student's process is too (the next
+check starts a fresh one).
 """
 
 from __future__ import annotations
@@ -36,6 +37,9 @@ from rtref.homework.limits import WALL_FACTOR
 __all__ = ["main", "run_check"]
 
 STATUS_WORDS = ("pass", "fail", "error", "timeout", "crash", "todo")
+
+CLEAN = ("pass", "fail", "todo")
+"""The ends of a check after which its student's process goes on to the next one."""
 
 
 class _Protocol:
@@ -238,18 +242,22 @@ def main(argv=None) -> int:
     for check_id in job["checks"]:
         protocol.emit(event="start", id=check_id)
         process.deadline = time.monotonic() + WALL_FACTOR * job["timeout"]
+        process.new_check()
         row = run_check(checks[check_id], assignment, module, path, job, None, None, limits)
         left = process.leftovers()
-        process.stop()
+        if left or row["status"] not in CLEAN:
+            process.stop()  # the next check starts a fresh one
         if left and row["status"] != "crash":
             row.update(status="error", message=left, example=None)
         protocol.emit(event="result", **row)
+    process.stop()
     if job.get("hidden"):
         from rtref.homework.hidden import run_hidden
 
         @contextlib.contextmanager
         def guarded(seconds):  # each hidden test under the alarm and a deadline of its own
             process.deadline = time.monotonic() + seconds
+            process.new_check()
             try:
                 with _Alarm(seconds):
                     yield
