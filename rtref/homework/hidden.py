@@ -14,6 +14,7 @@ the built-in checks. A hidden test imports the student's module by its name
 
 from __future__ import annotations
 
+import os
 import re
 import time
 from pathlib import Path
@@ -146,26 +147,28 @@ def _falsifying_example(text: str) -> str | None:
     return None
 
 
-def run_hidden(job, emit, alarm) -> None:
-    """Run the hidden tests of ``job["hidden"]`` with pytest, in this process."""
-    import pytest
+def run_hidden(job, emit, alarm, module) -> None:
+    """Run the hidden tests of ``job["hidden"]`` with pytest, in this process.
 
-    from rtref.homework.student_folder import load_student
+    No student code runs here: ``module`` (also importable by the module's name) holds the
+    student's functions as calls into the student's process (:mod:`rtref.homework.remote`).
+    """
+    import pytest
 
     folder = Path(job["hidden"]).resolve()
     plugin = HiddenPlugin(job, emit, alarm)
-    student_module = None
 
     class Fixtures:
         @pytest.fixture
         def student(self):
-            """The student's module."""
-            nonlocal student_module
-            if student_module is None:
-                student_module = load_student(job["folder"]).module
-            return student_module
+            """The student's module (its functions run in the student's process)."""
+            return module
 
-    args = [str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder), "-o", "addopts=",
+    # the folder's own settings or none, and its conftest.py files only: nothing from above it (a
+    # world-writable /tmp, where the student's code may write) is read by this trusted process
+    ini = folder / "pytest.ini"
+    args = [str(folder), "-q", "-p", "no:cacheprovider", "--rootdir", str(folder), "--confcutdir", str(folder),
+            "-c", str(ini if ini.is_file() else os.devnull), "-o", "addopts=",
             "--continue-on-collection-errors",
             "--no-header", "-o", "console_output_style=classic"]
     pytest.main(args, plugins=[plugin, _install_alarm(plugin), Fixtures()])

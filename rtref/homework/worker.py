@@ -2,24 +2,21 @@
 
 Started by :func:`rtref.homework.grader.grade` as ``python -m rtref.homework.worker JOB``
 (``JOB`` a JSON file: the folder, the module, the checks to run, the hidden tests, the
-settings). It writes one JSON object per line on its standard output, which nothing else
-may write to: the student's ``print`` goes to stderr instead.
+seed, the settings). No student code runs here: the student's module is imported in a
+process of its own (:class:`rtref.homework.remote.StudentProcess`, kept from check to check
+while they end cleanly), and the checks call its functions there, draw the inputs, and judge what comes back.
+It writes one JSON object per line on its standard output:
 
 - ``{"event": "start", "id": ...}`` when a check (or ``import``, or a hidden test) begins;
 - ``{"event": "result", "id": ..., "status": ..., "message": ..., "example": ...}`` when it ends;
 - ``{"event": "done"}`` at the end.
 
-After each result it waits for the grader's reply (a line on its standard input, which the
-student's code does not see: it reads an empty one), so that no student code runs while the
-grader looks for files the last check changed (:mod:`rtref.homework.tamper`).
-
-Each check runs under an alarm (``SIGALRM``) of the job's time limit, which raises
-:class:`rtref.homework.checks.StudentTimeout` wherever the student's code is, and within the
-limits of CPU time, memory, open files, output and processes of :mod:`rtref.homework.limits`;
-a hang the alarm cannot break (inside a C routine) or a crash of the process is the parent's
-to handle: it kills the worker, records the check, and starts a new worker at the next one.
-The first calls of each student function are watched for calls of rtref's own code of the
-same formula (:mod:`rtref.homework.ownwork`); each result carries what was found (``borrowed``).
+After each result it waits for the grader's reply (a line on its standard input), so that the
+grader may look for files the last check changed (:mod:`rtref.homework.tamper`) before the
+next one starts. Each check has a deadline (``WALL_FACTOR`` times its time limit), counted
+here; a process or thread the student's code left running then fails the check and is
+killed, and after any end but pass, fail or todo the student's process is too (the next
+check starts a fresh one).
 """
 
 from __future__ import annotations
@@ -32,6 +29,7 @@ import sys
 import time
 import traceback
 import warnings
+import zlib
 from pathlib import Path
 
 from rtref.homework.limits import WALL_FACTOR
@@ -39,6 +37,9 @@ from rtref.homework.limits import WALL_FACTOR
 __all__ = ["main", "run_check"]
 
 STATUS_WORDS = ("pass", "fail", "error", "timeout", "crash", "todo")
+
+CLEAN = ("pass", "fail", "todo")
+"""The ends of a check after which its student's process goes on to the next one."""
 
 
 class _Protocol:
@@ -95,6 +96,7 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limit
     """The status, message and example of a check that returned or raised ``exc``."""
     from rtref.homework.checks import CheckFailed, StudentError, StudentTimeout, Unimplemented
     from rtref.homework.limits import CpuLimit, Limits, limit_reason
+    from rtref.homework.remote import StudentCrash
 
     last = ctx.last_call_text() if ctx is not None else None
     if exc is None:
@@ -104,6 +106,8 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limit
     reason = limit_reason(exc, limits or Limits())
     if reason is not None:
         return {"status": reason[0], "message": reason[1], "example": last}
+    if isinstance(exc, StudentCrash):
+        return {"status": "crash", "message": exc.message, "example": last}
     if isinstance(exc, Unimplemented):
         verb = "raise" if "," in exc.name else "raises"
         message = f"not implemented yet: {exc.name} {verb} NotImplementedError"
@@ -141,13 +145,14 @@ def outcome(exc: BaseException | None, ctx, timeout: float, returned=None, limit
                        "right, tell your instructor"}
 
 
-def run_check(check, assignment, module, path, job, guard=None, own_work=None) -> dict:
+def run_check(check, assignment, module, path, job, guard=None, own_work=None, limits=None) -> dict:
     """Run one check under its alarm and ``guard`` (a :class:`rtref.homework.limits.CheckLimits`);
     the result row (without points)."""
     from rtref.homework.checks import _ACTIVE, Context, Submission
 
     ctx = Context(assignment, module, Path(path), max_examples=job.get("max_examples", 60),
-                  render_scale=job.get("render_scale", 1.0), own_work=own_work)
+                  render_scale=job.get("render_scale", 1.0), own_work=own_work,
+                  seed=(int(job.get("seed") or 0) + zlib.crc32(check.id.encode())) % 2 ** 32)
     hw = Submission(assignment, module, path, ctx)
     start = time.perf_counter()
     returned, error = None, None
@@ -161,7 +166,7 @@ def run_check(check, assignment, module, path, job, guard=None, own_work=None) -
         error = exc
     finally:
         _ACTIVE.clear()
-    row = outcome(error, ctx, job["timeout"], returned, guard.limits if guard else None)
+    row = outcome(error, ctx, job["timeout"], returned, guard.limits if guard else limits)
     if guard is not None and guard.violations:
         row.update(status="error", message=guard.violations[0])
     if own_work is not None and own_work.found:
@@ -188,6 +193,24 @@ def _warm_up(assignment, job) -> None:
         import rtref.homework.kernels  # noqa: F401
 
 
+def _import(process, path, job) -> str | None:
+    """Start the student's process and import the module there; the error message, or None."""
+    from rtref.homework.checks import StudentTimeout
+    from rtref.homework.limits import CpuLimit
+    from rtref.homework.remote import StudentCrash
+
+    process.deadline = time.monotonic() + WALL_FACTOR * job["timeout"]
+    try:
+        process.ensure()
+    except (StudentTimeout, CpuLimit):
+        return f"importing {path.name} did not finish within {job['timeout']:g} s"
+    except StudentCrash as exc:
+        return f"could not import {path.name}: {exc.message}"
+    if process.import_error is not None:
+        return f"could not import {path.name}: {process.import_error}"
+    return None
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     job = json.loads(Path(argv[0]).read_text())
@@ -197,51 +220,52 @@ def main(argv=None) -> int:
 
     np.seterr(all="ignore")
     from rtref.homework.assignments import get_assignment
-    from rtref.homework.errors import describe_exception
-    from rtref.homework.student_folder import import_path
-
-    from rtref.homework.limits import CpuLimit, Limits, apply_worker_limits, limit_reason
-    from rtref.homework.ownwork import OwnWork
+    from rtref.homework.limits import Limits
+    from rtref.homework.remote import StudentProcess, remote_module
 
     assignment = get_assignment(job["assignment"])
     path = Path(job["module"])
     _warm_up(assignment, job)
-    own_work = OwnWork(assignment)
-    guard = apply_worker_limits(Limits.from_json(job.get("limits")))
+    limits = Limits.from_json(job.get("limits"))
+    process = StudentProcess(assignment, path, limits, job.get("denied", ()))
     protocol.emit(event="start", id="import")
-    try:
-        with guard, _Alarm(WALL_FACTOR * job["timeout"]):
-            module = import_path(path)
-        if guard.violations:
-            raise RuntimeError(guard.violations[0])
-    except KeyboardInterrupt:
-        raise
-    except BaseException as exc:
-        from rtref.homework.checks import StudentTimeout
-
-        limit = limit_reason(exc, guard.limits)
-        message = (f"importing {path.name} did not finish within {job['timeout']:g} s"
-                   if isinstance(exc, (StudentTimeout, CpuLimit)) else f"importing {path.name}: {limit[1]}" if limit
-                   else f"could not import {path.name}: {describe_exception(exc, path)}")
-        protocol.emit(event="result", id="import", status="error", message=message)
+    error = _import(process, path, job)
+    if error is not None:
+        process.stop()
+        protocol.emit(event="result", id="import", status="error", message=error)
         protocol.emit(event="done")
         return 0
+    module = remote_module(process)
+    process.stop()
     protocol.emit(event="result", id="import", status="pass", message="")
-    sys.path.insert(0, str(path.parent))  # hidden tests import the student's module by name
     checks = {c.id: c for c in assignment.checks()}
     for check_id in job["checks"]:
         protocol.emit(event="start", id=check_id)
-        protocol.emit(event="result", **run_check(checks[check_id], assignment, module, path, job, guard, own_work))
+        process.deadline = time.monotonic() + WALL_FACTOR * job["timeout"]
+        process.new_check()
+        row = run_check(checks[check_id], assignment, module, path, job, None, None, limits)
+        left = process.leftovers()
+        if left or row["status"] not in CLEAN:
+            process.stop()  # the next check starts a fresh one
+        if left and row["status"] != "crash":
+            row.update(status="error", message=left, example=None)
+        protocol.emit(event="result", **row)
+    process.stop()
     if job.get("hidden"):
         from rtref.homework.hidden import run_hidden
 
-        def guarded(seconds):  # each hidden test under the alarm and the limits of a check
-            stack = contextlib.ExitStack()
-            stack.enter_context(guard)
-            stack.enter_context(_Alarm(seconds))
-            return stack
+        @contextlib.contextmanager
+        def guarded(seconds):  # each hidden test under the alarm and a deadline of its own
+            process.deadline = time.monotonic() + seconds
+            process.new_check()
+            try:
+                with _Alarm(seconds):
+                    yield
+            finally:
+                process.stop()
 
-        run_hidden(job, protocol.emit, guarded)
+        sys.modules[path.stem] = module  # the hidden tests import the student's module by name
+        run_hidden(job, protocol.emit, guarded, module)
     protocol.emit(event="done")
     return 0
 

@@ -109,17 +109,18 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
     CheckFailed
         Naming the function and the batch.
     Unimplemented
-        If none of the functions is written yet.
+        If any of the functions is not written yet.
     """
     from rtref.homework.errors import describe_exception
 
-    done = 0
+    done, missing = 0, []
     for name, args, shapes in calls:
         ctx.last_call = (name, args, {})
         example = f"{name} on a batch of 8 random {what}"
         try:
             out = hw.raw(name)(*[a.copy() if isinstance(a, np.ndarray) else a for a in args])
         except NotImplementedError:
+            missing.append(name)
             continue
         except Exception as exc:
             fail(f"{name} does not work on a batch of 8 {what}: it raised "
@@ -130,9 +131,59 @@ def check_batch(hw, ctx, calls, what: str, hint: str) -> None:
             if np.shape(part) != shape:
                 fail(f"{name} returned shape {np.shape(part)} for a batch of 8 {what}, expected {shape}",
                      example)
+        differs = _row_that_differs(hw.raw(name), args, parts, len(shapes) > 1)
+        if differs is not None:
+            fail(f"{name} gives for the {what[:-1]} {differs} of a batch of 8 another result than for that "
+                 f"{what[:-1]} alone: a batch must give what each of its rows gives", example)
+        if all(np.size(p) and _all_rows_equal(p) for p in parts) and not _constant_for_rtref(name, args):
+            fail(f"{name} gives the same result for 8 {what} for which rtref's results differ: it does not "
+                 "compute it from its inputs", example)
         done += 1
-    if not done:
-        raise Unimplemented(", ".join(name for name, _, _ in calls))
+    if missing:  # the point is for all of them: none is given for some
+        raise Unimplemented(", ".join(missing), "" if not done else "the others work on a batch")
+
+
+def _all_rows_equal(part) -> bool:
+    a = np.asarray(part)
+    return a.ndim > 0 and len(a) > 1 and bool(np.all((a == a[:1]) | (np.isnan(a) & np.isnan(a[:1]))
+                                                   if a.dtype.kind in "fc" else a == a[:1]))
+
+
+def _constant_for_rtref(name, args) -> bool:
+    """True if rtref's own ``name`` gives one result for every row of ``args`` too (or is unknown)."""
+    from rtref.homework.reference_functions import reference_functions
+
+    own = reference_functions().get(name)
+    if own is None:
+        return True
+    out = own(*[a.copy() if isinstance(a, np.ndarray) else a for a in args])
+    return all(_all_rows_equal(p) for p in (out if isinstance(out, tuple) else (out,)))
+
+
+def _row_that_differs(func, args, parts, several: bool) -> int | None:
+    """The first row whose result, for that row alone, differs from the batch's (None: all agree,
+    or the function does not take one row)."""
+    n = len(parts[0])
+    for i in range(n):
+        row = [a[i:i + 1].copy() if isinstance(a, np.ndarray) and a.ndim and len(a) == n else a for a in args]
+        try:
+            out = func(*row)
+        except Exception:
+            return None
+        alone = out if several and isinstance(out, tuple) else (out,)
+        for part, one in zip(parts, alone):
+            mine, theirs = np.asarray(part)[i], np.asarray(one)
+            if theirs.shape[:1] == (1,):
+                theirs = theirs[0]
+            if np.shape(theirs) != np.shape(mine):
+                return None
+            if mine.dtype.kind in "fc" or theirs.dtype.kind in "fc":
+                same = np.allclose(mine, theirs, rtol=1e-9, atol=1e-12, equal_nan=True)
+            else:
+                same = np.array_equal(mine, theirs)
+            if not same:
+                return i
+    return None
 
 
 # --------------------------------------------------------------------------- formatting
@@ -306,6 +357,7 @@ class Context:
     latest_failure: tuple | None = None
     used_hypothesis: bool = False
     own_work: object = None  # rtref.homework.ownwork.OwnWork, in the grader's worker
+    seed: int = 0  # the fresh examples of this run (the grader writes it into the results)
 
     @property
     def watch(self):
@@ -324,16 +376,33 @@ class Context:
         return settings(**options)
 
     def given(self, *strategies, max_examples: int | None = None, **kw_strategies):
-        """``@ctx.given(st...)``: hypothesis's ``given`` under the grader's settings."""
-        from hypothesis import given
+        """``@ctx.given(st...)``: hypothesis's ``given`` under the grader's settings.
 
-        overrides = {} if max_examples is None else {"max_examples": max_examples}
+        The property runs twice: on the examples of every run (derandomized: the same grade
+        for the same code), then on a third as many drawn from :attr:`seed`, new on each run,
+        so that answers recorded on earlier runs do not pass.
+        """
+        from hypothesis import given, seed
+
+        count = self.max_examples if max_examples is None else max_examples
         self.used_hypothesis = True
 
         def decorate(test):
-            return self.settings(**overrides)(given(*strategies, **kw_strategies)(test))
+            fixed = self.settings(max_examples=count)(given(*strategies, **kw_strategies)(test))
+            fresh = seed(self.seed)(self.settings(max_examples=max(3, count // 3), derandomize=False)(
+                given(*strategies, **kw_strategies)(test)))
+
+            def both():
+                fixed()
+                fresh()
+
+            return both
 
         return decorate
+
+    def rng(self) -> np.random.Generator:
+        """A generator of this run's fresh examples (seeded by :attr:`seed`)."""
+        return np.random.default_rng(self.seed)
 
     def last_call_text(self) -> str | None:
         """The last call of a student function, as text (after shrinking: the smallest failing one)."""
