@@ -221,7 +221,7 @@ def image_errors(rendered, reference, sigma: float = 2.0, data_range: float = 1.
     Examples
     --------
     >>> m = image_errors(np.full((8, 8), 0.75), np.full((8, 8), 0.5))   # 0.25 everywhere
-    >>> m["rmse"], round(m["psnr"], 4), m["structured"], m["noise"]
+    >>> m["rmse"], round(m["psnr"], 4), m["structured"], round(m["noise"], 12)   # noise: 0 up to rounding
     (0.25, 12.0412, 0.25, 0.0)
     """
     image = np.asarray(rendered, dtype=np.float64)
