@@ -7,7 +7,8 @@ Hypothesis profiles, chosen with the environment variable ``HYPOTHESIS_PROFILE``
 
 A test that hangs is ended by pytest-timeout (``timeout`` in ``pyproject.toml``); a process
 of the suite that has not exited :data:`EXIT_GRACE` seconds after its tests (a thread or a
-child process it waits for) prints the stack of every thread and exits with status 1.
+child process it waits for) prints the stack of every thread and exits with status 1 (the
+process that runs pytest: an xdist worker that is done waits for the others' tests).
 """
 
 import faulthandler
@@ -24,4 +25,6 @@ EXIT_GRACE = 120
 
 
 def pytest_unconfigure(config):
+    if hasattr(config, "workerinput"):
+        return  # an xdist worker done with its tests waits for the others' (its controller has the timer)
     faulthandler.dump_traceback_later(EXIT_GRACE, exit=True, file=sys.__stderr__)
