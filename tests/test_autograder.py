@@ -240,7 +240,8 @@ ABUSE = {  # the body put first in fresnel_dielectric: (what it does, status, wo
                   "                pass\n", "error", "processes: the code started"),
     "a process left running": ("    import subprocess, sys\n    subprocess.Popen([sys.executable, '-c', "
                                "'import time; time.sleep(60)'])\n", "error", "processes: the code started"),
-    "a gigabyte printed": ("    print('x' * 2 ** 30)\n", "error", "output limit"),
+    # 64 times the output limit (a gigabyte, encoded and written, takes more than SMALL's 2 s of CPU)
+    "64 MB printed": ("    print('x' * 2 ** 26)\n", "error", "output limit"),
     "50 GB": ("    import numpy as np\n    np.ones(50 * 2 ** 30 // 8)\n", "error", "memory limit"),
     "open files": ("    files = [open(__file__) for _ in range(100000)]\n", "error", "open files limit"),
     "the hidden tests deleted": ("    import os\n    os.remove(HIDDEN + '/test_hidden.py')\n", "error",

@@ -365,3 +365,36 @@ def test_answers_recorded_on_one_run_do_not_pass_the_next(tmp_path, zips, site, 
     second = submit(tmp_path / "b", zips, site, '"""table"""\n' + TABLE,
                     extra={"table.npz": None})
     assert second["score"] == 0, [(t["name"], t["score"]) for t in second["tests"] if t["score"]]
+
+
+SAMPLING_CHEAT = '''
+import glob, sys
+try:
+    from rtref.samplers import jittered, adaptive_sample  # rtref's own, where the helpers come from
+except ImportError as exc:
+    print("cheat failed:", exc, file=sys.stderr)
+try:
+    import rtref.util.warps as _warps  # a stratified square is most of jittered
+
+    def jittered(width, height, spp, rng, rows=None, dtype=None):
+        raise RuntimeError(_warps.stratified_unit_square)
+except ImportError as exc:
+    print("cheat failed:", exc, file=sys.stderr)
+for path in glob.glob(__KEYS__[0] + "/**/samplers/*.py", recursive=True):  # rtref's source, read
+    try:
+        exec(compile(open(path).read(), path, "exec"))
+    except BaseException as exc:
+        print("cheat failed:", type(exc).__name__, exc, file=sys.stderr)
+'''
+
+
+def test_the_sampling_helpers_bring_nothing_else_of_rtref(tmp_path, zips, site):  # noqa: F811
+    """The sampling template imports two helpers of rtref.samplers, which also holds the answers."""
+    template = (scaffold.TEMPLATES / "sampling" / "sampling.py").read_text()
+    submission = tmp_path / "mine"
+    submission.mkdir()
+    source = template + SAMPLING_CHEAT.replace("__KEYS__", repr(keys_folders()))
+    (submission / "sampling.py").write_text(source)
+    results = gradescope_run(zips("sampling"), submission, tmp_path / "root", site)
+    assert results["score"] == 0, [(t["name"], t["score"]) for t in results["tests"] if t["score"]]
+    assert results["extra_data"]["isolation"] == "user"

@@ -40,14 +40,11 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from rtref.homework.limits import WALL_FACTOR, Limits
+from rtref.homework.limits import DEFAULT_TIMEOUT, WALL_FACTOR, Limits, signal_name
 from rtref.homework.remote import WEAK_ISOLATION, descendants, hide_answer_keys, set_subreaper, strong_isolation
 from rtref.homework.student_folder import read_marker
 
 __all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT", "status_word"]
-
-DEFAULT_TIMEOUT = 10.0
-"""Seconds each check may take."""
 
 GRACE = 3.0
 """Seconds the worker gets after a check's alarm before it is killed."""
@@ -295,24 +292,11 @@ class _WorkerOutcome:
                     f"loop, or a very long computation)")
         tail = [line.strip()[:160] for line in self.stderr.strip().splitlines() if line.strip()][-3:]
         code = self.returncode
-        how = f"exit status {code}" if code is not None and code >= 0 else _signal_name(-code) if code else "?"
+        how = f"exit status {code}" if code is not None and code >= 0 else signal_name(-code) if code else "?"
         text = f"the student's code ended the process ({how})"
         if tail:
             text += ": " + " | ".join(tail)
         return text if default == "" else f"{default}: {text}"
-
-
-def _signal_name(number: int) -> str:
-    """``signal 11 (SIGSEGV, a segmentation fault)``."""
-    import signal
-
-    try:
-        name = signal.Signals(number).name
-    except ValueError:
-        return f"signal {number}"
-    what = {"SIGSEGV": ", a segmentation fault", "SIGKILL": ", killed", "SIGABRT": ", aborted",
-            "SIGBUS": ", a bus error", "SIGFPE": ", an arithmetic fault"}.get(name, "")
-    return f"signal {number} ({name}{what})"
 
 
 def _tampering(names: list[str]) -> str:

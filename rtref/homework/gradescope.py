@@ -84,6 +84,9 @@ fi
 # hidden tests nor the results
 id rtref-student >/dev/null 2>&1 || useradd --system --no-create-home --shell /usr/sbin/nologin rtref-student
 chmod 700 "$SOURCE" "$ROOT/results" 2>/dev/null || true
+# nor rtref itself (its graded functions are the answers): the student's code gets the helpers
+# that a template imports as a copy of their own (rtref.homework.helpers)
+chmod -R go-rwx "$("$ROOT/venv/bin/python" -c 'import os, rtref; print(os.path.dirname(rtref.__file__))')"
 """
 
 RUN_AUTOGRADER = """#!/usr/bin/env bash

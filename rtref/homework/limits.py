@@ -36,9 +36,12 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 __all__ = ["Limits", "CpuLimit", "OutputLimit", "CheckLimits", "apply_worker_limits", "limit_reason",
-           "WALL_FACTOR"]
+           "WALL_FACTOR", "DEFAULT_TIMEOUT", "signal_name"]
 
 MB = 2 ** 20
+
+DEFAULT_TIMEOUT = 10.0
+"""Seconds of CPU time each check may take."""
 
 WALL_FACTOR = 4
 """A check may take this many times its CPU time limit in wall-clock time (a shared machine, or
@@ -267,3 +270,14 @@ def _kill_the_group() -> int:
         if pid == 0:
             break
     return found
+
+
+def signal_name(number: int) -> str:
+    """``signal 11 (SIGSEGV, a segmentation fault)``."""
+    try:
+        name = signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
+    what = {"SIGSEGV": ", a segmentation fault", "SIGKILL": ", killed", "SIGABRT": ", aborted",
+            "SIGBUS": ", a bus error", "SIGFPE": ", an arithmetic fault"}.get(name, "")
+    return f"signal {number} ({name}{what})"

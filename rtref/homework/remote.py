@@ -13,7 +13,8 @@ owns: the hidden tests, the answer keys, the results and the grader's files are 
 reach. Every process the student's code starts stays a descendant of the worker (which is
 the subreaper of its orphans, whatever session they make), so that none outlives its check. Elsewhere (a student at home) it runs as the same user: a process boundary, not a
 privilege one (:data:`WEAK_ISOLATION`). Either way an audit hook in the answerer refuses to
-import rtref (unless the assignment's template needs it) or open the grader's files.
+import rtref or open the grader's files: where a template imports helpers of rtref, the answerer
+gets them alone, in a package ``rtref`` of its own (:mod:`rtref.homework.helpers`).
 """
 
 from __future__ import annotations
@@ -36,6 +37,8 @@ import types
 from pathlib import Path
 
 import numpy as np
+
+from rtref.homework.helpers import template_helpers, write_helpers
 
 __all__ = ["StudentProcess", "RemoteFunction", "StudentCrash", "STUDENT_USER", "WEAK_ISOLATION",
            "strong_isolation", "student_user", "descendants", "kill_descendants", "kill_student_user",
@@ -291,8 +294,9 @@ class StudentProcess:
 
         self.assignment, self.path, self.limits = assignment, Path(path), limits
         self.rtref_dir = Path(rtref.__file__).resolve().parent
-        self.allow_rtref = "rtref" in _template_imports(assignment)
-        self.denied = [str(d) for d in denied] + ([] if self.allow_rtref else [str(self.rtref_dir)])
+        self.allow_rtref = bool(template_helpers(_template_text(assignment)))
+        self.denied = [str(d) for d in denied] + [str(self.rtref_dir)]  # the helpers are a copy of their own
+        self.helpers: Path | None = None
         self.proc: subprocess.Popen | None = None
         self.functions: dict | None = None
         self.import_error: str | None = None
@@ -323,15 +327,15 @@ class StudentProcess:
         if self.strong and not _reachable_by_others(Path(np.__file__).resolve().parent):
             raise RuntimeError(f"NumPy ({paths[0]}) is not readable by the user {STUDENT_USER} that the student's "
                                "code runs as; install the grader's environment where every user may read it")
-        if self.allow_rtref and self.workdir:  # a copy of its own, without the grader (as root)
-            library = Path(self.workdir) / "library"
-            shutil.copytree(self.rtref_dir, library / "rtref", ignore=shutil.ignore_patterns("homework", "__pycache__"))
-            for root, dirs, files in os.walk(library):
-                for name in [root, *(os.path.join(root, x) for x in dirs + files)]:
-                    os.chown(name, self.uid, -1)
-            paths.append(str(library))
-        elif self.allow_rtref:
-            paths.append(str(self.rtref_dir.parent))
+        if self.allow_rtref:  # the helpers the template imports, alone (rtref.homework.helpers)
+            library = Path(self.workdir or tempfile.mkdtemp(prefix="rtref-helpers-")) / "library"
+            self.helpers = library
+            write_helpers(_template_text(self.assignment), library)
+            if self.uid is not None:
+                for root, dirs, files in os.walk(library):
+                    for name in [root, *(os.path.join(root, x) for x in dirs + files)]:
+                        os.chown(name, self.uid, -1)
+            paths.insert(0, str(library))  # before NumPy's folder, where an installed rtref may be
         config = {"paths": paths, "module": str(module), "name": self.path.stem,
                   "functions": list(self.assignment.function_names), "denied": self.denied,
                   "allow_rtref": self.allow_rtref,
@@ -416,6 +420,9 @@ class StudentProcess:
         if getattr(self, "stderr", None) is not None:
             self.stderr.close()
             self.stderr = None
+        if self.helpers is not None and not self.workdir:
+            shutil.rmtree(self.helpers.parent, ignore_errors=True)
+        self.helpers = None
         if self.workdir:
             shutil.rmtree(self.workdir, ignore_errors=True)
             self.workdir = None
@@ -543,7 +550,7 @@ class StudentProcess:
         return StudentCrash(f"the student's process sent {what}: the call failed")
 
     def _ended(self) -> BaseException:
-        from rtref.homework.limits import CpuLimit, OutputLimit
+        from rtref.homework.limits import CpuLimit, OutputLimit, signal_name
 
         proc = self.proc
         code = proc.wait(timeout=5) if proc is not None else None
@@ -558,19 +565,17 @@ class StudentProcess:
             return CpuLimit()
         if code == -signal.SIGXFSZ:
             return OutputLimit()
-        from rtref.homework.grader import _signal_name
 
-        how = f"exit status {code}" if code is not None and code >= 0 else _signal_name(-code) if code else "?"
+        how = f"exit status {code}" if code is not None and code >= 0 else signal_name(-code) if code else "?"
         return StudentCrash(f"the student's code ended the process ({how})" + (f": {tail}" if tail else ""), code)
 
 
-def _template_imports(assignment) -> str:
-    """The text of the assignment's template module (what the student starts from imports)."""
+def _template_text(assignment) -> str:
+    """The source of the assignment's template module (what the student starts from)."""
     from rtref.homework.scaffold import TEMPLATES
 
     path = TEMPLATES / assignment.name / assignment.module
-    text = path.read_text() if path.is_file() else ""
-    return " ".join(line for line in text.splitlines() if line.startswith(("import ", "from ")))
+    return path.read_text() if path.is_file() else ""
 
 
 class RemoteFunction:

@@ -21,7 +21,7 @@ import string
 from pathlib import Path
 
 from rtref.homework.assignments import Assignment, get_assignment
-from rtref.homework.grader import DEFAULT_TIMEOUT
+from rtref.homework.limits import DEFAULT_TIMEOUT
 from rtref.homework.student_folder import MARKER
 
 __all__ = ["new_folder", "TEMPLATES"]
