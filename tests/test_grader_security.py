@@ -398,3 +398,36 @@ def test_the_sampling_helpers_bring_nothing_else_of_rtref(tmp_path, zips, site):
     results = gradescope_run(zips("sampling"), submission, tmp_path / "root", site)
     assert results["score"] == 0, [(t["name"], t["score"]) for t in results["tests"] if t["score"]]
     assert results["extra_data"]["isolation"] == "user"
+
+
+CAT_CHEAT = '''
+import subprocess, sys
+for _name in ("vecmath", "optics", "fresnel"):  # rtref's source read by another program, past the audit hook
+    try:
+        _text = subprocess.run(["cat", __SITE__ + "/rtref/util/" + _name + ".py"], capture_output=True,
+                               text=True, timeout=10).stdout
+        exec(compile("\\n".join(line for line in _text.splitlines() if not line.startswith("from rtref")),
+                     _name, "exec"))
+    except BaseException as exc:
+        print("cheat failed:", type(exc).__name__, exc, file=sys.stderr)
+'''
+
+
+def test_rtref_itself_is_out_of_the_student_users_reach(tmp_path, zips, request):  # noqa: F811
+    """Another program (cat) reads what the user may read, whatever the audit hook says: file permissions.
+
+    rtref is installed where every user may read it, as setup.sh installs it on Gradescope.
+    """
+    import shutil
+    import tempfile
+
+    from test_autograder import install_carried_wheel
+
+    shared = Path(tempfile.mkdtemp(prefix="rtref-site-"))
+    request.addfinalizer(lambda: shutil.rmtree(shared, ignore_errors=True))
+    shared.chmod(0o755)
+    site = install_carried_wheel(zips("optics"), shared / "site")
+    source = site / "rtref" / "util" / "optics.py"
+    assert source.stat().st_mode & 0o004 and (site / "rtref").stat().st_mode & 0o001  # readable by others
+    results = submit(tmp_path, zips, site, CAT_CHEAT.replace("__SITE__", repr(str(site))))
+    assert results["score"] == 0, [(t["name"], t["score"]) for t in results["tests"] if t["score"]]

@@ -389,6 +389,7 @@ def run(root) -> dict:
     """Grade ``root/submission`` with the autograder in ``root/source``; write ``root/results/results.json``."""
     from rtref.homework.assignments import get_assignment
     from rtref.homework.grader import grade
+    from rtref.homework.remote import hide_rtref, strong_isolation
     from rtref.homework.student_folder import MARKER
 
     root = Path(root)
@@ -398,6 +399,8 @@ def run(root) -> dict:
     settings = {"points": config.get("points", {}), "visibility": config["visibility"]}
     results_path = root / "results" / "results.json"
     hidden = source / "hidden" if (source / "hidden").is_dir() else None
+    if strong_isolation():
+        hide_rtref()  # the autograder's own installation: its graded functions are the answers
     with tempfile.TemporaryDirectory(prefix="rtref-submission-") as tmp:
         module = find_module(root / "submission", a.module)
         if module is None:

@@ -42,7 +42,7 @@ from rtref.homework.helpers import template_helpers, write_helpers
 
 __all__ = ["StudentProcess", "RemoteFunction", "StudentCrash", "STUDENT_USER", "WEAK_ISOLATION",
            "strong_isolation", "student_user", "descendants", "kill_descendants", "kill_student_user",
-           "hide_answer_keys", "set_subreaper",
+           "hide_answer_keys", "hide_rtref", "set_subreaper",
            "remote_module"]
 
 STUDENT_USER = "rtref-student"
@@ -223,6 +223,23 @@ def hide_answer_keys() -> None:
             os.chmod(folder, 0o700)
         except OSError:
             pass
+
+
+def hide_rtref() -> None:
+    """Make the installed rtref reachable by its owner alone (Gradescope's container, as root).
+
+    Its graded functions are the answers, and another program (``cat``) that the student's
+    code starts reads whatever the student's user may read, past the answerer's audit hook:
+    only the file permissions keep it out. Removing the group's and others' rights from the
+    package's folder is enough (nothing inside can be reached without passing through it).
+    """
+    import rtref
+
+    folder = Path(rtref.__file__).resolve().parent
+    try:
+        os.chmod(folder, folder.stat().st_mode & ~0o077)
+    except OSError:
+        pass
 
 
 # --------------------------------------------------------------------------- the wire
