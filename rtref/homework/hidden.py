@@ -3,8 +3,8 @@
 ``rtref homework grade DIR --hidden FOLDER`` runs every test in ``FOLDER`` (pytest's
 usual discovery: ``test_*.py``, functions ``test_*``) inside the grader's worker, after
 the built-in checks. A hidden test imports the student's module by its name
-(``import optics``; the student folder is on ``sys.path``) or takes the fixture
-``student``. Each test is one line of the grade table:
+(``import optics``: a stand-in module whose functions are calls into the student's
+process, never the student's file itself) or takes the fixture ``student``. Each test is one line of the grade table:
 
 - its title is the first line of its docstring (else its name);
 - it is worth ``@pytest.mark.points(N)`` points (default 1);
