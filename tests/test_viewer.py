@@ -121,6 +121,7 @@ def trace_by_hand(scene, x, y, max_depth=4) -> RayTree:
         ns = -n if back else n                       # shading normal, towards the ray
         node.point, node.normal, node.object_index, node.material = p, ns, obj, mat.name
         node.n1, node.n2 = (mat.ior, 1.0) if back else (1.0, mat.ior)
+        node.interface = mat.transmission > 0
         node.contribution = weight * 0.1 * np.asarray(mat.color)
         if not back:
             for li, light in enumerate(scene.lights):
@@ -222,7 +223,7 @@ def tiny_tree() -> RayTree:
     p1 = p0 + 2.0 * t_dir
     nodes = [
         RayNode(0, -1, "eye", 0, 0, np.array([0.0, 1.0, 0.0]), d0, math.sqrt(2), True,
-                point=p0, normal=n0, object_index=0, material="glass", n1=1.0, n2=1.5,
+                point=p0, normal=n0, object_index=0, material="glass", n1=1.0, n2=1.5, interface=True,
                 contribution=np.array([0.1, 0.2, 0.3])),
         RayNode(1, 0, "shadow", 0, 0, p0, n0, 5.0, False, light_index=0,
                 transmittance=one, light=0.5 * one),
@@ -234,7 +235,7 @@ def tiny_tree() -> RayTree:
                 factor=0.04, weight=0.04 * one, contribution=np.array([0.01, 0.01, 0.02])),
         RayNode(5, 0, "transmission", 1, 0, p0, t_dir, 2.0, True, point=p1,
                 normal=np.array([-1.0, 0.0, 0.0]), object_index=1, material="glass",
-                n1=1.5, n2=1.0, inside=True, factor=0.96, weight=0.96 * one),
+                n1=1.5, n2=1.0, interface=True, inside=True, factor=0.96, weight=0.96 * one),
         RayNode(6, 5, "reflection", 2, 0, p1, t_dir * np.array([-1, 1, 1]), math.inf, False,
                 inside=True, tir=True, factor=1.0, weight=0.96 * one),
     ]
@@ -292,6 +293,8 @@ def test_panel_shows_the_numbers_of_a_hand_calculation():
     assert "transmittance (+0.4000, +0.4000, +0.4000)" in panel.node_text(tree, 2)
     assert "(partial)" in panel.node_text(tree, 2) and "(blocked)" in panel.node_text(tree, 3)
     assert "[total internal reflection]" in panel.node_text(tree, 6)
+    tree.nodes[0].interface = False  # an opaque hit, or one at the depth limit: no indices, no Snell
+    assert "n1 " not in panel.node_text(tree, 0) and "refraction" not in panel.node_text(tree, 0)
 
 
 @pytest.mark.parametrize("camera", [

@@ -140,8 +140,9 @@ def node_text(tree, index: int, scene=None) -> str:
         lines.append(f"hit point  {fmt_vec(node.point)}   object {node.object_index}"
                      f" ({node.material})")
         lines.append(f"normal     {fmt_vec(node.normal)}")
-        lines.append(f"n1 {node.n1:.4f}   n2 {node.n2:.4f}")
-        if node.normal is not None and np.all(np.isfinite(node.direction)):
+        if node.interface:  # a transparent surface: the indices and Snell's angles at it
+            lines.append(f"n1 {node.n1:.4f}   n2 {node.n2:.4f}")
+        if node.interface and node.normal is not None and np.all(np.isfinite(node.direction)):
             ti, tt = incidence_angles(node.direction, node.normal, node.n1, node.n2)
             if tt is None:
                 crit = math.degrees(math.asin(min(node.n2 / node.n1, 1.0)))

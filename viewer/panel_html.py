@@ -52,9 +52,10 @@ def node_rows(tree, index: int, scene=None) -> list[tuple[str, str]]:
     elif node.hit:
         rows += [("hit point P = O + t D", fmt_vec(node.point)),
                  ("object", f"{node.object_index} ({node.material})"),
-                 ("normal N", fmt_vec(node.normal)),
-                 ("n1 -> n2", f"{node.n1:.4f} -> {node.n2:.4f}")]
-        if node.normal is not None and np.all(np.isfinite(node.direction)):
+                 ("normal N", fmt_vec(node.normal))]
+        if node.interface:  # a transparent surface: the indices and Snell's angles at it
+            rows.append(("n1 -> n2", f"{node.n1:.4f} -> {node.n2:.4f}"))
+        if node.interface and node.normal is not None and np.all(np.isfinite(node.direction)):
             ti, tt = incidence_angles(node.direction, node.normal, node.n1, node.n2)
             rows.append(("incidence theta_i", f"{ti:.4f} deg"))
             rows.append(("refraction theta_t", "none: total internal reflection" if tt is None

@@ -46,13 +46,17 @@ class RayNode:
         Index into ``scene.objects`` of the surface hit, -1 for none.
     material : str or None
     n1, n2 : float
-        Refractive indices on the incoming side and on the far side of the surface hit.
+        Refractive indices on the incoming side and on the far side of the surface hit
+        (where ``interface`` is True; 1 elsewhere).
     inside : bool
         True when the ray travels inside a dielectric (it hit the surface from the back).
     tir : bool
         True when the transmission attempt at this ray's hit was totally internally
         reflected: no transmission child exists, and the reflection child carries the
         transmitted weight too.
+    interface : bool
+        True when the hit's surface is transparent and a transmission was attempted there
+        (within the depth limit): then ``n1``, ``n2`` and ``tir`` hold.
     light_index : int
         Shadow rays: index into ``scene.lights``; -1 otherwise.
     transmittance : ndarray, shape (3,), or None
@@ -90,6 +94,7 @@ class RayNode:
     n2: float = 1.0
     inside: bool = False
     tir: bool = False
+    interface: bool = False
     light_index: int = -1
     transmittance: np.ndarray | None = None
     weight: np.ndarray = field(default_factory=lambda: np.ones(3))

@@ -91,7 +91,7 @@ class TreeLog(Recorder):
     def interfaces(self, rays, rows, n1, n2, tir):
         for i, a, b, t in zip(rays.node[rows], n1, n2, tir):
             node = self.nodes[i]
-            node.n1, node.n2, node.tir = float(a), float(b), bool(t)
+            node.n1, node.n2, node.tir, node.interface = float(a), float(b), bool(t), True
 
     def shadows(self, rays, lit, light_index, origin, L, r, S, term, kind="shadow"):
         light_in = rays.weight[lit, None] * term[lit]
