@@ -175,13 +175,7 @@ def kill_descendants(keep=frozenset()) -> int:
         targets = descendants() - set(keep)
         if not targets:
             break
-        for pid in targets:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                continue
-            found += 1
-        time.sleep(0.02)
+        found += _kill(targets)
         for pid in targets:  # only those: a child of someone else's waits for its own
             try:
                 os.waitpid(pid, os.WNOHANG)
@@ -206,12 +200,20 @@ def kill_student_user() -> None:
         pids = [pid for pid, _, u in _processes() if u == uid]
         if not pids:
             return
-        for pid in pids:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
-        time.sleep(0.02)
+        _kill(pids)
+
+
+def _kill(pids) -> int:
+    """SIGKILL each of ``pids``; how many were still there. Then a moment for them to die."""
+    killed = 0
+    for pid in pids:
+        try:
+            os.kill(pid, signal.SIGKILL)
+            killed += 1
+        except (ProcessLookupError, PermissionError):
+            pass
+    time.sleep(0.02)
+    return killed
 
 
 def hide_answer_keys() -> None:
