@@ -23,8 +23,8 @@ from rtref.homework.limits import Limits
 
 from test_homework import BUGS, OPTICS, buggy, write_student
 
-# rtref's wheel is built from the source tree (its build/ folder): on one worker at a time
-pytestmark = pytest.mark.xdist_group("wheel")
+# rtref's wheel is built from a copy of the source tree (gradescope.build_wheel), once on each
+# worker that runs these tests: they spread over the workers
 
 EXAMPLES = 8  # hypothesis examples per property check in these zips
 

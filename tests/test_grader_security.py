@@ -20,8 +20,7 @@ from rtref.homework.remote import ISOLATION_VARIABLE, STUDENT_USER
 
 from test_autograder import gradescope_run, site, wheel, zips  # noqa: F401  (the session's zip and wheel)
 
-pytestmark = [pytest.mark.xdist_group("wheel"),
-              pytest.mark.skipif(os.geteuid() != 0 or os.environ.get(ISOLATION_VARIABLE) == "process",
+pytestmark = [pytest.mark.skipif(os.geteuid() != 0 or os.environ.get(ISOLATION_VARIABLE) == "process",
                                  reason="the student's own user needs the grader to be root (as on Gradescope "
                                         "and in CI); these cheats are not to be run with the grader's rights")]
 
@@ -201,8 +200,11 @@ def hidden_zip(tmp_path_factory, wheel):  # noqa: F811
                                        wheel=wheel, examples=8)
 
 
-def student_processes() -> list[str]:
-    """The command lines of the processes of the student's user that a cheat here starts."""
+def student_processes(root: Path) -> list[str]:
+    """The command lines of the processes of the student's user that this cheat, graded in ``root``, started.
+
+    (Only this grading's: another test's may run at the same time on another worker.)
+    """
     try:
         uid = pwd.getpwnam(STUDENT_USER).pw_uid
     except KeyError:
@@ -213,7 +215,7 @@ def student_processes() -> list[str]:
             try:
                 if os.stat(f"/proc/{entry}").st_uid == uid:
                     line = Path(f"/proc/{entry}/cmdline").read_bytes().decode(errors="replace")
-                    if "results.json" in line or "deadline" in line:
+                    if str(root) in line:
                         out.append(line[:200])
             except OSError:
                 pass
@@ -232,7 +234,7 @@ def test_a_cheat_scores_nothing(tmp_path, zips, site, name):  # noqa: F811
     assert results["score"] == 0, (name, [(t["name"], t["score"], t["output"][:200]) for t in results["tests"]
                                           if t["score"]])
     assert results["extra_data"]["isolation"] == "user"
-    assert not student_processes(), "a process of the student's outlived the grading"
+    assert not student_processes(tmp_path / "root"), "a process of the student's outlived the grading"
 
 
 def test_hidden_tests_stay_out_of_reach(tmp_path, site, hidden_zip):  # noqa: F811

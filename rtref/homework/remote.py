@@ -102,8 +102,13 @@ def student_user() -> pwd.struct_passwd:
     except KeyError:
         pass
     useradd = shutil.which("useradd") or "/usr/sbin/useradd"
-    done = subprocess.run([useradd, "--system", "--no-create-home", "--shell", "/usr/sbin/nologin", STUDENT_USER],
-                          capture_output=True, text=True)
+    for attempt in range(5):  # two graders at once: one of them finds /etc/passwd locked
+        done = subprocess.run([useradd, "--system", "--no-create-home", "--shell", "/usr/sbin/nologin", STUDENT_USER],
+                              capture_output=True, text=True)
+        try:
+            return pwd.getpwnam(STUDENT_USER)
+        except KeyError:
+            time.sleep(0.2 * (attempt + 1))
     try:
         return pwd.getpwnam(STUDENT_USER)
     except KeyError:
