@@ -3,7 +3,9 @@
 - strata: :func:`grid_shape`, :func:`stratum_offsets`, :func:`stratified_unit_square`,
   :func:`stratified_unit_interval`, :func:`nested_strata`;
 - the disk: :func:`concentric_disk` (Shirley and Chiu's area-preserving map),
-  :func:`disk_samples`.
+  :func:`disk_samples`;
+- the hemisphere: :func:`cosine_hemisphere` (Malley's method) and its density
+  :func:`cosine_hemisphere_pdf`.
 
 (The glossy lobe's warp, ``cos^n`` about an axis, is :func:`rtref.materials.glossy.sample_lobe`.)
 """
@@ -17,7 +19,7 @@ import numpy as np
 from rtref.util.arguments import check_dtype, check_size
 
 __all__ = ["grid_shape", "stratum_offsets", "stratified_unit_square", "stratified_unit_interval",
-           "nested_strata", "concentric_disk", "disk_samples"]
+           "nested_strata", "concentric_disk", "disk_samples", "cosine_hemisphere", "cosine_hemisphere_pdf"]
 
 
 def grid_shape(n: int) -> tuple[int, int]:
@@ -182,3 +184,56 @@ def disk_samples(n_per_item: int, count: int, rng: np.random.Generator, dtype=np
         Points ``(u, v)`` with ``u^2 + v^2 <= 1``.
     """
     return concentric_disk(stratified_unit_square(n_per_item, count, rng, dtype))
+
+
+def cosine_hemisphere(u: np.ndarray) -> np.ndarray:
+    """Map points of the unit square to directions of the hemisphere ``z >= 0``, cosine-weighted.
+
+    Parameters
+    ----------
+    u : ndarray, shape (..., 2)
+        Points in ``[0, 1]^2``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Unit directions ``(x, y, z)`` with ``z = cos(theta) >= 0``, in the local frame whose
+        ``z`` axis is the normal; same dtype as :func:`concentric_disk` gives. Their density
+        over solid angle is :func:`cosine_hemisphere_pdf` of ``z``.
+
+    Notes
+    -----
+    Malley's method: a point ``(x, y)`` drawn uniformly in the unit disk
+    (:func:`concentric_disk`) is lifted straight up onto the hemisphere,
+    ``z = sqrt(1 - x^2 - y^2)``. The disk is the hemisphere projected onto its base, and the
+    projection shrinks a patch of solid angle ``dw`` to the area ``cos(theta) dw``; so a
+    density ``1 / pi`` over the disk (of area ``pi``) is the density ``cos(theta) / pi`` over
+    the hemisphere, the one that importance-samples the cosine of the rendering equation.
+
+    Examples
+    --------
+    The centre of the square goes to the pole, its right edge's midpoint to the rim, and the
+    disk point ``(0.6, 0)`` (from ``u = (0.8, 0.5)``) lifts to ``(0.6, 0, 0.8)``:
+
+    >>> cosine_hemisphere(np.array([[0.5, 0.5], [1.0, 0.5], [0.8, 0.5]])).round(12).tolist()
+    [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.6, 0.0, 0.8]]
+    """
+    disk = concentric_disk(u)
+    x, y = disk[..., 0], disk[..., 1]
+    z = np.sqrt(np.maximum(1 - x * x - y * y, 0))
+    return np.stack([x, y, z], axis=-1)
+
+
+def cosine_hemisphere_pdf(cos_theta: np.ndarray) -> np.ndarray:
+    """The density of :func:`cosine_hemisphere` over solid angle: ``max(cos(theta), 0) / pi``.
+
+    Examples
+    --------
+    At the pole ``1 / pi``; at 60 degrees from it half that; below the horizon 0:
+
+    >>> cosine_hemisphere_pdf(np.array([1.0, 0.5, -0.5])).round(6).tolist()
+    [0.31831, 0.159155, 0.0]
+    """
+    c = np.asarray(cos_theta)
+    c = c.astype(np.float32 if c.dtype == np.float32 else np.float64, copy=False)
+    return np.maximum(c, 0) * (1 / np.pi)
