@@ -18,6 +18,15 @@ from rtref.util.warps import cosine_hemisphere, cosine_hemisphere_pdf
 __all__ = ["Lambertian", "NormalizedPhong"]
 
 
+def both_above(wo: np.ndarray, wi: np.ndarray, n_o: np.ndarray) -> np.ndarray:
+    """(N,) bool: ``wo . n_o > 0`` and ``wi . n_o > 0``, where a reflecting lobe is not 0.
+
+    Both strictly: a viewer or a light exactly in the surface's plane sees nothing, so that
+    ``f(wo, wi) = f(wi, wo)`` holds there too.
+    """
+    return (dot(wo, n_o) > 0) & (dot(wi, n_o) > 0)
+
+
 class Lambertian(BSDF):
     """The ideal diffuse reflector: the same radiance towards every direction.
 
@@ -31,7 +40,7 @@ class Lambertian(BSDF):
     -----
     ::
 
-        f(wo, wi) = rho / pi                      where cos theta_i > 0, else 0
+        f(wo, wi) = rho / pi                      where cos theta_i > 0 and cos theta_o > 0, else 0
 
     Its directional albedo is ``integral of f cos theta_i dwi = rho`` at every ``wo``:
     ``integral of cos theta dw = pi`` over the hemisphere. Directions are drawn
@@ -50,9 +59,8 @@ class Lambertian(BSDF):
         self.albedo = np.asarray(albedo, dtype=np.float64)
 
     def evaluate(self, wo, wi, n):
-        cos_i = dot(wi, facing(n, wo))
         rho = self.albedo.astype(float_type(wo))
-        return np.where((cos_i > 0)[:, None], rho * (1 / np.pi), 0).astype(float_type(wo))
+        return np.where(both_above(wo, wi, facing(n, wo))[:, None], rho * (1 / np.pi), 0).astype(float_type(wo))
 
     def pdf(self, wo, wi, n):
         return cosine_hemisphere_pdf(dot(wi, facing(n, wo)))
@@ -62,7 +70,8 @@ class Lambertian(BSDF):
         n_o = facing(n, wo)
         local = cosine_hemisphere(np.asarray(u, dtype=dtype))
         pdf = cosine_hemisphere_pdf(local[:, 2])
-        weight = np.where((pdf > 0)[:, None], self.albedo.astype(dtype), 0).astype(dtype)
+        valid = (pdf > 0) & (dot(wo, n_o) > 0)
+        weight = np.where(valid[:, None], self.albedo.astype(dtype), 0).astype(dtype)
         return BSDFSample(to_world(local, n_o), weight, pdf, np.zeros(len(wo), dtype=bool))
 
     def selection_weight(self):
@@ -87,7 +96,7 @@ class NormalizedPhong(BSDF):
     With ``R = 2 (wo . n) n - wo`` the mirror image of ``wo`` and ``alpha`` the angle between
     ``wi`` and ``R`` (Lafortune and Willems 1994)::
 
-        f(wo, wi) = ks (n + 2) / (2 pi) cos^n(alpha)      where cos alpha > 0 and cos theta_i > 0
+        f(wo, wi) = ks (n + 2) / (2 pi) cos^n(alpha)      where cos alpha, cos theta_i, cos theta_o > 0
 
     ``cos alpha = wi . R = 2 (wo . n)(wi . n) - wo . wi`` is symmetric in ``wo`` and ``wi``, so
     ``f`` is reciprocal (and is computed in that form).
@@ -130,13 +139,16 @@ class NormalizedPhong(BSDF):
         dtype = float_type(wo)
         n_o = facing(n, wo)
         e = np.asarray(self.exponent, dtype=dtype)
-        lobe = phong_power(self.cos_alpha(wo, wi, n_o), e)
-        f = (self.ks * (self.exponent + 2) / (2 * np.pi)) * np.where(dot(wi, n_o) > 0, lobe, 0)
+        cos_alpha = self.cos_alpha(wo, wi, n_o)
+        lobe = np.where((cos_alpha > 0) & both_above(wo, wi, n_o), phong_power(cos_alpha, e), 0)
+        f = (self.ks * (self.exponent + 2) / (2 * np.pi)) * lobe
         return grey(f.astype(dtype))
 
     def pdf(self, wo, wi, n):
         dtype = float_type(wo)
-        return lobe_density(self.cos_alpha(wo, wi, facing(n, wo)), np.asarray(self.exponent, dtype=dtype))
+        cos_alpha = self.cos_alpha(wo, wi, facing(n, wo))
+        density = lobe_density(cos_alpha, np.asarray(self.exponent, dtype=dtype))
+        return np.where(cos_alpha > 0, density, 0).astype(dtype)    # phong_power gives x^0 = 1 for any x
 
     def sample(self, wo, n, u):
         dtype = float_type(wo)
@@ -144,7 +156,7 @@ class NormalizedPhong(BSDF):
         e = np.full(len(wo), self.exponent, dtype=dtype)
         wi, cos_alpha = sample_lobe(mirror_direction(wo, n_o), e, np.asarray(u, dtype=dtype))
         cos_i = dot(wi, n_o)
-        weight = np.where(cos_i > 0, (self.ks * (self.exponent + 2) / (self.exponent + 1)) * cos_i, 0)
+        weight = np.where(both_above(wo, wi, n_o), (self.ks * (self.exponent + 2) / (self.exponent + 1)) * cos_i, 0)
         return BSDFSample(wi, grey(weight.astype(dtype)), lobe_density(cos_alpha, e),
                           np.zeros(len(wo), dtype=bool))
 

@@ -205,7 +205,7 @@ def cosine_hemisphere(u: np.ndarray) -> np.ndarray:
     -----
     Malley's method: a point ``(x, y)`` drawn uniformly in the unit disk
     (:func:`concentric_disk`) is lifted straight up onto the hemisphere,
-    ``z = sqrt(1 - x^2 - y^2)``. The disk is the hemisphere projected onto its base, and the
+    ``z = sqrt(1 - x^2 - y^2) = sqrt(1 - r^2)``. The disk is the hemisphere projected onto its base, and the
     projection shrinks a patch of solid angle ``dw`` to the area ``cos(theta) dw``; so a
     density ``1 / pi`` over the disk (of area ``pi``) is the density ``cos(theta) / pi`` over
     the hemisphere, the one that importance-samples the cosine of the rendering equation.
@@ -218,10 +218,13 @@ def cosine_hemisphere(u: np.ndarray) -> np.ndarray:
     >>> cosine_hemisphere(np.array([[0.5, 0.5], [1.0, 0.5], [0.8, 0.5]])).round(12).tolist()
     [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.6, 0.0, 0.8]]
     """
+    u = np.asarray(u)
     disk = concentric_disk(u)
-    x, y = disk[..., 0], disk[..., 1]
-    z = np.sqrt(np.maximum(1 - x * x - y * y, 0))
-    return np.stack([x, y, z], axis=-1)
+    # the disk radius r = max(|2 u1 - 1|, |2 u2 - 1|) of the concentric map, exactly: z = sqrt((1 - r)(1 + r))
+    # is 0 on the rim, where 1 - x^2 - y^2 would leave a rounding error of 1e-16 and z = 1e-8
+    r = np.maximum(np.abs(2 * u[..., 0] - 1), np.abs(2 * u[..., 1] - 1)).astype(disk.dtype, copy=False)
+    z = np.sqrt(np.maximum((1 - r) * (1 + r), 0))
+    return np.stack([disk[..., 0], disk[..., 1], z], axis=-1)
 
 
 def cosine_hemisphere_pdf(cos_theta: np.ndarray) -> np.ndarray:
