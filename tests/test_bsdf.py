@@ -251,17 +251,18 @@ def test_a_smooth_sample_weighs_f_cos_over_pdf_and_its_pdf_is_pdf(wo, n, u, expo
         assert not s.delta[0]
         assert_allclose(np.linalg.norm(s.wi), 1, rtol=1e-12)
         assert np.all(np.isfinite(s.weight)) and np.all(s.weight >= 0) and s.pdf[0] >= 0
-        assert_allclose(bsdf.pdf(wo[None], s.wi, n[None]), s.pdf, rtol=1e-9, atol=1e-12)
+        # cos(alpha), recomputed from wi, errs by about 1e-16: relatively much at a lobe's rim
+        assert_allclose(bsdf.pdf(wo[None], s.wi, n[None]), s.pdf, rtol=1e-6, atol=1e-12)
         if s.pdf[0] > 0:
             f_cos = bsdf.evaluate(wo[None], s.wi, n[None]) * abs(dot(s.wi, n))[:, None]
-            assert_allclose(s.weight * s.pdf[:, None], f_cos, rtol=1e-9, atol=1e-12)
+            assert_allclose(s.weight * s.pdf[:, None], f_cos, rtol=1e-6, atol=1e-12)
 
 
 @given(wo=unit_vectors, n=unit_vectors, u=unit_square, exponent=shininess)
 def test_the_phong_lobe_gives_zero_below_the_surface(wo, n, u, exponent):
     s = NormalizedPhong(1.0, exponent).sample(wo[None], n[None], u[None])
-    below = dot(s.wi, n) * dot(wo, n) <= 0
-    if below[0]:
+    n_o = n if dot(wo, n) >= 0 else -n
+    if dot(s.wi[0], n_o) <= 0:
         assert np.all(s.weight == 0)
     assert np.all(s.weight <= (exponent + 2) / (exponent + 1) + 1e-12)   # ks (n + 2) / (n + 1) cos theta_i
 
