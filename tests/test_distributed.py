@@ -253,9 +253,13 @@ def test_lobe_samples_follow_the_lobe_and_uniform_weights_average_to_one():
         assert np.mean(cos_alpha <= c) == pytest.approx(c**21, abs=4e-3)
     # uniform sampling, folded at a tilted surface: E[p / pdf] = 1 (the folded lobe integrates to 1)
     normal = np.tile([np.sin(1.2), 0.0, np.cos(1.2)], (len(u), 1))
-    d, weight = glossy_directions(axis, normal, 1, np.full(len(u), 0.4), u, importance=False)
-    assert (np.einsum("ij,ij->i", d, normal) >= -1e-12).all()
-    assert weight.mean() == pytest.approx(1.0, abs=0.02)
+    for roughness in (0.4, 1.0, 2.0):  # from 1 up the lobe is the uniform hemisphere: every weight is 1
+        d, weight = glossy_directions(axis, normal, 1, np.full(len(u), roughness), u, importance=False)
+        assert (np.einsum("ij,ij->i", d, normal) >= -1e-12).all()
+        assert weight.mean() == pytest.approx(1.0, abs=0.02)
+        if roughness >= 1:
+            np.testing.assert_allclose(weight, 1, rtol=1e-12)
+    assert lobe_density(np.array(-0.5), np.array(0.0)) == 0 and lobe_density(np.array(-0.5), np.array(3.0)) == 0
     d, weight = glossy_directions(axis, normal, -1, np.full(len(u), 0.4), u, importance=True)
     assert (np.einsum("ij,ij->i", d, normal) <= 1e-12).all() and (weight == 1).all()
     assert lobe_exponent(np.array([0.1]))[0] == pytest.approx(198.0)

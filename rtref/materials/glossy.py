@@ -59,9 +59,12 @@ def lobe_density(cos_alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
 
     >>> round(float(lobe_density(np.array(0.5), np.array(0.0))), 6)
     0.159155
+
+    and none behind it: ``lobe_density(np.array(-0.5), np.array(0.0))`` is 0.
     """
     c = np.asarray(cos_alpha)
-    return ((n + 1) * (1 / (2 * np.pi)) * phong_power(c, n)).astype(c.dtype)
+    # phong_power's x^0 = 1 holds for every x; the lobe's density is 0 outside its hemisphere for n = 0 too
+    return np.where(c > 0, (n + 1) * (1 / (2 * np.pi)) * phong_power(c, n), 0).astype(c.dtype)
 
 
 def sample_lobe(axis: np.ndarray, n: np.ndarray, u: np.ndarray, importance: bool = True):
