@@ -1,4 +1,4 @@
-"""The emitters of the path tracer (rtref/lights/emitters.py, emitter_set.py).
+"""The emitters of the path tracer (rtref/lights/emitters.py, sphere_emitter.py, emitter_set.py).
 
 What next-event estimation with MIS needs of them:
 
@@ -22,8 +22,9 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy import stats
 
-from rtref.lights.emitter_set import EmitterSet
-from rtref.lights.emitters import PlanarEmitter, SphereEmitter, emitter
+from rtref.lights.emitter_set import EmitterSet, emitter
+from rtref.lights.emitters import PlanarEmitter
+from rtref.lights.sphere_emitter import SphereEmitter
 from rtref.shapes.planar import Disk, Disks, Rect, Rects
 from rtref.shapes.sphere import Sphere, Spheres
 from rtref.signals.references import lambert_polygon
@@ -132,7 +133,8 @@ def test_inside_a_sphere_glowing_inwards_the_irradiance_is_pi_le(x):
         light = sphere_emitter((0.1, 0.2, 0.0), 1.5, side=side)
         estimate, error = irradiance(light, np.asarray(x, float), normal)
         assert_estimates(estimate, error, np.pi * LE)
-    dark = sphere_emitter((0.1, 0.2, 0.0), 1.5, side="front").sample(np.tile(x, (100, 1)), np.random.default_rng(2).random((100, 2)))
+    front = sphere_emitter((0.1, 0.2, 0.0), 1.5, side="front")
+    dark = front.sample(np.tile(x, (100, 1)), np.random.default_rng(2).random((100, 2)))
     assert np.all(dark.Le == 0) and np.all(dark.pdf > 0)
 
 
@@ -155,10 +157,6 @@ def test_sphere_seen_from_outside_emitting_inwards_is_dark():
 
 
 # --------------------------------------------------------------------------- pdf against sample
-
-
-def _frame(draw_unit):
-    return normalize(np.array(draw_unit, dtype=float))
 
 
 coordinate = st.floats(-3, 3)

@@ -1,4 +1,4 @@
-"""Several emitters: one chosen per sample, in proportion to its power.
+"""Several emitters: made from shapes (:func:`emitter`), one chosen per sample in proportion to its power.
 
 Next-event estimation with many lights draws one light per sample rather than a shadow ray
 to each: light ``k`` is chosen with probability ``P_k``, a direction ``wi`` is drawn from it
@@ -13,14 +13,36 @@ from typing import NamedTuple
 
 import numpy as np
 
-from rtref.lights.emitters import Emitter, float_dtype
+from rtref.base.shape import Shape
+from rtref.lights.emitters import Emitter, PlanarEmitter, float_dtype
+from rtref.lights.sphere_emitter import SphereEmitter
 from rtref.util.vecmath import take_rows
 
-__all__ = ["EmitterSet", "EmitterSetSample"]
+__all__ = ["EmitterSet", "EmitterSetSample", "EMITTERS", "emitter"]
+
+
+#: The emitter class for each shape's ``type_name``.
+EMITTERS: dict[str, type[Emitter]] = {"rect": PlanarEmitter, "disk": PlanarEmitter, "sphere": SphereEmitter}
+
+
+def emitter(shape: Shape, index: int, Le, side: str = "front") -> Emitter:
+    """The emitter of instance ``index`` of ``shape`` (the class :data:`EMITTERS` names for its ``type_name``).
+
+    Examples
+    --------
+    >>> from rtref.shapes.sphere import Sphere, Spheres
+    >>> type(emitter(Spheres([Sphere((0, 0, 0), 1.0, "")], np.float64), 0, (1, 1, 1))).__name__
+    'SphereEmitter'
+    """
+    if shape.type_name not in EMITTERS:
+        raise ValueError(f"shape: expected one of the kinds {sorted(EMITTERS)}, got a {shape.type_name!r}")
+    return EMITTERS[shape.type_name](shape, index, Le, side)
+
+
 
 
 class EmitterSetSample(NamedTuple):
-    """The result of :meth:`EmitterSet.sample`: an :class:`rtref.lights.emitters.EmitterSample` and the emitter chosen."""
+    """The result of :meth:`EmitterSet.sample`: an emitter's sample, and which emitter it is."""
 
     wi: np.ndarray
     """(N, 3) unit directions towards the sampled points."""
@@ -60,7 +82,6 @@ class EmitterSet:
     Two rectangles of areas 1 and 3 and equal radiance are chosen one time in four and three
     times in four:
 
-    >>> from rtref.lights.emitters import emitter
     >>> from rtref.shapes.planar import Rect, Rects
     >>> rects = Rects([Rect((0, 2, 0), (0, -1, 0), (0, 0, 1), size, "") for size in [(1, 1), (3, 1)]], np.float64)
     >>> lights = EmitterSet([emitter(rects, k, (1, 1, 1)) for k in range(2)])
@@ -109,7 +130,7 @@ class EmitterSet:
         return EmitterSetSample(wi, dist, Le, pdf, which)
 
     def pdf(self, x: np.ndarray, wi: np.ndarray, which: np.ndarray) -> np.ndarray:
-        """``P_k p_k(wi)`` (N,) for directions ``wi`` from ``x`` that hit emitter ``k = which`` (N,); 0 where ``which < 0``.
+        """``P_k p_k(wi)`` (N,) of directions ``wi`` from ``x`` that hit emitter ``k = which`` (N,); 0 where it is -1.
 
         For MIS when a BSDF-sampled ray hits emitter ``which`` (``-1``: it hit none): the
         density with which :meth:`sample` would have drawn that direction.

@@ -22,7 +22,8 @@ A point ``Q`` drawn with density ``p_A`` over area, seen from ``x`` at distance
 because a patch ``dA`` at ``Q`` subtends the solid angle ``dw = |cos theta_l| dA / d^2``.
 Uniform in area, ``p_A = 1 / A``. That is how the planar shapes are sampled
 (:class:`PlanarEmitter`); a sphere is sampled in the cone of directions it fills
-(:class:`SphereEmitter`), which wastes no sample on its far side.
+(:class:`rtref.lights.sphere_emitter.SphereEmitter`), which wastes no sample on its far side.
+:func:`rtref.lights.emitter_set.emitter` makes the emitter of a shape.
 
 The shape's own ray intersection (its ``intersect`` kernel) finds where a direction meets
 the emitter in :meth:`Emitter.pdf`, so a student's replaced kernel is used here as in the
@@ -36,9 +37,9 @@ from typing import NamedTuple
 import numpy as np
 
 from rtref.base.shape import Shape
-from rtref.util.vecmath import dot, orthonormal_basis, take_rows
+from rtref.util.vecmath import dot, take_rows
 
-__all__ = ["Emitter", "EmitterSample", "PlanarEmitter", "SphereEmitter", "EMITTERS", "emitter", "SIDES", "float_dtype"]
+__all__ = ["Emitter", "EmitterSample", "PlanarEmitter", "SIDES", "float_dtype"]
 
 #: The side an emitter emits from: +1 the side its normal faces, -1 the other, 0 both.
 SIDES = {"front": 1, "back": -1, "both": 0}
@@ -68,7 +69,7 @@ class Emitter:
 
     This base class samples uniformly in area (the shape's ``sample``, whose normals give the
     front); the subclasses say where a ray meets the instance (:meth:`distance`), and the
-    sphere samples by solid angle. :func:`emitter` picks the subclass for a shape.
+    sphere samples by solid angle. :func:`rtref.lights.emitter_set.emitter` picks the subclass for a shape.
 
     Parameters
     ----------
@@ -108,7 +109,10 @@ class Emitter:
         return np.pi * self.area * float(self.Le.mean()) * (2 if self.side == "both" else 1)
 
     def radiance(self, cos_l: np.ndarray, dtype) -> np.ndarray:
-        """``L_e`` (N, 3) where ``cos_l = n_Q . (-wi)`` (positive: the front faces ``x``) is on an emitting side, else 0."""
+        """``L_e`` (N, 3) where ``x`` sees an emitting side, else 0.
+
+        ``cos_l = n_Q . (-wi)`` (N,): positive where the front faces ``x``, negative where the back does.
+        """
         s = SIDES[self.side]
         emits = (cos_l != 0) if s == 0 else (s * cos_l > 0)
         return np.where(emits[:, None], self.Le.astype(dtype), dtype.type(0))
@@ -180,7 +184,10 @@ class Emitter:
 
 
 class PlanarEmitter(Emitter):
-    """A rectangle or a disk (:class:`rtref.shapes.planar.Rects`, :class:`~rtref.shapes.planar.Disks`), sampled uniformly in area."""
+    """A rectangle or a disk (:class:`rtref.shapes.planar.Rects`, :class:`~rtref.shapes.planar.Disks`).
+
+    Sampled uniformly in area (:class:`Emitter`); a ray meets it where it meets the plane inside the outline.
+    """
 
     def distance(self, x, wi):
         """The plane's ``t`` (the shape's ``intersect`` kernel) where the hit lies on the instance (its ``inside``)."""
@@ -188,103 +195,3 @@ class PlanarEmitter(Emitter):
         point, normal = (a[i].astype(dtype, copy=False) for a in (self.shape.point, self.shape.unit_normal))
         t = self.shape.intersect(x, wi, point, normal)
         return np.where(self.shape.inside(x, wi, t, i), t, np.inf)
-
-
-class SphereEmitter(Emitter):
-    """A sphere (:class:`rtref.shapes.sphere.Spheres`), sampled uniformly in the cone it subtends.
-
-    Notes
-    -----
-    Seen from ``x`` at distance ``d_c = |C - x|`` from the centre, a sphere of radius ``r``
-    fills the cone about ``w_c = (C - x) / d_c`` of half-angle ``theta_max``,
-    ``sin^2 theta_max = r^2 / d_c^2``, a solid angle ``Omega = 2 pi (1 - cos theta_max)``.
-    Directions uniform in it (pbrt, section 6.2.3) have ``p_omega = 1 / Omega``::
-
-        cos theta = 1 - u_1 (1 - cos theta_max),   phi = 2 pi u_2,
-        wi = sin theta cos phi e_1 + sin theta sin phi e_2 + cos theta w_c
-
-    (``e_1, e_2, w_c`` an orthonormal frame). The ray meets the sphere first at
-
-        t = d_c cos theta - sqrt(r^2 - d_c^2 sin^2 theta) = (d_c^2 - r^2) / (d_c cos theta + sqrt(r^2 - d_c^2 sin^2 theta)),
-
-    the second form free of cancellation, and ``Q = x + t wi`` is the point on the sphere.
-    ``1 - cos theta_max`` is computed as ``sin^2 theta_max / (1 + cos theta_max)``, exact for
-    a small far sphere, where ``cos theta_max`` rounds to 1. From outside, a ray meets the
-    outer face first, so ``L_e`` is seen where the front emits. From inside (``d_c < r``) every
-    direction meets the sphere: it falls back to sampling uniformly in area (:class:`Emitter`).
-    """
-
-    def distance(self, x, wi):
-        """The near root from outside, the far root from inside (the shape's ``intersect`` kernel)."""
-        dtype = x.dtype
-        return self.shape.intersect(x, wi, self.shape.center[self.index].astype(dtype, copy=False),
-                                    dtype.type(self.shape.radius[self.index]))
-
-    def _cone(self, x):
-        """``w_c`` (N, 3), ``d_c`` (N,), ``sin^2 theta_max``, ``1 - cos theta_max`` and whether ``x`` is outside."""
-        dtype = x.dtype
-        c = self.shape.center[self.index].astype(dtype, copy=False)
-        r = dtype.type(self.shape.radius[self.index])
-        to_c = c - x
-        dc = np.sqrt(dot(to_c, to_c))
-        outside = dc >= r
-        with np.errstate(divide="ignore", invalid="ignore"):
-            wc = to_c / np.where(dc > 0, dc, 1)[:, None]
-            sin2_max = np.minimum((r / dc) ** 2, 1)
-        one_minus_cos_max = sin2_max / (1 + np.sqrt(1 - sin2_max))
-        return wc, dc, r, sin2_max, one_minus_cos_max, outside
-
-    def sample(self, x, u):
-        """Directions uniform in the sphere's cone from the points ``x`` (N, 3) outside it; in area from inside."""
-        dtype = float_dtype(x)
-        x, u = np.asarray(x, dtype=dtype), np.asarray(u, dtype=dtype)
-        wc, dc, r, sin2_max, omc, outside = self._cone(x)
-        one = dtype.type(1)
-        u1, u2 = u[:, 0], u[:, 1]
-        one_minus_cos = u1 * omc                                   # 1 - cos theta, exactly
-        cos_t = one - one_minus_cos
-        sin2_t = one_minus_cos * (2 - one_minus_cos)               # (1 - cos)(1 + cos)
-        sin_t = np.sqrt(sin2_t)
-        phi = dtype.type(2 * np.pi) * u2
-        e1, e2 = orthonormal_basis(wc)
-        wi = (sin_t * np.cos(phi))[:, None] * e1 + (sin_t * np.sin(phi))[:, None] * e2 + cos_t[:, None] * wc
-        half_chord = dc * np.sqrt(np.maximum(sin2_max - sin2_t, 0))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            dist = (dc - r) * (dc + r) / (dc * cos_t + half_chord)
-        pdf = one / (dtype.type(2 * np.pi) * omc)
-        Le = np.broadcast_to(self.radiance(np.ones(1, dtype=dtype), dtype), wi.shape).copy()
-        inside = np.flatnonzero(~outside)
-        if len(inside):                                            # every direction hits: by area
-            s = Emitter.sample(self, take_rows(x, inside), take_rows(u, inside))
-            wi[inside], dist[inside], Le[inside], pdf[inside] = s
-        return EmitterSample(wi, dist, Le, pdf)
-
-    def pdf(self, x, wi):
-        """``1 / (2 pi (1 - cos theta_max))`` where ``wi . w_c >= cos theta_max`` (the ray meets the sphere), else 0; from inside, by area."""
-        dtype = float_dtype(x)
-        x, wi = np.asarray(x, dtype=dtype), np.asarray(wi, dtype=dtype)
-        wc, dc, r, sin2_max, omc, outside = self._cone(x)
-        in_cone = (1 - dot(wi, wc)) <= omc
-        pdf = np.where(in_cone, 1 / (dtype.type(2 * np.pi) * omc), dtype.type(0))
-        inside = np.flatnonzero(~outside)
-        if len(inside):
-            pdf[inside] = Emitter.pdf(self, take_rows(x, inside), take_rows(wi, inside))
-        return pdf
-
-
-#: The emitter class for each shape's ``type_name``.
-EMITTERS: dict[str, type[Emitter]] = {"rect": PlanarEmitter, "disk": PlanarEmitter, "sphere": SphereEmitter}
-
-
-def emitter(shape: Shape, index: int, Le, side: str = "front") -> Emitter:
-    """The emitter of instance ``index`` of ``shape`` (the class :data:`EMITTERS` names for its ``type_name``).
-
-    Examples
-    --------
-    >>> from rtref.shapes.sphere import Sphere, Spheres
-    >>> type(emitter(Spheres([Sphere((0, 0, 0), 1.0, "")], np.float64), 0, (1, 1, 1))).__name__
-    'SphereEmitter'
-    """
-    if shape.type_name not in EMITTERS:
-        raise ValueError(f"shape: expected one of the kinds {sorted(EMITTERS)}, got a {shape.type_name!r}")
-    return EMITTERS[shape.type_name](shape, index, Le, side)
