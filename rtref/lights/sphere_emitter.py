@@ -18,12 +18,12 @@ class SphereEmitter(Emitter):
     Seen from ``x`` at distance ``d_c = |C - x|`` from the centre, a sphere of radius ``r``
     fills the cone about ``w_c = (C - x) / d_c`` of half-angle ``theta_max``,
     ``sin^2 theta_max = r^2 / d_c^2``, a solid angle ``Omega = 2 pi (1 - cos theta_max)``.
-    Directions uniform in it (pbrt, section 6.2.3) have ``p_omega = 1 / Omega``::
+    Directions uniform in it (pbrt's sampling of a sphere by solid angle) have ``p_omega = 1 / Omega``::
 
         cos theta = 1 - u_1 (1 - cos theta_max),   phi = 2 pi u_2,
         wi = sin theta cos phi e_1 + sin theta sin phi e_2 + cos theta w_c
 
-    (``e_1, e_2, w_c`` an orthonormal frame). The ray meets the sphere first at
+    (``e_1, e_2, w_c`` an orthonormal frame). The ray meets the sphere first at::
 
         t = d_c cos theta - sqrt(r^2 - d_c^2 sin^2 theta)
           = (d_c^2 - r^2) / (d_c cos theta + sqrt(r^2 - d_c^2 sin^2 theta)),
@@ -42,7 +42,7 @@ class SphereEmitter(Emitter):
                                     dtype.type(self.shape.radius[self.index]))
 
     def _cone(self, x):
-        """``w_c`` (N, 3), ``d_c`` (N,), ``sin^2 theta_max``, ``1 - cos theta_max`` and whether ``x`` is outside."""
+        """``w_c`` (N, 3), ``d_c`` (N,), ``r``, ``sin^2 theta_max``, ``1 - cos theta_max`` (N,), whether ``x`` is outside."""
         dtype = x.dtype
         c = self.shape.center[self.index].astype(dtype, copy=False)
         r = dtype.type(self.shape.radius[self.index])
