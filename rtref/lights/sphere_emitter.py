@@ -42,7 +42,7 @@ class SphereEmitter(Emitter):
                                     dtype.type(self.shape.radius[self.index]))
 
     def _cone(self, x):
-        """``w_c`` (N, 3), ``d_c`` (N,), ``r``, ``sin^2 theta_max``, ``1 - cos theta_max`` (N,), whether ``x`` is outside."""
+        """``w_c`` (N, 3), ``d_c``, ``r``, ``sin^2 theta_max``, ``1 - cos theta_max`` and ``d_c >= r`` (N,)."""
         dtype = x.dtype
         c = self.shape.center[self.index].astype(dtype, copy=False)
         r = dtype.type(self.shape.radius[self.index])
