@@ -159,8 +159,13 @@ def test_gradescope_run_untouched_scores_zero_and_the_solution_full_marks(tmp_pa
     assert all(t["status"] == "passed" and t["score"] == t["max_score"] for t in solved["tests"]), solved
 
 
+# one seeded bug of each assignment that has them: every bug's checks are tests/test_homework.py's
+# (through the same grader); here the zip and results.json must say what the terminal grader says
+ONE_BUG_EACH = sorted({BUGS[bug][0]: bug for bug in sorted(BUGS, reverse=True)}.values())
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("bug", sorted(BUGS))
+@pytest.mark.parametrize("bug", ONE_BUG_EACH)
 def test_gradescope_run_scores_a_seeded_bug_as_the_terminal_grader_does(tmp_path, zips, site, bug):
     folder = buggy(tmp_path, bug)
     name = BUGS[bug][0]
