@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from rtref.homework import scaffold
-from rtref.homework.remote import ISOLATION_VARIABLE, STUDENT_USER
+from rtref.homework.processes import ISOLATION_VARIABLE, STUDENT_USER
 
 from test_autograder import gradescope_run, site, wheel, zips  # noqa: F401  (the session's zip and wheel)
 

@@ -649,7 +649,7 @@ def test_grade_command_prints_a_table_or_json(tmp_path, capsys):
 
 
 def test_without_root_the_student_runs_as_the_grader_and_the_report_says_so(tmp_path, monkeypatch):
-    from rtref.homework.remote import ISOLATION_VARIABLE, WEAK_ISOLATION
+    from rtref.homework.processes import ISOLATION_VARIABLE, WEAK_ISOLATION
 
     monkeypatch.setenv(ISOLATION_VARIABLE, "process")  # as a grader that is not root runs it
     report = grader.grade(write_student(tmp_path / "hw", "optics", OPTICS), only=["reflect", "vectorized"], **FAST)

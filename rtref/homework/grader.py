@@ -41,7 +41,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from rtref.homework.limits import DEFAULT_TIMEOUT, WALL_FACTOR, Limits, signal_name
-from rtref.homework.remote import WEAK_ISOLATION, descendants, hide_answer_keys, set_subreaper, strong_isolation
+from rtref.homework.processes import WEAK_ISOLATION, descendants, hide_answer_keys, set_subreaper, strong_isolation
 from rtref.homework.student_folder import read_marker
 
 __all__ = ["grade", "Report", "Row", "DEFAULT_TIMEOUT", "status_word"]
@@ -417,7 +417,7 @@ def _kill(proc: subprocess.Popen, keep=frozenset()) -> None:
     other process started from this one since, but those in ``keep`` (what ran before)."""
     import signal
 
-    from rtref.homework.remote import kill_descendants
+    from rtref.homework.processes import kill_descendants
 
     try:
         os.killpg(proc.pid, signal.SIGKILL)

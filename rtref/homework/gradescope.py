@@ -389,7 +389,7 @@ def run(root) -> dict:
     """Grade ``root/submission`` with the autograder in ``root/source``; write ``root/results/results.json``."""
     from rtref.homework.assignments import get_assignment
     from rtref.homework.grader import grade
-    from rtref.homework.remote import hide_rtref, strong_isolation
+    from rtref.homework.processes import hide_rtref, strong_isolation
     from rtref.homework.student_folder import MARKER
 
     root = Path(root)
@@ -414,7 +414,7 @@ def run(root) -> dict:
         (folder / MARKER).write_text(f'assignment = "{a.name}"\nmodule = "{a.module}"\n')
         report = grade(folder, hidden=hidden, timeout=config["timeout"], max_examples=config["examples"],
                        points=settings["points"], protect=[source, results_path.parent])
-    from rtref.homework.remote import kill_student_user
+    from rtref.homework.processes import kill_student_user
 
     if root.resolve() == Path("/autograder"):  # Gradescope's container, one submission: nothing of the
         kill_student_user()                    # student's runs while the results are written
